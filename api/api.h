@@ -1,0 +1,60 @@
+/* api.h: the JSON endpoints of nashgrid, shared by the daemon (server/) and the CLI (cli/). */
+#ifndef NG_API_H
+#define NG_API_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include <jansson.h>
+
+/* Limits and defaults applied to every request; fill with ng_api_config_init() and override. */
+typedef struct ng_api_config {
+  size_t matrix_limit_bytes;   /* largest payoff matrix the matrix LP may build */
+  double default_time_limit_s; /* solver.time_limit_s when a request gives none */
+  double max_time_limit_s;     /* cap on solver.time_limit_s (the server's deadline) */
+  size_t max_sweep_values;     /* most values one /v1/sweeps request may list */
+} ng_api_config;
+
+/* Defaults: 256 MiB matrices, 10 s default and 60 s maximum time limit, 64 sweep values. */
+void ng_api_config_init(ng_api_config *cfg);
+
+/* The answer to one request: an HTTP status and a JSON body. When problem is true the body is an
+ * RFC 9457 application/problem+json object {type, title, status, detail, errors: [{pointer,
+ * message}]}. body is a new reference owned by the caller (json_decref). */
+typedef struct ng_api_response {
+  int status;
+  bool problem;
+  json_t *body;
+} ng_api_response;
+
+/* An endpoint: takes the parsed request (borrowed) and fills out. Never fails silently: every
+ * outcome, including internal errors (500), is a response. */
+typedef void (*ng_api_handler)(json_t *request, const ng_api_config *cfg, ng_api_response *out);
+
+/* Parses body (len bytes, not necessarily NUL-terminated) strictly (duplicate keys rejected, one
+ * JSON object or array, nothing after it) and calls handler; malformed JSON answers 400 with the
+ * line and column in the detail. */
+void ng_api_handle_body(ng_api_handler handler, const char *body, size_t len,
+                        const ng_api_config *cfg, ng_api_response *out);
+
+/* The endpoints. */
+void ng_api_solve(json_t *request, const ng_api_config *cfg,
+                  ng_api_response *out); /* POST /v1/solve */
+void ng_api_matrix_solve(json_t *request, const ng_api_config *cfg,
+                         ng_api_response *out); /* POST /v1/matrix-games/solve */
+void ng_api_assemble(json_t *request, const ng_api_config *cfg,
+                     ng_api_response *out); /* POST /v1/models/assemble */
+void ng_api_simulate(json_t *request, const ng_api_config *cfg,
+                     ng_api_response *out); /* POST /v1/simulate */
+void ng_api_sweeps(json_t *request, const ng_api_config *cfg,
+                   ng_api_response *out); /* POST /v1/sweeps */
+
+/* GET /v1/examples: {examples: [{name, description}]}. */
+void ng_api_examples_list(ng_api_response *out);
+/* GET /v1/examples/{name}: the example request, or 404 problem. */
+void ng_api_example_get(const char *name, ng_api_response *out);
+
+/* Frees out->body and empties out. */
+void ng_api_response_clear(ng_api_response *out);
+
+#endif

@@ -1,0 +1,1 @@
+target_sources(ng_api PRIVATE api.c)

@@ -1,0 +1,1 @@
+# network sources of ng_api: target_sources(ng_api PRIVATE ...)

@@ -1,0 +1,1 @@
+# solve sources of ng_api: target_sources(ng_api PRIVATE ...)

@@ -1,0 +1,1 @@
+# nashgrid: the CLI

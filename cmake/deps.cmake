@@ -1,0 +1,17 @@
+# The Debian packages nashgrid builds on (scripts/bootstrap installs them).
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
+pkg_check_modules(MHD REQUIRED IMPORTED_TARGET libmicrohttpd)
+pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+
+# GLPK ships no pkg-config file on Debian.
+find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
+find_library(GLPK_LIBRARY glpk REQUIRED)
+add_library(ng_glpk INTERFACE)
+target_include_directories(ng_glpk INTERFACE ${GLPK_INCLUDE_DIR})
+target_link_libraries(ng_glpk INTERFACE ${GLPK_LIBRARY})
+
+if(NG_BUILD_TESTS)
+  pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+endif()

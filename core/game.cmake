@@ -1,0 +1,1 @@
+# game sources of ng_core: target_sources(ng_core PRIVATE ...)

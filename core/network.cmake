@@ -1,0 +1,1 @@
+# network sources of ng_core: target_sources(ng_core PRIVATE ...)

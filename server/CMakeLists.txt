@@ -1,0 +1,1 @@
+# nashgridd: the HTTP daemon

@@ -1,0 +1,1 @@
+# game unit tests: ng_add_unit_test(...)

@@ -1,0 +1,1 @@
+# lp unit tests: ng_add_unit_test(...)

@@ -1,0 +1,1 @@
+# network unit tests: ng_add_unit_test(...)

@@ -1,0 +1,1 @@
+# numerics unit tests: ng_add_unit_test(...)
