@@ -1,0 +1,73 @@
+/* game.h: the security game: players' strategy spaces, their counts, damage tables, payoffs. */
+#ifndef NG_GAME_H
+#define NG_GAME_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "damage.h"
+#include "error.h"
+#include "model.h"
+
+/* What a request fixes about the game (DESIGN 2.3-2.4). Fill with ng_game_params_init(). */
+typedef struct ng_game_params {
+  size_t max_attacked; /* K >= 1 */
+  double window_s;     /* T > 0 */
+  long connections;    /* B: connections per window */
+  long quantum;        /* q: allocations are multiples of q, each >= q */
+  ng_impact impact;
+  double attack_magnitude; /* v for every attacked state (default 1) */
+  const bool *attackable;  /* n (model states) or NULL: the model's attackable flags */
+  const bool *defended;    /* n_subsystems or NULL: all defended. Others keep m = q. */
+} ng_game_params;
+
+/* K = 5, T = 5 s, B = 12, q = 1, separable, v = 1, attackable/defended from the model. */
+void ng_game_params_init(ng_game_params *p);
+
+/* The game. Targets are the attackable states in play, in model order. An allocation gives every
+ * subsystem m_i connections; target j is detected after tau = T / m_{subsystem(j)}. Level l
+ * (0-based) stands for m = (l + 1) q; n_levels = (B - (N - 1) q) / q with N subsystems. */
+typedef struct ng_game {
+  const ng_model *model; /* borrowed */
+  size_t n_targets;
+  size_t *target_state;     /* model state index of each target */
+  size_t *target_subsystem; /* subsystem of each target */
+  double *magnitude;        /* v of each target */
+  size_t n_subsystems;
+  bool *defended; /* per subsystem */
+  size_t K;       /* min(max_attacked, n_targets) */
+  long B, q;
+  double window_s;
+  ng_impact impact;
+  size_t n_levels;
+  double *damage; /* separable/signed: n_targets x n_levels, D_j(T / ((l + 1) q)); NULL for joint */
+} ng_game;
+
+/* Builds g from an analysed model and params: picks targets, checks the budget (B >= N q, else
+ * NG_EINVAL with pointer "/connections"), K >= 1 and at least one target ("/max_attacked_states"),
+ * and computes the damage table in one ng_damage_table call. On error g is empty and safe to free.
+ */
+int ng_game_init(ng_game *g, const ng_model *m, const ng_game_params *p, ng_error *err);
+void ng_game_free(ng_game *g);
+
+/* The size of a strategy space: exact when it fits in 128 bits (u128_hi:lo), always as a decimal
+ * string, and as a double (inf beyond DBL_MAX). */
+typedef struct ng_count {
+  double approx;
+  bool fits_u64;
+  uint64_t u64;
+  char decimal[512];
+} ng_count;
+
+/* Attack sets: sum_{k=0}^{K} C(n_targets, k). Allocations: vectors m_i in {q, 2q, ...}, m_i = q on
+ * undefended subsystems, sum m_i <= B. */
+void ng_game_count_attacks(const ng_game *g, ng_count *c);
+void ng_game_count_allocations(const ng_game *g, ng_count *c);
+
+/* Payoff of one pure profile: attack set (target indices, size k <= K) against an allocation (m_i
+ * connections per subsystem). Separable/signed from the table; joint by ng_damage_joint. */
+int ng_game_payoff(const ng_game *g, const size_t *set, size_t k, const long *alloc, double *out,
+                   ng_error *err);
+
+#endif

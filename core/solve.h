@@ -1,0 +1,78 @@
+/* solve.h: one entry point for every solver of the security game, and its certified answer. */
+#ifndef NG_SOLVE_H
+#define NG_SOLVE_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "error.h"
+#include "game.h"
+
+typedef enum ng_method {
+  NG_METHOD_AUTO = 0,
+  NG_METHOD_MATRIX_LP = 1,
+  NG_METHOD_COMPACT_LP = 2,
+  NG_METHOD_FICTITIOUS_PLAY = 3
+} ng_method;
+
+/* Relative gap at or under which an answer is called exact. */
+#define NG_EXACT_GAP 1e-9
+
+/* Solver options; fill with ng_solver_params_init(). */
+typedef struct ng_solver_params {
+  ng_method method;
+  double tolerance;          /* fictitious play stops at this relative gap (default 1e-9) */
+  double time_limit_s;       /* wall-clock limit of the whole solve (default 10 s) */
+  long max_iterations;       /* fictitious-play iterations (default 100000) */
+  size_t matrix_limit_bytes; /* largest payoff matrix the matrix LP may build (default 256 MiB) */
+  bool allow_fallback;       /* fall back to fictitious play when an LP fails or times out */
+} ng_solver_params;
+
+void ng_solver_params_init(ng_solver_params *p);
+
+/* A certified mixed equilibrium. Attack sets and allocations are pure strategies with positive
+ * probability; probabilities sum to 1. lower = min over defender pure strategies of the attacker
+ * mixture's payoff, upper = max over attacker pure strategies against the defender mixture (both
+ * from exact best responses), gap = (upper - lower) / max(|upper|, |lower|, 1e-300), exact when
+ * gap <= NG_EXACT_GAP; value = (lower + upper) / 2 unless exact LP value is known. */
+typedef struct ng_solution {
+  double value, lower, upper, gap;
+  bool exact;
+  size_t K; /* row stride of attack_set */
+  size_t n_attacks;
+  size_t *attack_size; /* n_attacks */
+  size_t *attack_set;  /* n_attacks x K target indices (first attack_size[a] used) */
+  double *attack_prob; /* n_attacks */
+  size_t n_targets;
+  double *marginal;    /* n_targets: P(target attacked) */
+  size_t n_subsystems; /* row stride of alloc */
+  size_t n_allocs;
+  long *alloc;                  /* n_allocs x n_subsystems connections */
+  double *alloc_prob;           /* n_allocs */
+  double *expected_connections; /* n_subsystems */
+  ng_method method;             /* the method that produced the answer */
+  bool fallback;                /* fictitious play replaced a failed or timed-out LP */
+  char fallback_reason[160];
+  long iterations; /* simplex/column-generation/fictitious-play iterations */
+  double elapsed_ms;
+} ng_solution;
+
+/* Solves g with p. auto: compact LP for separable and signed impacts; matrix LP for joint when
+ * the matrix fits p->matrix_limit_bytes, else fictitious play. A matrix LP asked for a matrix over
+ * the limit is NG_ETOOBIG (pointer "/solver/method", message naming compact-lp). compact-lp on a
+ * joint game is NG_EUNSUPPORTED. On deadline without an answer: NG_ETIMEOUT. Every returned
+ * answer carries its certificate. On error s is empty and safe to free. */
+int ng_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s, ng_error *err);
+
+void ng_solution_free(ng_solution *s);
+
+/* Fills lower/upper/gap/exact of s from exact best responses to its two mixtures. */
+int ng_solution_certify(const ng_game *g, ng_solution *s, ng_error *err);
+
+/* Allocates the arrays of s for the given sizes (zeroed). NG_OK or NG_ENOMEM. */
+int ng_solution_alloc(ng_solution *s, size_t K, size_t n_attacks, size_t n_targets,
+                      size_t n_subsystems, size_t n_allocs);
+
+const char *ng_method_name(ng_method m); /* "auto", "matrix-lp", "compact-lp", "fictitious-play" */
+
+#endif
