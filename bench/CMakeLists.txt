@@ -1,1 +1,4 @@
-# benchmarks that print figures
+# Benchmarks that print figures (not timed tests). Each area lists its programs in its fragment.
+include(numerics.cmake)
+include(game.cmake)
+include(service.cmake)

@@ -51,7 +51,7 @@ typedef struct ng_game {
 int ng_game_init(ng_game *g, const ng_model *m, const ng_game_params *p, ng_error *err);
 void ng_game_free(ng_game *g);
 
-/* The size of a strategy space: exact when it fits in 128 bits (u128_hi:lo), always as a decimal
+/* The size of a strategy space: exact in u64 when it fits, always exact as a decimal
  * string, and as a double (inf beyond DBL_MAX). */
 typedef struct ng_count {
   double approx;
