@@ -1,1 +1,4 @@
-# API unit tests
+# API tests: each area lists its own in its fragment.
+include(api/common.cmake)
+include(api/matrix.cmake)
+include(api/network.cmake)

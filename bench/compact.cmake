@@ -1,0 +1,1 @@
+# compact solver benchmarks

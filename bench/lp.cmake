@@ -1,0 +1,1 @@
+# matrix-game LP benchmarks
