@@ -15,11 +15,15 @@ typedef struct ng_problem {
   int status; /* 0 while no error */
   char title[128];
   char detail[512];
-  json_t *errors; /* array of {pointer, message}, owned */
+  json_t *errors;  /* array of {pointer, message}, owned; NULL until the first error */
+  char slug[48];   /* the problem type is "tag:nashgrid,2026:problem/" + slug */
+  size_t n_errors; /* errors added, including those beyond the cap */
 } ng_problem;
 
+/* Empties p (no error). ng_problem_clear releases its errors and empties it again. */
 void ng_problem_init(ng_problem *p);
 void ng_problem_clear(ng_problem *p);
+/* True once any error was added. */
 bool ng_problem_failed(const ng_problem *p);
 
 /* Adds one {pointer, message} error; sets status/title/detail when none is set yet. */
@@ -29,20 +33,45 @@ void ng_problem_add(ng_problem *p, int status, const char *pointer, const char *
 #endif
     ;
 
-/* Adds a core ng_error under a pointer prefix; status 422 for model errors, 413/422 for
- * NG_ETOOBIG, 504 for NG_ETIMEOUT, 500 for NG_ENOMEM/NG_ENUMERIC. */
+/* Like ng_problem_add with a specific problem type slug (used when it is the first error). */
+void ng_problem_add_typed(ng_problem *p, int status, const char *slug, const char *pointer,
+                          const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 5, 6)))
+#endif
+    ;
+
+/* Adds a core ng_error under a pointer prefix (prefix + err->pointer); nothing when err is NG_OK.
+ * Status 422 for NG_EINVAL, NG_ESINGULAR, NG_ENOTFOUND, NG_ETOOBIG (its message names the limit)
+ * and NG_EUNSUPPORTED; 504 for NG_ETIMEOUT; 500 for NG_ENOMEM, NG_ENUMERIC and unknown codes. */
 void ng_problem_from_error(ng_problem *p, const ng_error *err, const char *prefix);
 
-/* Moves the problem into out as an application/problem+json response and clears p. */
+/* The HTTP status ng_problem_from_error gives a core error code. */
+int ng_problem_status_of(int code);
+
+/* "an object", "an array", "a string", "an integer", "a number", "a boolean", "null" or "nothing"
+ * (v NULL): the JSON type of v as a message says it. */
+const char *ng_json_type_name(const json_t *v);
+
+/* Moves the problem into out as an application/problem+json response and clears p. The detail is
+ * the first error ("pointer: message") and how many more followed. A p without error answers 500.
+ * Allocation failure leaves out->body NULL with the status set. */
 void ng_problem_respond(ng_problem *p, ng_api_response *out);
 
-/* Builds a JSON pointer: base + "/" + escaped token (RFC 6901: ~ -> ~0, / -> ~1). */
+/* Builds a JSON pointer: base + "/" + escaped token (RFC 6901: ~ -> ~0, / -> ~1); truncated (never
+ * overflowing buf, always terminated) when it does not fit. */
 void ng_ptr_key(char *buf, size_t size, const char *base, const char *key);
 void ng_ptr_index(char *buf, size_t size, const char *base, size_t index);
 
 /* Decoding helpers. Each checks type and range of one member of obj (pointer ptr of obj), adds a
  * 400/422 problem naming the member's pointer when it is wrong, and returns false then. A missing
- * optional member leaves *out at the default given and returns true. */
+ * optional member leaves *out at the default given and returns true (also on failure *out holds
+ * the default). 400: obj not an object, member missing when required, wrong JSON type, an integer
+ * that is not integral; 422: a value out of range, a non-finite number, an unknown enum choice.
+ * Ranges are inclusive; lo = DBL_MIN for ng_dec_number means "greater than 0". Integers may be
+ * written as 3 or 3.0. ng_dec_object checks obj is an object and that every member is in the
+ * NULL-terminated allowed list (NULL allowed: any member); each unknown member is a 400 naming its
+ * pointer and the allowed members. */
 bool ng_dec_object(ng_problem *p, json_t *obj, const char *ptr, const char *const *allowed);
 bool ng_dec_number(ng_problem *p, json_t *obj, const char *ptr, const char *key, bool required,
                    double lo, double hi, double def, double *out);

@@ -1,1 +1,2 @@
-# solve sources of ng_api: target_sources(ng_api PRIVATE ...)
+# solve sources of ng_api: shared decoding (problem details, networks), /v1/solve, /v1/sweeps.
+target_sources(ng_api PRIVATE problem.c)
