@@ -1,1 +1,2 @@
-# compact unit tests
+# compact unit tests: the oracles and the compact solver against brute force.
+ng_add_unit_test(test_oracle unit/test_oracle.c)
