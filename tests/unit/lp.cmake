@@ -1,1 +1,2 @@
 # lp unit tests: ng_add_unit_test(...)
+ng_add_unit_test(test_lp unit/test_lp.c)
