@@ -1,1 +1,32 @@
-# nashgridd: the HTTP daemon
+# nashgridd: the HTTP daemon. ng_wire (endpoint table and serialisation) is shared with the CLI.
+
+# ng_api is linked whole so that every endpoint it holds is found through wire.c's weak
+# references, including endpoints nothing else in the program names.
+add_library(ng_wire STATIC wire.c)
+target_include_directories(ng_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ng_wire PUBLIC "$<LINK_LIBRARY:WHOLE_ARCHIVE,ng_api>" ng_core
+                                     PkgConfig::JANSSON)
+ng_target_defaults(ng_wire)
+
+# The OpenAPI contract, converted to JSON and embedded. The openapi/ folder is a configure
+# dependency so that a yaml written later replaces the placeholder.
+set(NG_OPENAPI_YAML ${PROJECT_SOURCE_DIR}/openapi/openapi.yaml)
+set(NG_OPENAPI_C ${CMAKE_CURRENT_BINARY_DIR}/openapi_json.c)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/openapi)
+set(NG_OPENAPI_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/embed_openapi.py)
+if(EXISTS ${NG_OPENAPI_YAML})
+  list(APPEND NG_OPENAPI_DEPENDS ${NG_OPENAPI_YAML})
+endif()
+add_custom_command(
+  OUTPUT ${NG_OPENAPI_C}
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/embed_openapi.py ${NG_OPENAPI_YAML}
+          ${NG_OPENAPI_C} ${PROJECT_VERSION}
+  DEPENDS ${NG_OPENAPI_DEPENDS}
+  COMMENT "Embedding openapi/openapi.yaml as JSON"
+  VERBATIM)
+
+add_executable(nashgridd main.c config.c http.c pool.c metrics.c log.c signals.c healthcheck.c
+                         ${NG_OPENAPI_C})
+target_link_libraries(nashgridd PRIVATE ng_wire PkgConfig::MHD Threads::Threads)
+target_compile_definitions(nashgridd PRIVATE NG_VERSION="${PROJECT_VERSION}")
+ng_target_defaults(nashgridd)

@@ -1,0 +1,142 @@
+/* main.c: the nashgrid CLI: runs one API endpoint on a file or stdin and prints the JSON body the
+ * daemon would answer, with exit status 0 (2xx), 2 (4xx) or 1 (anything else). */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "api.h"
+#include "wire.h"
+
+#ifndef NG_VERSION
+#define NG_VERSION "unknown"
+#endif
+
+/* Largest input read; beyond it the CLI refuses rather than exhausting memory. */
+#define INPUT_LIMIT ((size_t)1 << 30)
+
+static void usage(FILE *f) {
+  fputs("usage: nashgrid solve FILE|-       POST /v1/solve\n"
+        "       nashgrid matrix FILE|-      POST /v1/matrix-games/solve\n"
+        "       nashgrid assemble FILE|-    POST /v1/models/assemble\n"
+        "       nashgrid simulate FILE|-    POST /v1/simulate\n"
+        "       nashgrid sweep FILE|-       POST /v1/sweeps\n"
+        "       nashgrid example [NAME]     GET /v1/examples[/NAME]\n"
+        "       nashgrid --help | --version\n"
+        "Prints the JSON answer on stdout; exit 0 on success, 2 when the request is refused\n"
+        "(the problem is printed, with a one-line reason on stderr), 1 on other failures.\n",
+        f);
+}
+
+/* Reads all of path ("-" is stdin) into a malloc'ed buffer. Returns NULL with errno set (EFBIG
+ * beyond INPUT_LIMIT, ENOMEM, or the stdio error). */
+static char *read_all(const char *path, size_t *len) {
+  FILE *f = strcmp(path, "-") == 0 ? stdin : fopen(path, "rb");
+  if (!f)
+    return NULL;
+  size_t cap = 65536, n = 0;
+  char *buf = malloc(cap);
+  int saved = 0;
+  while (buf) {
+    if (n == cap) {
+      if (cap >= INPUT_LIMIT) {
+        saved = EFBIG;
+        break;
+      }
+      char *b = realloc(buf, cap * 2);
+      if (!b) {
+        saved = ENOMEM;
+        break;
+      }
+      buf = b;
+      cap *= 2;
+    }
+    size_t got = fread(buf + n, 1, cap - n, f);
+    n += got;
+    if (got == 0) {
+      if (ferror(f))
+        saved = errno ? errno : EIO;
+      break;
+    }
+  }
+  if (!buf)
+    saved = ENOMEM;
+  if (f != stdin)
+    fclose(f);
+  if (saved) {
+    free(buf);
+    errno = saved;
+    return NULL;
+  }
+  *len = n;
+  return buf;
+}
+
+/* Prints the response body with the daemon's serialisation (plus a final newline) and maps its
+ * status to the exit code. */
+static int emit(ng_api_response *resp) {
+  size_t len = 0;
+  char *text = ng_wire_dump(resp->body, &len);
+  int status = resp->status;
+  if (!text) {
+    fputs("nashgrid: out of memory\n", stderr);
+    ng_api_response_clear(resp);
+    return 1;
+  }
+  fwrite(text, 1, len, stdout);
+  fputc('\n', stdout);
+  free(text);
+  if (status >= 400) {
+    json_t *detail = resp->problem ? json_object_get(resp->body, "detail") : NULL;
+    json_t *errors = resp->problem ? json_object_get(resp->body, "errors") : NULL;
+    json_t *first = json_array_get(errors, 0);
+    const char *ptr = json_string_value(json_object_get(first, "pointer"));
+    const char *msg = json_string_value(json_object_get(first, "message"));
+    if (msg)
+      fprintf(stderr, "nashgrid: %d: %s%s%s\n", status, ptr && *ptr ? ptr : "",
+              ptr && *ptr ? ": " : "", msg);
+    else
+      fprintf(stderr, "nashgrid: %d: %s\n", status,
+              json_string_value(detail) ? json_string_value(detail) : "request refused");
+  }
+  ng_api_response_clear(resp);
+  if (fflush(stdout) != 0) {
+    perror("nashgrid: stdout");
+    return 1;
+  }
+  if (status >= 200 && status < 300)
+    return 0;
+  return status >= 400 && status < 500 ? 2 : 1;
+}
+
+int main(int argc, char **argv) {
+  if (argc == 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
+    usage(stdout);
+    return 0;
+  }
+  if (argc == 2 && strcmp(argv[1], "--version") == 0) {
+    printf("nashgrid %s\n", NG_VERSION);
+    return 0;
+  }
+  ng_api_response resp = {0, false, NULL};
+  if (argc >= 2 && strcmp(argv[1], "example") == 0 && argc <= 3) {
+    ng_wire_examples(argc == 3 ? argv[2] : NULL, &resp);
+    return emit(&resp);
+  }
+  const ng_wire_endpoint *e = argc == 3 ? ng_wire_find_command(argv[1]) : NULL;
+  if (!e) {
+    usage(stderr);
+    return 2;
+  }
+  size_t len = 0;
+  char *body = read_all(argv[2], &len);
+  if (!body) {
+    fprintf(stderr, "nashgrid: %s: %s\n", argv[2], strerror(errno));
+    return 1;
+  }
+  ng_api_config cfg;
+  ng_api_config_init(&cfg);
+  ng_wire_handle(e, body, len, &cfg, &resp);
+  free(body);
+  return emit(&resp);
+}

@@ -1,0 +1,204 @@
+/* config.c: flags and NASHGRID_* environment variables for nashgridd (flags win). */
+#include "config.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+void ng_server_config_init(ng_server_config *cfg) {
+  memset(cfg, 0, sizeof *cfg);
+  cfg->port = 8080;
+  snprintf(cfg->bind, sizeof cfg->bind, "%s", "0.0.0.0");
+  cfg->workers = 2;
+  cfg->queue = 64;
+  cfg->max_body_bytes = (size_t)1 << 20;
+  cfg->connection_timeout_s = 30;
+  cfg->connection_limit = 1024;
+  cfg->shutdown_grace_s = 30.0;
+  cfg->log_level = NG_LOG_INFO;
+  ng_api_config_init(&cfg->api);
+  cfg->healthcheck = false;
+}
+
+/* One setting: its flag, its environment variable and how its value is stored. */
+typedef enum { OPT_UINT, OPT_SIZE, OPT_SECONDS, OPT_STRING, OPT_LEVEL } opt_kind;
+typedef struct {
+  const char *flag;
+  const char *env;
+  opt_kind kind;
+  unsigned long long lo, hi; /* range for OPT_UINT and OPT_SIZE */
+  const char *help;
+} opt_spec;
+
+static const opt_spec specs[] = {
+    {"--port", "NASHGRID_PORT", OPT_UINT, 0, 65535, "TCP port, 0 picks a free one (8080)"},
+    {"--bind", "NASHGRID_BIND", OPT_STRING, 0, 0, "address to listen on (0.0.0.0)"},
+    {"--workers", "NASHGRID_WORKERS", OPT_UINT, 1, 256, "solver threads (2)"},
+    {"--queue", "NASHGRID_QUEUE", OPT_UINT, 0, 65536,
+     "solves waiting for a worker before 503 (64)"},
+    {"--max-body", "NASHGRID_MAX_BODY", OPT_SIZE, 1, (unsigned long long)1 << 32,
+     "largest request body in bytes (1048576)"},
+    {"--matrix-limit", "NASHGRID_MATRIX_LIMIT", OPT_SIZE, 1, SIZE_MAX,
+     "largest payoff matrix in bytes (268435456)"},
+    {"--default-time-limit", "NASHGRID_DEFAULT_TIME_LIMIT", OPT_SECONDS, 0, 0,
+     "solver.time_limit_s when a request gives none (10)"},
+    {"--max-time-limit", "NASHGRID_MAX_TIME_LIMIT", OPT_SECONDS, 0, 0,
+     "cap on solver.time_limit_s (60)"},
+    {"--connection-timeout", "NASHGRID_CONNECTION_TIMEOUT", OPT_UINT, 1, 3600,
+     "seconds before an idle connection is closed (30)"},
+    {"--max-connections", "NASHGRID_MAX_CONNECTIONS", OPT_UINT, 1, 65536,
+     "simultaneous connections (1024)"},
+    {"--shutdown-grace", "NASHGRID_SHUTDOWN_GRACE", OPT_SECONDS, 0, 0,
+     "seconds SIGTERM waits for in-flight requests (30)"},
+    {"--log-level", "NASHGRID_LOG_LEVEL", OPT_LEVEL, 0, 0,
+     "debug, info, warn, error or off (info)"},
+};
+#define SPEC_COUNT (sizeof specs / sizeof specs[0])
+
+static bool parse_ull(const char *s, unsigned long long lo, unsigned long long hi,
+                      unsigned long long *out) {
+  if (!*s || *s == '-' || *s == '+')
+    return false;
+  errno = 0;
+  char *end;
+  unsigned long long v = strtoull(s, &end, 10);
+  if (errno || *end || v < lo || v > hi)
+    return false;
+  *out = v;
+  return true;
+}
+
+/* Stores value for spec i; false (with a reason in err) when it does not parse or is out of
+ * range. source names the flag or variable for the message. */
+static bool apply(ng_server_config *cfg, size_t i, const char *value, const char *source, char *err,
+                  size_t errsize) {
+  const opt_spec *s = &specs[i];
+  unsigned long long u = 0;
+  double d = 0;
+  switch (s->kind) {
+  case OPT_UINT:
+  case OPT_SIZE:
+    if (!parse_ull(value, s->lo, s->hi, &u)) {
+      snprintf(err, errsize, "%s: expected an integer in [%llu, %llu], got '%s'", source, s->lo,
+               s->hi, value);
+      return false;
+    }
+    break;
+  case OPT_SECONDS: {
+    char *end;
+    errno = 0;
+    d = strtod(value, &end);
+    if (errno || !*value || *end || !isfinite(d) || d <= 0 || d > 86400) {
+      snprintf(err, errsize, "%s: expected seconds in (0, 86400], got '%s'", source, value);
+      return false;
+    }
+    break;
+  }
+  case OPT_STRING:
+    if (strlen(value) >= sizeof cfg->bind || !*value) {
+      snprintf(err, errsize, "%s: expected an IP address, got '%s'", source, value);
+      return false;
+    }
+    break;
+  case OPT_LEVEL: {
+    ng_log_level level;
+    if (!ng_log_level_parse(value, &level)) {
+      snprintf(err, errsize, "%s: expected debug, info, warn, error or off, got '%s'", source,
+               value);
+      return false;
+    }
+    cfg->log_level = level;
+    return true;
+  }
+  }
+  const char *f = s->flag;
+  if (strcmp(f, "--port") == 0)
+    cfg->port = (unsigned)u;
+  else if (strcmp(f, "--bind") == 0)
+    snprintf(cfg->bind, sizeof cfg->bind, "%s", value);
+  else if (strcmp(f, "--workers") == 0)
+    cfg->workers = (unsigned)u;
+  else if (strcmp(f, "--queue") == 0)
+    cfg->queue = (unsigned)u;
+  else if (strcmp(f, "--max-body") == 0)
+    cfg->max_body_bytes = (size_t)u;
+  else if (strcmp(f, "--matrix-limit") == 0)
+    cfg->api.matrix_limit_bytes = (size_t)u;
+  else if (strcmp(f, "--default-time-limit") == 0)
+    cfg->api.default_time_limit_s = d;
+  else if (strcmp(f, "--max-time-limit") == 0)
+    cfg->api.max_time_limit_s = d;
+  else if (strcmp(f, "--connection-timeout") == 0)
+    cfg->connection_timeout_s = (unsigned)u;
+  else if (strcmp(f, "--max-connections") == 0)
+    cfg->connection_limit = (unsigned)u;
+  else if (strcmp(f, "--shutdown-grace") == 0)
+    cfg->shutdown_grace_s = d;
+  return true;
+}
+
+ng_config_action ng_server_config_parse(ng_server_config *cfg, int argc, char **argv, char *err,
+                                        size_t errsize) {
+  for (size_t i = 0; i < SPEC_COUNT; i++) {
+    const char *v = getenv(specs[i].env);
+    if (v && *v && !apply(cfg, i, v, specs[i].env, err, errsize))
+      return NG_CONFIG_ERROR;
+  }
+  for (int a = 1; a < argc; a++) {
+    const char *arg = argv[a];
+    if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0)
+      return NG_CONFIG_HELP;
+    if (strcmp(arg, "--version") == 0)
+      return NG_CONFIG_VERSION;
+    if (strcmp(arg, "--healthcheck") == 0) {
+      cfg->healthcheck = true;
+      continue;
+    }
+    /* --flag VALUE or --flag=VALUE */
+    const char *eq = strchr(arg, '=');
+    size_t name_len = eq ? (size_t)(eq - arg) : strlen(arg);
+    size_t i = 0;
+    while (i < SPEC_COUNT &&
+           !(strlen(specs[i].flag) == name_len && strncmp(specs[i].flag, arg, name_len) == 0))
+      i++;
+    if (i == SPEC_COUNT) {
+      snprintf(err, errsize, "unknown option '%s' (see --help)", arg);
+      return NG_CONFIG_ERROR;
+    }
+    const char *value = eq ? eq + 1 : NULL;
+    if (!value) {
+      if (a + 1 >= argc) {
+        snprintf(err, errsize, "%s needs a value", specs[i].flag);
+        return NG_CONFIG_ERROR;
+      }
+      value = argv[++a];
+    }
+    if (!apply(cfg, i, value, specs[i].flag, err, errsize))
+      return NG_CONFIG_ERROR;
+  }
+  if (cfg->api.default_time_limit_s > cfg->api.max_time_limit_s)
+    cfg->api.default_time_limit_s = cfg->api.max_time_limit_s;
+  return NG_CONFIG_RUN;
+}
+
+const char *ng_server_config_usage(void) {
+  static char text[2048];
+  if (!text[0]) {
+    size_t n = (size_t)snprintf(text, sizeof text,
+                                "usage: nashgridd [options]\n"
+                                "       nashgridd --healthcheck [--port N]\n"
+                                "Serves the nashgrid API over HTTP. Each option can also be set "
+                                "by its environment variable (the flag wins).\n");
+    for (size_t i = 0; i < SPEC_COUNT && n < sizeof text; i++)
+      n += (size_t)snprintf(text + n, sizeof text - n, "  %-22s %-30s %s\n", specs[i].flag,
+                            specs[i].env, specs[i].help);
+    if (n < sizeof text)
+      snprintf(text + n, sizeof text - n,
+               "  --healthcheck          probe http://127.0.0.1:PORT/healthz, exit 0 if healthy\n"
+               "  --help, --version\n");
+  }
+  return text;
+}

@@ -1,0 +1,40 @@
+/* config.h: nashgridd's settings from command-line flags and NASHGRID_* environment variables. */
+#ifndef NG_SERVER_CONFIG_H
+#define NG_SERVER_CONFIG_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "api.h"
+#include "log.h"
+
+typedef struct ng_server_config {
+  unsigned port;                 /* 0 picks a free port */
+  char bind[64];                 /* IPv4 or IPv6 literal */
+  unsigned workers;              /* solver threads */
+  unsigned queue;                /* solves waiting for a worker before 503 */
+  size_t max_body_bytes;         /* larger request bodies answer 413 */
+  unsigned connection_timeout_s; /* idle connections are closed after this */
+  unsigned connection_limit;     /* simultaneous connections */
+  double shutdown_grace_s;       /* how long SIGTERM waits for in-flight requests */
+  ng_log_level log_level;
+  ng_api_config api; /* matrix limit and time limits passed to every handler */
+  bool healthcheck;  /* --healthcheck: probe 127.0.0.1:port/healthz and exit */
+} ng_server_config;
+
+/* Defaults: port 8080 on 0.0.0.0, 2 workers, queue 64, 1 MiB bodies, 30 s connection timeout,
+ * 1024 connections, 30 s shutdown grace, log level info, ng_api_config_init() limits. */
+void ng_server_config_init(ng_server_config *cfg);
+
+/* What ng_server_config_parse asks its caller to do. */
+typedef enum { NG_CONFIG_RUN, NG_CONFIG_HELP, NG_CONFIG_VERSION, NG_CONFIG_ERROR } ng_config_action;
+
+/* Applies NASHGRID_* environment variables, then argv flags (flags win). On a bad value or an
+ * unknown flag returns NG_CONFIG_ERROR with a one-line reason in err (size errsize). */
+ng_config_action ng_server_config_parse(ng_server_config *cfg, int argc, char **argv, char *err,
+                                        size_t errsize);
+
+/* The --help text. */
+const char *ng_server_config_usage(void);
+
+#endif

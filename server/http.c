@@ -1,0 +1,586 @@
+/* http.c: routing, chunked bodies with a size limit, CORS, request ids, and solves handed to the
+ * worker pool on suspended connections so the polling thread never computes. */
+#include "http.h"
+
+#include <arpa/inet.h>
+#include <ctype.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <stdatomic.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <sys/socket.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <jansson.h>
+#include <microhttpd.h>
+
+#include "log.h"
+#include "metrics.h"
+#include "wire.h"
+
+#ifndef NG_VERSION
+#define NG_VERSION "unknown"
+#endif
+
+/* The OpenAPI contract as JSON, generated at build time from openapi/openapi.yaml. */
+extern const char ng_openapi_json[];
+extern const size_t ng_openapi_json_len;
+
+/* Routes, also the metrics labels. The first five are the POST endpoints in wire order. */
+enum {
+  R_SOLVE,
+  R_MATRIX,
+  R_ASSEMBLE,
+  R_SIMULATE,
+  R_SWEEPS,
+  R_EXAMPLES,
+  R_EXAMPLE,
+  R_HEALTHZ,
+  R_READYZ,
+  R_METRICS,
+  R_OPENAPI,
+  R_VERSION,
+  R_UNMATCHED,
+  R_COUNT
+};
+static const char *const route_labels[R_COUNT] = {"/v1/solve",
+                                                  "/v1/matrix-games/solve",
+                                                  "/v1/models/assemble",
+                                                  "/v1/simulate",
+                                                  "/v1/sweeps",
+                                                  "/v1/examples",
+                                                  "/v1/examples/{name}",
+                                                  "/healthz",
+                                                  "/readyz",
+                                                  "/metrics",
+                                                  "/openapi.json",
+                                                  "/version",
+                                                  "unmatched"};
+#define ALLOW_POST "POST, OPTIONS"
+#define ALLOW_GET "GET, HEAD, OPTIONS"
+#define EXAMPLE_PREFIX "/v1/examples/"
+#define RETRY_AFTER_S "1"
+/* A body that outgrows the limit is discarded up to this many times the limit before the
+ * connection is dropped: enough to answer 413 to an honest client, bounded for a hostile one. */
+#define DISCARD_FACTOR 16
+
+struct ng_http {
+  ng_server_config cfg;
+  ng_pool *pool;
+  struct MHD_Daemon *daemon;
+  unsigned port;
+  atomic_bool stopping;
+  atomic_long active; /* requests received and not yet completed */
+  uint32_t id_prefix;
+  atomic_uint id_counter;
+};
+
+typedef enum { ST_NEW, ST_READING, ST_SOLVING, ST_SOLVED, ST_REJECTED, ST_ANSWERED } req_state;
+
+/* One request, from its first header callback to MHD's completion notice. */
+typedef struct request {
+  ng_http *http;
+  struct MHD_Connection *conn;
+  size_t route;
+  const ng_wire_endpoint *endpoint;
+  char id[65];
+  char method[12];
+  struct timespec start;
+  req_state state;
+  char *body;
+  size_t len, cap, discarded;
+  bool too_big;
+  /* Filled by the worker. */
+  int result_status;
+  char *result;
+  size_t result_len;
+  const char *result_type;
+  int status; /* the status queued, for the log line and metrics; 0 if none */
+} request;
+
+static double seconds_since(const struct timespec *t0) {
+  struct timespec now;
+  clock_gettime(CLOCK_MONOTONIC, &now);
+  return (double)(now.tv_sec - t0->tv_sec) + (double)(now.tv_nsec - t0->tv_nsec) * 1e-9;
+}
+
+/* An X-Request-Id is taken as given when it is 1..64 characters of [A-Za-z0-9._-]: safe to echo
+ * in a header and a log line. */
+static bool request_id_safe(const char *s) {
+  size_t n = 0;
+  for (; s[n]; n++) {
+    unsigned char c = (unsigned char)s[n];
+    if (n >= 64 || !(isalnum(c) || c == '.' || c == '_' || c == '-'))
+      return false;
+  }
+  return n > 0;
+}
+
+static size_t route_of(const char *url, bool *is_post) {
+  *is_post = false;
+  const ng_wire_endpoint *e = ng_wire_find_path(url);
+  if (e) {
+    size_t count;
+    *is_post = true;
+    return (size_t)(e - ng_wire_endpoints(&count));
+  }
+  static const struct {
+    const char *path;
+    size_t route;
+  } gets[] = {{"/v1/examples", R_EXAMPLES}, {"/healthz", R_HEALTHZ},      {"/readyz", R_READYZ},
+              {"/metrics", R_METRICS},      {"/openapi.json", R_OPENAPI}, {"/version", R_VERSION}};
+  for (size_t i = 0; i < sizeof gets / sizeof gets[0]; i++)
+    if (strcmp(url, gets[i].path) == 0)
+      return gets[i].route;
+  size_t plen = strlen(EXAMPLE_PREFIX);
+  if (strncmp(url, EXAMPLE_PREFIX, plen) == 0 && url[plen] && !strchr(url + plen, '/'))
+    return R_EXAMPLE;
+  return R_UNMATCHED;
+}
+
+/* Queues buf (malloc'ed, taken over; NULL means out of memory and answers an empty 500) with the
+ * headers every answer carries: X-Request-Id, CORS, Content-Type, and Connection: close while
+ * shutting down. */
+static enum MHD_Result respond(request *req, int status, const char *type, char *buf, size_t len,
+                               const char *extra_name, const char *extra_value) {
+  if (!buf) {
+    status = MHD_HTTP_INTERNAL_SERVER_ERROR;
+    len = 0;
+    type = NULL;
+  }
+  struct MHD_Response *r =
+      buf ? MHD_create_response_from_buffer(len, buf, MHD_RESPMEM_MUST_FREE)
+          : MHD_create_response_from_buffer(0, (void *)"", MHD_RESPMEM_PERSISTENT);
+  if (!r) {
+    free(buf);
+    return MHD_NO;
+  }
+  MHD_add_response_header(r, "X-Request-Id", req->id);
+  MHD_add_response_header(r, "Access-Control-Allow-Origin", "*");
+  MHD_add_response_header(r, "Access-Control-Expose-Headers", "X-Request-Id");
+  if (type)
+    MHD_add_response_header(r, MHD_HTTP_HEADER_CONTENT_TYPE, type);
+  if (extra_name)
+    MHD_add_response_header(r, extra_name, extra_value);
+  if (atomic_load(&req->http->stopping))
+    MHD_add_response_header(r, MHD_HTTP_HEADER_CONNECTION, "close");
+  enum MHD_Result ok = MHD_queue_response(req->conn, (unsigned)status, r);
+  MHD_destroy_response(r);
+  if (ok == MHD_YES) {
+    req->status = status;
+    req->state = ST_ANSWERED;
+  }
+  return ok;
+}
+
+/* Serialises an api/ response through the shared wire format and queues it. */
+static enum MHD_Result respond_api(request *req, ng_api_response *resp, const char *extra_name,
+                                   const char *extra_value) {
+  size_t len = 0;
+  char *buf = ng_wire_dump(resp->body, &len);
+  const char *type = ng_wire_content_type(resp);
+  int status = resp->status ? resp->status : 500;
+  ng_api_response_clear(resp);
+  return respond(req, status, type, buf, len, extra_name, extra_value);
+}
+
+static enum MHD_Result respond_problem(request *req, int status, const char *title,
+                                       const char *detail, const char *extra_name,
+                                       const char *extra_value) {
+  ng_api_response resp;
+  ng_wire_problem(status, title, detail, &resp);
+  return respond_api(req, &resp, extra_name, extra_value);
+}
+
+static enum MHD_Result respond_json(request *req, int status, json_t *body) {
+  ng_api_response resp = {status, false, body};
+  return respond_api(req, &resp, NULL, NULL);
+}
+
+/* The worker side of a solve: runs the endpoint on the body, serialises the answer, then wakes
+ * the suspended connection, whose next callback queues it. */
+static void solve_job(void *arg) {
+  request *req = arg;
+  struct timespec t0;
+  clock_gettime(CLOCK_MONOTONIC, &t0);
+  ng_api_response resp;
+  ng_wire_handle(req->endpoint, req->body, req->len, &req->http->cfg.api, &resp);
+  req->result_status = resp.status ? resp.status : 500;
+  req->result_type = ng_wire_content_type(&resp);
+  req->result = ng_wire_dump(resp.body, &req->result_len);
+  ng_api_response_clear(&resp);
+  ng_metrics_solve_time(req->route, seconds_since(&t0));
+  ng_metrics_in_flight_add(-1);
+  req->state = ST_SOLVED;
+  MHD_resume_connection(req->conn);
+}
+
+/* Accepts JSON and the defaults of curl -d and fetch(string); refuses bodies that are clearly
+ * something else (forms with files, XML, binary). */
+static bool content_type_ok(const char *ct) {
+  if (!ct)
+    return true;
+  static const char *const ok[] = {"application/json", "text/plain",
+                                   "application/x-www-form-urlencoded"};
+  for (size_t i = 0; i < sizeof ok / sizeof ok[0]; i++) {
+    size_t n = strlen(ok[i]);
+    if (strncasecmp(ct, ok[i], n) == 0 && (ct[n] == '\0' || ct[n] == ';' || ct[n] == ' '))
+      return true;
+  }
+  const char *semi = strchr(ct, ';');
+  size_t n = semi ? (size_t)(semi - ct) : strlen(ct);
+  return n >= 5 && strncasecmp(ct + n - 5, "+json", 5) == 0;
+}
+
+/* Answers a GET route at once: these are cheap and must stay answered while solves run. */
+static enum MHD_Result answer_get(request *req, const char *url) {
+  ng_http *http = req->http;
+  switch (req->route) {
+  case R_HEALTHZ:
+    return respond_json(req, 200, json_pack("{s:s}", "status", "ok"));
+  case R_READYZ:
+    if (atomic_load(&http->stopping)) {
+      ng_api_response resp = {503, false, json_pack("{s:s}", "status", "shutting down")};
+      return respond_api(req, &resp, MHD_HTTP_HEADER_RETRY_AFTER, RETRY_AFTER_S);
+    }
+    return respond_json(req, 200, json_pack("{s:s}", "status", "ready"));
+  case R_METRICS: {
+    size_t len = 0;
+    char *text = ng_metrics_render(&len);
+    return respond(req, 200, "text/plain; version=0.0.4; charset=utf-8", text, len, NULL, NULL);
+  }
+  case R_OPENAPI: {
+    char *copy = malloc(ng_openapi_json_len + 1);
+    if (copy)
+      memcpy(copy, ng_openapi_json, ng_openapi_json_len + 1);
+    return respond(req, 200, "application/json", copy, ng_openapi_json_len, NULL, NULL);
+  }
+  case R_VERSION:
+    return respond_json(req, 200,
+                        json_pack("{s:s, s:s, s:s, s:s}", "name", "nashgrid", "version", NG_VERSION,
+                                  "libmicrohttpd", MHD_get_version(), "jansson", JANSSON_VERSION));
+  case R_EXAMPLES:
+  case R_EXAMPLE: {
+    ng_api_response resp;
+    ng_wire_examples(req->route == R_EXAMPLES ? NULL : url + strlen(EXAMPLE_PREFIX), &resp);
+    return respond_api(req, &resp, NULL, NULL);
+  }
+  default:
+    return respond_problem(req, 500, "Internal Server Error", "unroutable GET", NULL, NULL);
+  }
+}
+
+/* Answers a request that carries no body to solve, once it has been received completely (so the
+ * connection stays alive): 404, CORS preflight, 405 and the GET routes. */
+static enum MHD_Result answer_now(request *req, const char *url, const char *method) {
+  bool is_post = req->route < R_EXAMPLES;
+  bool is_options = strcmp(method, MHD_HTTP_METHOD_OPTIONS) == 0;
+  if (req->route == R_UNMATCHED) {
+    char detail[160];
+    snprintf(detail, sizeof detail, "no route %.120s; see /openapi.json", url);
+    return respond_problem(req, 404, "Not Found", detail, NULL, NULL);
+  }
+  const char *allow = is_post ? ALLOW_POST : ALLOW_GET;
+  if (is_options) {
+    struct MHD_Response *r = MHD_create_response_from_buffer(0, (void *)"", MHD_RESPMEM_PERSISTENT);
+    if (!r)
+      return MHD_NO;
+    MHD_add_response_header(r, "X-Request-Id", req->id);
+    MHD_add_response_header(r, "Access-Control-Allow-Origin", "*");
+    MHD_add_response_header(r, "Access-Control-Allow-Methods", allow);
+    MHD_add_response_header(r, "Access-Control-Allow-Headers",
+                            "Content-Type, Authorization, X-Request-Id");
+    MHD_add_response_header(r, "Access-Control-Expose-Headers", "X-Request-Id");
+    MHD_add_response_header(r, "Access-Control-Max-Age", "600");
+    MHD_add_response_header(r, MHD_HTTP_HEADER_ALLOW, allow);
+    enum MHD_Result ok = MHD_queue_response(req->conn, MHD_HTTP_NO_CONTENT, r);
+    MHD_destroy_response(r);
+    if (ok == MHD_YES) {
+      req->status = MHD_HTTP_NO_CONTENT;
+      req->state = ST_ANSWERED;
+    }
+    return ok;
+  }
+  bool method_ok = is_post ? strcmp(method, MHD_HTTP_METHOD_POST) == 0
+                           : (strcmp(method, MHD_HTTP_METHOD_GET) == 0 ||
+                              strcmp(method, MHD_HTTP_METHOD_HEAD) == 0);
+  if (!method_ok) {
+    char detail[160];
+    snprintf(detail, sizeof detail, "%s does not accept %.16s; use %s", route_labels[req->route],
+             method, is_post ? "POST" : "GET");
+    return respond_problem(req, 405, "Method Not Allowed", detail, MHD_HTTP_HEADER_ALLOW, allow);
+  }
+  if (!is_post)
+    return answer_get(req, url);
+  return respond_problem(req, 500, "Internal Server Error", "unroutable POST", NULL, NULL);
+}
+
+/* First callback of a request: headers only. For a POST to an endpoint, refuses a non-JSON
+ * Content-Type or a declared Content-Length over the limit before reading any of the body, and
+ * prepares to read it; every other request is answered by answer_now once received. */
+static enum MHD_Result begin(request *req, const char *url, const char *method) {
+  ng_http *http = req->http;
+  bool is_post = false;
+  req->route = route_of(url, &is_post);
+  if (!is_post || strcmp(method, MHD_HTTP_METHOD_POST) != 0) {
+    req->state = ST_NEW;
+    return MHD_YES;
+  }
+  size_t count;
+  req->endpoint = &ng_wire_endpoints(&count)[req->route];
+  const char *ct =
+      MHD_lookup_connection_value(req->conn, MHD_HEADER_KIND, MHD_HTTP_HEADER_CONTENT_TYPE);
+  if (!content_type_ok(ct)) {
+    char detail[200];
+    snprintf(detail, sizeof detail,
+             "the body must be JSON (Content-Type: application/json), "
+             "not %.100s",
+             ct);
+    return respond_problem(req, 415, "Unsupported Media Type", detail, NULL, NULL);
+  }
+  const char *cl =
+      MHD_lookup_connection_value(req->conn, MHD_HEADER_KIND, MHD_HTTP_HEADER_CONTENT_LENGTH);
+  if (cl) {
+    char *end;
+    unsigned long long n = strtoull(cl, &end, 10);
+    if (*cl && !*end && n > http->cfg.max_body_bytes) {
+      char detail[160];
+      snprintf(detail, sizeof detail, "the body has %llu bytes; this server accepts at most %zu", n,
+               http->cfg.max_body_bytes);
+      return respond_problem(req, 413, "Content Too Large", detail, NULL, NULL);
+    }
+  }
+  req->state = ST_READING;
+  return MHD_YES;
+}
+
+/* Appends one chunk of body; beyond the limit the chunk is dropped and the request marked too
+ * big. Returns false when the connection should be dropped (out of memory, or a body far past the
+ * limit). */
+static bool append_body(request *req, const char *data, size_t n) {
+  size_t limit = req->http->cfg.max_body_bytes;
+  if (req->too_big || n > limit - req->len) {
+    req->too_big = true;
+    req->discarded += n;
+    return req->discarded / DISCARD_FACTOR <= limit;
+  }
+  if (req->len + n + 1 > req->cap) {
+    size_t want = req->cap ? req->cap : 4096;
+    while (want < req->len + n + 1)
+      want = want > limit ? limit + 1 : want * 2;
+    char *b = realloc(req->body, want);
+    if (!b)
+      return false;
+    req->body = b;
+    req->cap = want;
+  }
+  memcpy(req->body + req->len, data, n);
+  req->len += n;
+  req->body[req->len] = '\0';
+  return true;
+}
+
+static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const char *url,
+                                  const char *method, const char *version, const char *upload_data,
+                                  size_t *upload_data_size, void **con_cls) {
+  ng_http *http = cls;
+  request *req = *con_cls;
+  if (!req) {
+    req = calloc(1, sizeof *req);
+    if (!req)
+      return MHD_NO;
+    req->http = http;
+    req->conn = conn;
+    clock_gettime(CLOCK_MONOTONIC, &req->start);
+    snprintf(req->method, sizeof req->method, "%s", method);
+    const char *given = MHD_lookup_connection_value(conn, MHD_HEADER_KIND, "X-Request-Id");
+    if (given && request_id_safe(given))
+      snprintf(req->id, sizeof req->id, "%s", given);
+    else
+      snprintf(req->id, sizeof req->id, "%08x%08x", http->id_prefix,
+               atomic_fetch_add(&http->id_counter, 1u));
+    *con_cls = req;
+    atomic_fetch_add(&http->active, 1);
+    return begin(req, url, method);
+  }
+  switch (req->state) {
+  case ST_READING:
+    if (*upload_data_size) {
+      bool ok = append_body(req, upload_data, *upload_data_size);
+      *upload_data_size = 0;
+      return ok ? MHD_YES : MHD_NO;
+    }
+    if (req->too_big) {
+      char detail[160];
+      snprintf(detail, sizeof detail, "the body exceeds the limit of %zu bytes",
+               http->cfg.max_body_bytes);
+      return respond_problem(req, 413, "Content Too Large", detail, NULL, NULL);
+    }
+    /* Suspend before handing over, so the worker's resume always finds a suspended
+     * connection. */
+    req->state = ST_SOLVING;
+    MHD_suspend_connection(conn);
+    ng_metrics_in_flight_add(1);
+    if (!ng_pool_submit(http->pool, solve_job, req)) {
+      ng_metrics_in_flight_add(-1);
+      req->state = ST_REJECTED;
+      MHD_resume_connection(conn);
+    }
+    return MHD_YES;
+  case ST_SOLVED: {
+    char *buf = req->result;
+    req->result = NULL;
+    return respond(req, req->result_status, req->result_type, buf, req->result_len, NULL, NULL);
+  }
+  case ST_REJECTED:
+    return respond_problem(req, 503, "Service Unavailable",
+                           "every solver worker is busy and the queue is full; retry later",
+                           MHD_HTTP_HEADER_RETRY_AFTER, RETRY_AFTER_S);
+  case ST_NEW:
+    if (*upload_data_size) {
+      /* A body nobody asked for (GET with a body, an unknown route): dropped, bounded. */
+      req->discarded += *upload_data_size;
+      *upload_data_size = 0;
+      return req->discarded <= http->cfg.max_body_bytes ? MHD_YES : MHD_NO;
+    }
+    return answer_now(req, url, method);
+  case ST_SOLVING: /* not called while suspended */
+  case ST_ANSWERED:
+  default:
+    *upload_data_size = 0;
+    return MHD_YES;
+  }
+}
+
+/* MHD's completion notice: one log line and one count per request, then its memory goes. */
+static void on_completed(void *cls, struct MHD_Connection *conn, void **con_cls,
+                         enum MHD_RequestTerminationCode toe) {
+  ng_http *http = cls;
+  request *req = *con_cls;
+  if (!req)
+    return;
+  double ms = seconds_since(&req->start) * 1e3;
+  if (req->status)
+    ng_metrics_request(req->route, req->status);
+  ng_log_request(req->id, req->method, route_labels[req->route], req->status, ms);
+  if (toe != MHD_REQUEST_TERMINATED_COMPLETED_OK && ng_log_enabled(NG_LOG_DEBUG))
+    ng_log_event(NG_LOG_DEBUG, "request_aborted",
+                 json_pack("{s:s, s:i}", "id", req->id, "reason", (int)toe));
+  free(req->body);
+  free(req->result);
+  free(req);
+  *con_cls = NULL;
+  atomic_fetch_sub(&http->active, 1);
+}
+
+static void on_mhd_log(void *cls, const char *fmt, va_list ap) {
+  char msg[512];
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  size_t n = strlen(msg);
+  while (n && (msg[n - 1] == '\n' || msg[n - 1] == '\r'))
+    msg[--n] = '\0';
+  ng_log_event(NG_LOG_WARN, "libmicrohttpd", json_pack("{s:s}", "message", msg));
+}
+
+static uint32_t random_prefix(void) {
+  uint32_t v = 0;
+  int fd = open("/dev/urandom", O_RDONLY);
+  if (fd >= 0) {
+    ssize_t n = read(fd, &v, sizeof v);
+    close(fd);
+    if (n == (ssize_t)sizeof v)
+      return v;
+  }
+  struct timespec t;
+  clock_gettime(CLOCK_REALTIME, &t);
+  return (uint32_t)t.tv_nsec ^ (uint32_t)getpid() << 16;
+}
+
+ng_http *ng_http_start(const ng_server_config *cfg, ng_pool *pool, char *err, size_t errsize) {
+  struct sockaddr_in in4 = {0};
+  struct sockaddr_in6 in6 = {0};
+  struct sockaddr *addr;
+  unsigned flags = MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_EPOLL | MHD_ALLOW_SUSPEND_RESUME |
+                   MHD_USE_ERROR_LOG;
+  if (inet_pton(AF_INET, cfg->bind, &in4.sin_addr) == 1) {
+    in4.sin_family = AF_INET;
+    in4.sin_port = htons((uint16_t)cfg->port);
+    addr = (struct sockaddr *)&in4;
+  } else if (inet_pton(AF_INET6, cfg->bind, &in6.sin6_addr) == 1) {
+    in6.sin6_family = AF_INET6;
+    in6.sin6_port = htons((uint16_t)cfg->port);
+    addr = (struct sockaddr *)&in6;
+    flags |= MHD_USE_IPv6;
+  } else {
+    snprintf(err, errsize, "--bind: '%s' is not an IPv4 or IPv6 address", cfg->bind);
+    return NULL;
+  }
+  ng_http *http = calloc(1, sizeof *http);
+  if (!http) {
+    snprintf(err, errsize, "out of memory");
+    return NULL;
+  }
+  http->cfg = *cfg;
+  http->pool = pool;
+  http->id_prefix = random_prefix();
+  atomic_init(&http->stopping, false);
+  atomic_init(&http->active, 0);
+  atomic_init(&http->id_counter, 0u);
+  ng_metrics_init(route_labels, R_COUNT);
+  http->daemon =
+      MHD_start_daemon(flags, (uint16_t)cfg->port, NULL, NULL, on_request, http,
+                       MHD_OPTION_EXTERNAL_LOGGER, on_mhd_log, http, MHD_OPTION_SOCK_ADDR, addr,
+                       MHD_OPTION_CONNECTION_TIMEOUT, (unsigned)cfg->connection_timeout_s,
+                       MHD_OPTION_CONNECTION_LIMIT, (unsigned)cfg->connection_limit,
+                       MHD_OPTION_NOTIFY_COMPLETED, on_completed, http, MHD_OPTION_END);
+  if (!http->daemon) {
+    snprintf(err, errsize, "cannot listen on %s port %u (in use, or not permitted)", cfg->bind,
+             cfg->port);
+    free(http);
+    return NULL;
+  }
+  const union MHD_DaemonInfo *info = MHD_get_daemon_info(http->daemon, MHD_DAEMON_INFO_BIND_PORT);
+  http->port = info ? info->port : cfg->port;
+  return http;
+}
+
+unsigned ng_http_port(const ng_http *http) {
+  return http->port;
+}
+
+void ng_http_quiesce(ng_http *http) {
+  atomic_store(&http->stopping, true);
+  MHD_socket fd = MHD_quiesce_daemon(http->daemon);
+  if (fd != MHD_INVALID_SOCKET)
+    close(fd);
+}
+
+bool ng_http_drain(ng_http *http, double timeout_s) {
+  struct timespec t0;
+  clock_gettime(CLOCK_MONOTONIC, &t0);
+  while (atomic_load(&http->active) > 0) {
+    if (seconds_since(&t0) >= timeout_s)
+      return false;
+    struct timespec nap = {0, 10 * 1000 * 1000};
+    nanosleep(&nap, NULL);
+  }
+  return true;
+}
+
+void ng_http_stop(ng_http *http) {
+  if (!http)
+    return;
+  /* MHD must not be stopped with suspended connections: when solves outlived the grace period
+   * the process exits around them instead. */
+  if (!ng_pool_drain(http->pool, 0.0)) {
+    ng_log_event(NG_LOG_WARN, "shutdown_with_solves_running", NULL);
+    return;
+  }
+  MHD_stop_daemon(http->daemon);
+  free(http);
+}

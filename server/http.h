@@ -1,0 +1,33 @@
+/* http.h: nashgridd's HTTP front: libmicrohttpd daemon, routing, bodies, CORS, request ids. */
+#ifndef NG_SERVER_HTTP_H
+#define NG_SERVER_HTTP_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "config.h"
+#include "pool.h"
+
+typedef struct ng_http ng_http;
+
+/* Starts listening on cfg->bind:cfg->port and serving from an internal polling thread; POST
+ * bodies are solved on pool (borrowed, must outlive the server). cfg is copied. Returns NULL with
+ * a one-line reason in err when the address is invalid or the port cannot be bound. */
+ng_http *ng_http_start(const ng_server_config *cfg, ng_pool *pool, char *err, size_t errsize);
+
+/* The port actually bound (the chosen one when cfg->port was 0). */
+unsigned ng_http_port(const ng_http *http);
+
+/* Begins shutdown: /readyz answers 503, answers carry Connection: close, and the listening
+ * socket is closed so no new connection is accepted. Requests already received go on. */
+void ng_http_quiesce(ng_http *http);
+
+/* Waits until every received request has been answered (solves finished and their responses
+ * handed to the network), at most timeout_s seconds. True when nothing was left. */
+bool ng_http_drain(ng_http *http, double timeout_s);
+
+/* Stops the daemon (closing idle connections) and frees it. Call after ng_http_drain: stopping
+ * with solves still on the pool is refused by waiting for them first. */
+void ng_http_stop(ng_http *http);
+
+#endif

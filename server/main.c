@@ -1,0 +1,65 @@
+/* main.c: nashgridd: parse the configuration, start the pool and the HTTP front, serve until
+ * SIGTERM/SIGINT, then drain and exit 0. */
+#include <stdio.h>
+
+#include "config.h"
+#include "healthcheck.h"
+#include "http.h"
+#include "log.h"
+#include "pool.h"
+#include "signals.h"
+
+#ifndef NG_VERSION
+#define NG_VERSION "unknown"
+#endif
+
+int main(int argc, char **argv) {
+  ng_server_config cfg;
+  ng_server_config_init(&cfg);
+  char err[256] = "";
+  switch (ng_server_config_parse(&cfg, argc, argv, err, sizeof err)) {
+  case NG_CONFIG_HELP:
+    fputs(ng_server_config_usage(), stdout);
+    return 0;
+  case NG_CONFIG_VERSION:
+    printf("nashgridd %s\n", NG_VERSION);
+    return 0;
+  case NG_CONFIG_ERROR:
+    fprintf(stderr, "nashgridd: %s\n", err);
+    return 2;
+  case NG_CONFIG_RUN:
+    break;
+  }
+  if (cfg.healthcheck)
+    return ng_healthcheck_probe(cfg.port, 3.0);
+
+  ng_log_set_level(cfg.log_level);
+  if (!ng_signals_install()) {
+    ng_log_event(NG_LOG_ERROR, "startup_failed", json_pack("{s:s}", "reason", "sigaction"));
+    return 1;
+  }
+  ng_pool *pool = ng_pool_create(cfg.workers, cfg.queue);
+  if (!pool) {
+    ng_log_event(NG_LOG_ERROR, "startup_failed", json_pack("{s:s}", "reason", "worker threads"));
+    return 1;
+  }
+  ng_http *http = ng_http_start(&cfg, pool, err, sizeof err);
+  if (!http) {
+    ng_log_event(NG_LOG_ERROR, "startup_failed", json_pack("{s:s}", "reason", err));
+    ng_pool_destroy(pool);
+    return 1;
+  }
+  /* Always written, whatever the level: scripts and tests read the port from it. */
+  fprintf(stderr, "{\"event\":\"listening\",\"port\":%u,\"bind\":\"%s\",\"workers\":%u}\n",
+          ng_http_port(http), cfg.bind, cfg.workers);
+
+  int sig = ng_signals_wait();
+  ng_log_event(NG_LOG_INFO, "shutdown", json_pack("{s:i}", "signal", sig));
+  ng_http_quiesce(http);
+  bool drained = ng_http_drain(http, cfg.shutdown_grace_s);
+  ng_http_stop(http);
+  if (drained)
+    ng_pool_destroy(pool);
+  ng_log_event(NG_LOG_INFO, "stopped", json_pack("{s:b}", "drained", drained));
+  return 0;
+}

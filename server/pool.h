@@ -1,0 +1,31 @@
+/* pool.h: a fixed set of worker threads fed by a bounded FIFO queue. */
+#ifndef NG_SERVER_POOL_H
+#define NG_SERVER_POOL_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+typedef struct ng_pool ng_pool;
+
+/* A job: fn(arg) runs on a worker thread. */
+typedef void (*ng_pool_fn)(void *arg);
+
+/* Starts workers threads with room for queue waiting jobs. Returns NULL when a thread or the
+ * memory cannot be had (nothing is left running then). */
+ng_pool *ng_pool_create(unsigned workers, unsigned queue);
+
+/* Hands fn(arg) to an idle worker or queues it. Returns false, without running it, when every
+ * worker is busy and the queue is full, or when the pool is shutting down. Thread-safe. */
+bool ng_pool_submit(ng_pool *pool, ng_pool_fn fn, void *arg);
+
+/* Jobs running now, and jobs waiting. Thread-safe snapshots. */
+unsigned ng_pool_running(ng_pool *pool);
+unsigned ng_pool_waiting(ng_pool *pool);
+
+/* Waits until no job runs or waits, at most timeout_s seconds. True when the pool drained. */
+bool ng_pool_drain(ng_pool *pool, double timeout_s);
+
+/* Refuses new jobs, lets the workers finish the queued ones, joins them and frees the pool. */
+void ng_pool_destroy(ng_pool *pool);
+
+#endif
