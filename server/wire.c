@@ -62,14 +62,16 @@ void ng_wire_examples(const char *name, ng_api_response *out) {
     ng_api_examples_list(out);
 }
 
+/* The handler of an endpoint this build lacks: the body is still parsed first, so malformed JSON
+ * answers 400 everywhere. */
+static void not_implemented(json_t *request, const ng_api_config *cfg, ng_api_response *out) {
+  ng_wire_problem(501, "Not Implemented", "this build of nashgrid does not implement this endpoint",
+                  out);
+}
+
 void ng_wire_handle(const ng_wire_endpoint *e, const char *body, size_t len,
                     const ng_api_config *cfg, ng_api_response *out) {
-  if (!e->handler) {
-    ng_wire_problem(501, "Not Implemented",
-                    "this build of nashgrid does not implement this endpoint", out);
-    return;
-  }
-  ng_api_handle_body(e->handler, body, len, cfg, out);
+  ng_api_handle_body(e->handler ? e->handler : not_implemented, body, len, cfg, out);
 }
 
 char *ng_wire_dump(const json_t *body, size_t *len) {
