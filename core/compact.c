@@ -24,6 +24,9 @@
  * |D| <= 1. Tight because the duals are the attacker's answer, not only a pricing signal. */
 #define CG_TOL_BND 1e-10
 #define CG_TOL_DJ 1e-11
+/* When the priced column is already in the master (a stall within tol_dj), the tolerance is
+ * tightened by 100x per retry down to this. */
+#define CG_TOL_DJ_MIN 1e-15
 /* Marginals may exceed their bounds by this much (LP rounding) and are then clamped. */
 #define MARGINAL_SLACK 1e-9
 
@@ -297,15 +300,16 @@ static void equal_allocation(const ng_game *g, long *alloc) {
   }
 }
 
-/* Solves the master from its current basis. NG_ETIMEOUT on GLPK's time limit; NG_ENUMERIC when
- * glp_simplex fails or the basis it ends with is not primal and dual feasible (optimal). */
-static int master_solve(master *mp, double remaining_s, ng_error *err) {
+/* Solves the master from its current basis with optimality tolerance tol_dj. NG_ETIMEOUT on GLPK's
+ * time limit; NG_ENUMERIC when glp_simplex fails or the basis it ends with is not primal and dual
+ * feasible (optimal). */
+static int master_solve(master *mp, double tol_dj, double remaining_s, ng_error *err) {
   glp_smcp parm;
   glp_init_smcp(&parm);
   parm.msg_lev = GLP_MSG_OFF;
   parm.meth = GLP_PRIMAL;
   parm.tol_bnd = CG_TOL_BND;
-  parm.tol_dj = CG_TOL_DJ;
+  parm.tol_dj = tol_dj;
   if (isfinite(remaining_s)) {
     double ms = fmax(1.0, fmin(remaining_s * 1e3, (double)INT_MAX));
     parm.tm_lim = (int)ms;
@@ -451,6 +455,7 @@ int ng_compact_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s
   }
   double lower = -INFINITY, upper = INFINITY, gap = INFINITY;
   long iterations = 0;
+  double tol_dj = CG_TOL_DJ;
   while (rc == NG_OK) {
     double remaining = limit - (now_s() - t0);
     if (remaining <= 0.0) {
@@ -460,7 +465,7 @@ int ng_compact_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s
                         iterations, gap);
       break;
     }
-    rc = master_solve(&mp, remaining, err);
+    rc = master_solve(&mp, tol_dj, remaining, err);
     if (rc != NG_OK)
       break;
     iterations++;
@@ -482,9 +487,16 @@ int ng_compact_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s
     gap = rel_gap(lower, upper);
     /* Near a value of 0 the relative gap is rounding noise: also stop at an absolute gap of a
      * few ulps of the payoff scale. */
-    if (gap <= CG_TARGET_GAP || upper - lower <= CG_ABS_GAP * mp.scale * (double)g->K ||
-        master_has(&mp, alloc))
+    if (gap <= CG_TARGET_GAP || upper - lower <= CG_ABS_GAP * mp.scale * (double)g->K)
       break;
+    if (master_has(&mp, alloc)) {
+      /* The best column is in the master but the simplex, within tol_dj, left it out: tighten
+       * and re-solve from the same basis, down to CG_TOL_DJ_MIN; then report the gap reached. */
+      if (tol_dj <= CG_TOL_DJ_MIN)
+        break;
+      tol_dj = fmax(tol_dj * 1e-2, CG_TOL_DJ_MIN);
+      continue;
+    }
     rc = master_add(&mp, alloc, err);
   }
   if (rc == NG_OK)

@@ -17,9 +17,9 @@
 #include "oracle.h"
 #include "solve.h"
 
-#define MAX_T 16
-#define MAX_N 8
-#define MAX_L 32
+#define MAX_T 48
+#define MAX_N 12
+#define MAX_L 64
 
 /* A synthetic game with the fields the solver reads (model NULL). */
 typedef struct fixture {
@@ -357,6 +357,49 @@ static void test_compact_all_negative_damage_gives_empty_attack(void **state) {
   free_solution(&s);
 }
 
+/* The certificate on games too large to enumerate, from the decomposed mixtures and the exact
+ * oracles: marginals rebuilt from the attack sets against the DP, the allocation mixture against
+ * top-K. Values are kept away from 0 (damage tables with a positive part) so the gap is relative.
+ */
+static void test_compact_certificate_closes_on_mid_sized_games(void **state) {
+  (void)state;
+  fixture f;
+  ng_solver_params p;
+  params(&p);
+  for (int rep = 0; rep < 30; rep++) {
+    size_t N = 4 + (size_t)rep % 8, n = 2 * N + (size_t)rep % 20;
+    long q = rep % 3 == 1 ? 2 : 1;
+    long B = ((long)N + 5 + 3 * (rep % 7)) * q + rep % 2;
+    make_game(&f, n, N, B, q, 2 + (size_t)rep % 6, rep % 2 == 1);
+    if (rep % 2 == 1) /* signed: shift up so that the value stays positive */
+      for (size_t k = 0; k < n * f.g.n_levels; k++)
+        f.damage[k] += 1.0;
+    if (rep % 5 == 2)
+      f.defended[1] = false;
+    ng_solution s;
+    ng_error err;
+    ng_error_init(&err);
+    assert_int_equal(ng_compact_solve(&f.g, &p, &s, &err), NG_OK);
+    check_mixtures(&f.g, &s);
+    double y[MAX_T] = {0}, e[MAX_T];
+    for (size_t a = 0; a < s.n_attacks; a++)
+      for (size_t r = 0; r < s.attack_size[a]; r++)
+        y[s.attack_set[a * s.K + r]] += s.attack_prob[a];
+    for (size_t j = 0; j < n; j++)
+      assert_true(fabs(y[j] - s.marginal[j]) <= 1e-12);
+    long alloc[MAX_N];
+    size_t set[MAX_T], k;
+    double lo = ng_oracle_defender(&f.g, y, alloc);
+    ng_oracle_expected_damage(&f.g, s.alloc, s.alloc_prob, s.n_allocs, e);
+    double hi = ng_oracle_attacker(&f.g, e, set, &k);
+    assert_true(lo > 0.0);
+    assert_true(rel(lo, hi) <= 1e-9);
+    assert_true(lo <= s.value * (1.0 + 1e-12) && hi >= s.value * (1.0 - 1e-12));
+    assert_true(s.exact && s.gap <= 1e-9);
+    free_solution(&s);
+  }
+}
+
 /* ---- attacker decomposition ---------------------------------------------------------------- */
 
 static void check_decomposition(const double *y, size_t n, size_t K) {
@@ -489,6 +532,7 @@ int main(void) {
       cmocka_unit_test(test_compact_matches_matrix_lp_on_random_separable_games),
       cmocka_unit_test(test_compact_matches_matrix_lp_on_random_signed_games),
       cmocka_unit_test(test_compact_matches_matrix_lp_on_paper_sized_game),
+      cmocka_unit_test(test_compact_certificate_closes_on_mid_sized_games),
       cmocka_unit_test(test_compact_degenerate_zero_game_certifies_value_zero),
       cmocka_unit_test(test_compact_all_negative_damage_gives_empty_attack),
       cmocka_unit_test(test_decomposition_reproduces_random_marginals),
