@@ -1,1 +1,14 @@
-# end-to-end tests against a real daemon
+# End-to-end tests: Node.js (node:test) against a real nashgridd on an ephemeral loopback port.
+find_program(NG_NODE node)
+if(NG_NODE)
+  # ng_add_e2e_test(name file.mjs): one node:test file, given the daemon and CLI binaries.
+  function(ng_add_e2e_test name file)
+    add_test(NAME ${name} COMMAND ${NG_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/e2e/${file})
+    set_tests_properties(
+      ${name} PROPERTIES ENVIRONMENT
+      "NASHGRIDD=$<TARGET_FILE:nashgridd>;NASHGRID=$<TARGET_FILE:nashgrid>" TIMEOUT 120)
+  endfunction()
+  ng_add_e2e_test(e2e_daemon daemon.test.mjs)
+else()
+  message(STATUS "node not found: end-to-end tests skipped")
+endif()
