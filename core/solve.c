@@ -367,7 +367,11 @@ int ng_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s, ng_err
   ng_error attempt;
   ng_error_init(&attempt);
   bool lp_method = method == NG_METHOD_MATRIX_LP || method == NG_METHOD_COMPACT_LP;
-  if (method == NG_METHOD_MATRIX_LP) {
+  if (remaining(deadline) <= 0.0) {
+    rc = ng_error_set(&attempt, NG_ETIMEOUT, "/solver/time_limit_s",
+                      "the time limit of %g s passed before %s could start", p->time_limit_s,
+                      ng_method_name(method));
+  } else if (method == NG_METHOD_MATRIX_LP) {
     rc = ng_payoff_matrix_build(g, p->matrix_limit_bytes, remaining(deadline), &pm, &attempt);
     if (rc == NG_OK)
       rc = run_matrix_lp(g, &pm, deadline, s, &attempt);

@@ -1,1 +1,2 @@
-# game unit tests: ng_add_unit_test(...)
+# game unit tests: counts and enumeration, solve dispatch and certificates, fictitious play, baselines
+ng_add_unit_test(test_game unit/test_game.c)
