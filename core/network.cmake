@@ -1,1 +1,2 @@
-# network sources of ng_core: target_sources(ng_core PRIVATE ...)
+# network sources of ng_core: component networks, steady state, linearisation and assembly.
+target_sources(ng_core PRIVATE network.c)

@@ -1,0 +1,383 @@
+/* components.c: strict decoding of network.components into core/network structs and assembly. */
+#include "components.h"
+
+#include <float.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model_json.h"
+#include "network.h"
+
+/* Most entries any one component list may have (the assembled model is bounded separately). */
+#define NG_COMPONENTS_MAX_LIST 100000
+
+/* Copies string member key of obj into buf (size NG_NAME_MAX), refusing longer than max_len. */
+static bool dec_name(ng_problem *p, json_t *obj, const char *ptr, const char *key, bool required,
+                     size_t max_len, char *buf) {
+  const char *s = NULL;
+  buf[0] = '\0';
+  if (!ng_dec_string(p, obj, ptr, key, required, NULL, &s))
+    return false;
+  if (!s)
+    return true;
+  char mp[NG_POINTER_MAX + 64];
+  ng_ptr_key(mp, sizeof mp, ptr, key);
+  size_t len = strlen(s);
+  if (len == 0 || len > max_len) {
+    ng_problem_add(p, 422, mp, "must be a non-empty string of at most %zu characters", max_len);
+    return false;
+  }
+  memcpy(buf, s, len + 1);
+  return true;
+}
+
+static bool dec_id(ng_problem *p, json_t *obj, const char *ptr, const char *key, char *buf) {
+  return dec_name(p, obj, ptr, key, true, NG_NETWORK_ID_MAX, buf);
+}
+
+/* Fetches the array key of obj (optional unless required) and allocates *items of its length. */
+static bool dec_list(ng_problem *p, json_t *obj, const char *ptr, const char *key, bool required,
+                     size_t item_size, void **items, size_t *count, json_t **arr, char *aptr,
+                     size_t aptr_size) {
+  *items = NULL;
+  *count = 0;
+  ng_ptr_key(aptr, aptr_size, ptr, key);
+  if (!ng_dec_array(p, obj, ptr, key, required, 0, NG_COMPONENTS_MAX_LIST, arr))
+    return false;
+  if (!*arr || json_array_size(*arr) == 0)
+    return true;
+  *items = calloc(json_array_size(*arr), item_size);
+  if (!*items) {
+    ng_problem_add(p, 500, aptr, "out of memory for %zu entries", json_array_size(*arr));
+    return false;
+  }
+  *count = json_array_size(*arr);
+  return true;
+}
+
+static bool dec_power(ng_problem *p, json_t *power, const char *ptr, ng_network *net) {
+  static const char *const allowed[] = {"buses", "generators", "lines", "grid_ties", NULL};
+  if (!ng_dec_object(p, power, ptr, allowed))
+    return false;
+  char ap[NG_POINTER_MAX], ip[NG_POINTER_MAX + 32], cp[NG_POINTER_MAX + 64];
+  json_t *arr, *it;
+  size_t i;
+  bool ok = true;
+
+  if (!dec_list(p, power, ptr, "buses", true, sizeof *net->buses, (void **)&net->buses,
+                &net->n_buses, &arr, ap, sizeof ap))
+    return false;
+  json_array_foreach(arr, i, it) {
+    static const char *const bk[] = {"id", "subsystem", NULL};
+    ng_ptr_index(ip, sizeof ip, ap, i);
+    ok = ng_dec_object(p, it, ip, bk) && dec_id(p, it, ip, "id", net->buses[i].id) &&
+         dec_name(p, it, ip, "subsystem", true, NG_NAME_MAX - 1, net->buses[i].subsystem) && ok;
+  }
+
+  if (!dec_list(p, power, ptr, "generators", true, sizeof *net->generators,
+                (void **)&net->generators, &net->n_generators, &arr, ap, sizeof ap))
+    return false;
+  json_array_foreach(arr, i, it) {
+    static const char *const gk[] = {"id",         "bus",        "inertia", "damping", "reactance",
+                                     "cost_angle", "cost_speed", "gas",     "water",   NULL};
+    static const char *const gask[] = {"node", "intake", "heat_rate", NULL};
+    static const char *const watk[] = {"node", "intake", "power_per_flow", NULL};
+    ng_net_generator *g = &net->generators[i];
+    ng_ptr_index(ip, sizeof ip, ap, i);
+    if (!ng_dec_object(p, it, ip, gk)) {
+      ok = false;
+      continue;
+    }
+    ok = dec_id(p, it, ip, "id", g->id) && ok;
+    ok = dec_id(p, it, ip, "bus", g->bus) && ok;
+    ok = ng_dec_number(p, it, ip, "inertia", true, -DBL_MAX, DBL_MAX, 0, &g->inertia) && ok;
+    ok = ng_dec_number(p, it, ip, "damping", true, -DBL_MAX, DBL_MAX, 0, &g->damping) && ok;
+    ok = ng_dec_number(p, it, ip, "reactance", true, -DBL_MAX, DBL_MAX, 0, &g->reactance) && ok;
+    ok = ng_dec_number(p, it, ip, "cost_angle", true, -DBL_MAX, DBL_MAX, 0, &g->cost_angle) && ok;
+    ok = ng_dec_number(p, it, ip, "cost_speed", true, -DBL_MAX, DBL_MAX, 0, &g->cost_speed) && ok;
+    json_t *c = json_object_get(it, "gas");
+    if (c) {
+      ng_ptr_key(cp, sizeof cp, ip, "gas");
+      g->has_gas = true;
+      ok = ng_dec_object(p, c, cp, gask) && dec_id(p, c, cp, "node", g->gas_node) &&
+           ng_dec_number(p, c, cp, "intake", true, -DBL_MAX, DBL_MAX, 0, &g->gas_intake) &&
+           ng_dec_number(p, c, cp, "heat_rate", true, -DBL_MAX, DBL_MAX, 0, &g->gas_heat_rate) &&
+           ok;
+    }
+    c = json_object_get(it, "water");
+    if (c) {
+      ng_ptr_key(cp, sizeof cp, ip, "water");
+      g->has_water = true;
+      ok = ng_dec_object(p, c, cp, watk) && dec_id(p, c, cp, "node", g->water_node) &&
+           ng_dec_number(p, c, cp, "intake", true, -DBL_MAX, DBL_MAX, 0, &g->water_intake) &&
+           ng_dec_number(p, c, cp, "power_per_flow", true, -DBL_MAX, DBL_MAX, 0,
+                         &g->water_power_per_flow) &&
+           ok;
+    }
+  }
+
+  if (!dec_list(p, power, ptr, "lines", false, sizeof *net->lines, (void **)&net->lines,
+                &net->n_lines, &arr, ap, sizeof ap))
+    return false;
+  json_array_foreach(arr, i, it) {
+    static const char *const lk[] = {"from", "to", "susceptance", NULL};
+    ng_net_line *l = &net->lines[i];
+    ng_ptr_index(ip, sizeof ip, ap, i);
+    ok = ng_dec_object(p, it, ip, lk) && dec_id(p, it, ip, "from", l->from) &&
+         dec_id(p, it, ip, "to", l->to) &&
+         ng_dec_number(p, it, ip, "susceptance", true, -DBL_MAX, DBL_MAX, 0, &l->susceptance) && ok;
+  }
+
+  if (!dec_list(p, power, ptr, "grid_ties", false, sizeof *net->ties, (void **)&net->ties,
+                &net->n_ties, &arr, ap, sizeof ap))
+    return false;
+  json_array_foreach(arr, i, it) {
+    static const char *const tk[] = {"bus", "susceptance", NULL};
+    ng_net_tie *t = &net->ties[i];
+    ng_ptr_index(ip, sizeof ip, ap, i);
+    ok = ng_dec_object(p, it, ip, tk) && dec_id(p, it, ip, "bus", t->bus) &&
+         ng_dec_number(p, it, ip, "susceptance", true, -DBL_MAX, DBL_MAX, 0, &t->susceptance) && ok;
+  }
+  return ok;
+}
+
+static bool dec_nodes(ng_problem *p, json_t *obj, const char *ptr, bool gas, ng_net_node **nodes,
+                      size_t *count) {
+  static const char *const gas_kinds[] = {"source", "storage", "junction", NULL};
+  static const char *const water_kinds[] = {"reservoir", "tank", "junction", NULL};
+  static const char *const nk[] = {"id", "kind", "head", "capacity", "subsystem", "demand", NULL};
+  char ap[NG_POINTER_MAX], ip[NG_POINTER_MAX + 32];
+  json_t *arr, *it;
+  size_t i;
+  bool ok = true;
+  if (!dec_list(p, obj, ptr, "nodes", true, sizeof **nodes, (void **)nodes, count, &arr, ap,
+                sizeof ap))
+    return false;
+  json_array_foreach(arr, i, it) {
+    ng_net_node *v = &(*nodes)[i];
+    int kind = 0;
+    ng_ptr_index(ip, sizeof ip, ap, i);
+    if (!ng_dec_object(p, it, ip, nk)) {
+      ok = false;
+      continue;
+    }
+    ok = dec_id(p, it, ip, "id", v->id) && ok;
+    ok = dec_name(p, it, ip, "subsystem", true, NG_NAME_MAX - 1, v->subsystem) && ok;
+    ok = ng_dec_enum(p, it, ip, "kind", true, gas ? gas_kinds : water_kinds, 0, &kind) && ok;
+    v->kind = (ng_node_kind)kind;
+    v->has_head = json_object_get(it, "head") != NULL;
+    ok = ng_dec_number(p, it, ip, "head", false, -DBL_MAX, DBL_MAX, 0, &v->head) && ok;
+    v->has_capacity = json_object_get(it, "capacity") != NULL;
+    ok = ng_dec_number(p, it, ip, "capacity", false, -DBL_MAX, DBL_MAX, 0, &v->capacity) && ok;
+    ok = ng_dec_number(p, it, ip, "demand", false, -DBL_MAX, DBL_MAX, 0, &v->demand) && ok;
+  }
+  return ok;
+}
+
+static bool dec_pipes(ng_problem *p, json_t *obj, const char *ptr, bool gas, ng_net_pipe **pipes,
+                      size_t *count) {
+  static const char *const gk[] = {"from", "to", "coefficient", NULL};
+  static const char *const wk[] = {"from", "to", "coefficient", "exponent", NULL};
+  char ap[NG_POINTER_MAX], ip[NG_POINTER_MAX + 32];
+  json_t *arr, *it;
+  size_t i;
+  bool ok = true;
+  if (!dec_list(p, obj, ptr, "pipes", false, sizeof **pipes, (void **)pipes, count, &arr, ap,
+                sizeof ap))
+    return false;
+  json_array_foreach(arr, i, it) {
+    ng_net_pipe *e = &(*pipes)[i];
+    ng_ptr_index(ip, sizeof ip, ap, i);
+    ok = ng_dec_object(p, it, ip, gas ? gk : wk) && dec_id(p, it, ip, "from", e->from) &&
+         dec_id(p, it, ip, "to", e->to) &&
+         ng_dec_number(p, it, ip, "coefficient", true, -DBL_MAX, DBL_MAX, 0, &e->coefficient) && ok;
+    if (!gas)
+      ok = ng_dec_number(p, it, ip, "exponent", false, -DBL_MAX, DBL_MAX, NG_WATER_EXPONENT_DEFAULT,
+                         &e->exponent) &&
+           ok;
+  }
+  return ok;
+}
+
+static bool dec_gas(ng_problem *p, json_t *gas, const char *ptr, ng_network *net) {
+  static const char *const allowed[] = {"nodes", "pipes", "compressors", NULL};
+  if (!ng_dec_object(p, gas, ptr, allowed))
+    return false;
+  if (!dec_nodes(p, gas, ptr, true, &net->gas_nodes, &net->n_gas_nodes) ||
+      !dec_pipes(p, gas, ptr, true, &net->gas_pipes, &net->n_gas_pipes))
+    return false;
+  char ap[NG_POINTER_MAX], ip[NG_POINTER_MAX + 32];
+  json_t *arr, *it;
+  size_t i;
+  bool ok = true;
+  if (!dec_list(p, gas, ptr, "compressors", false, sizeof *net->compressors,
+                (void **)&net->compressors, &net->n_compressors, &arr, ap, sizeof ap))
+    return false;
+  json_array_foreach(arr, i, it) {
+    static const char *const ck[] = {"from",  "to",  "power",          "k1", "k2",
+                                     "alpha", "bus", "power_per_flow", NULL};
+    ng_net_compressor *c = &net->compressors[i];
+    ng_ptr_index(ip, sizeof ip, ap, i);
+    if (!ng_dec_object(p, it, ip, ck)) {
+      ok = false;
+      continue;
+    }
+    ok = dec_id(p, it, ip, "from", c->from) && ok;
+    ok = dec_id(p, it, ip, "to", c->to) && ok;
+    ok = dec_id(p, it, ip, "bus", c->bus) && ok;
+    ok = ng_dec_number(p, it, ip, "power", true, -DBL_MAX, DBL_MAX, 0, &c->power) && ok;
+    ok = ng_dec_number(p, it, ip, "k1", true, -DBL_MAX, DBL_MAX, 0, &c->k1) && ok;
+    ok = ng_dec_number(p, it, ip, "k2", true, -DBL_MAX, DBL_MAX, 0, &c->k2) && ok;
+    ok = ng_dec_number(p, it, ip, "alpha", true, -DBL_MAX, DBL_MAX, 0, &c->alpha) && ok;
+    c->has_power_per_flow = json_object_get(it, "power_per_flow") != NULL;
+    ok = ng_dec_number(p, it, ip, "power_per_flow", false, -DBL_MAX, DBL_MAX, 0,
+                       &c->power_per_flow) &&
+         ok;
+  }
+  return ok;
+}
+
+static bool dec_water(ng_problem *p, json_t *water, const char *ptr, ng_network *net) {
+  static const char *const allowed[] = {"nodes", "pipes", "treatment_plants", NULL};
+  if (!ng_dec_object(p, water, ptr, allowed))
+    return false;
+  if (!dec_nodes(p, water, ptr, false, &net->water_nodes, &net->n_water_nodes) ||
+      !dec_pipes(p, water, ptr, false, &net->water_pipes, &net->n_water_pipes))
+    return false;
+  char ap[NG_POINTER_MAX], ip[NG_POINTER_MAX + 32];
+  json_t *arr, *it;
+  size_t i;
+  bool ok = true;
+  if (!dec_list(p, water, ptr, "treatment_plants", false, sizeof *net->plants,
+                (void **)&net->plants, &net->n_plants, &arr, ap, sizeof ap))
+    return false;
+  json_array_foreach(arr, i, it) {
+    static const char *const tk[] = {"id", "node", "intake", "bus", "power_per_flow", NULL};
+    ng_net_plant *t = &net->plants[i];
+    ng_ptr_index(ip, sizeof ip, ap, i);
+    ok = ng_dec_object(p, it, ip, tk) && dec_id(p, it, ip, "id", t->id) &&
+         dec_id(p, it, ip, "node", t->node) && dec_id(p, it, ip, "bus", t->bus) &&
+         ng_dec_number(p, it, ip, "intake", true, -DBL_MAX, DBL_MAX, 0, &t->intake) &&
+         ng_dec_number(p, it, ip, "power_per_flow", true, -DBL_MAX, DBL_MAX, 0,
+                       &t->power_per_flow) &&
+         ok;
+  }
+  return ok;
+}
+
+static void network_release(ng_network *net) {
+  free(net->buses);
+  free(net->generators);
+  free(net->lines);
+  free(net->ties);
+  free(net->gas_nodes);
+  free(net->gas_pipes);
+  free(net->compressors);
+  free(net->water_nodes);
+  free(net->water_pipes);
+  free(net->plants);
+  memset(net, 0, sizeof *net);
+}
+
+static const char *kind_name(ng_infra infra, ng_node_kind kind) {
+  if (kind == NG_NODE_JUNCTION)
+    return "junction";
+  if (infra == NG_INFRA_GAS)
+    return kind == NG_NODE_SOURCE ? "source" : "storage";
+  return kind == NG_NODE_SOURCE ? "reservoir" : "tank";
+}
+
+/* The diagnostics object: per-node imbalances and heads, and the steady-state solve. */
+static json_t *encode_diag(const ng_network_diag *diag) {
+  json_t *list = json_array();
+  for (size_t i = 0; list && i < diag->n_imbalances; i++) {
+    const ng_net_imbalance *im = &diag->imbalances[i];
+    json_t *e = json_pack("{s:s, s:s, s:s, s:f, s:b, s:f}", "node", im->node, "infrastructure",
+                          ng_infra_name(im->infra), "kind", kind_name(im->infra, im->kind), "head",
+                          im->head, "solved", im->solved, "imbalance", im->residual);
+    if (!e || json_array_append_new(list, e) != 0) {
+      json_decref(list);
+      return NULL;
+    }
+  }
+  if (!list)
+    return NULL;
+  return json_pack("{s:o, s:f, s:{s:I, s:{s:i, s:i}, s:f}}", "imbalances", list,
+                   "max_junction_imbalance", diag->max_junction_imbalance, "steady_state",
+                   "solved_heads", (json_int_t)diag->solved_heads, "newton_iterations", "gas",
+                   diag->newton_iterations_gas, "water", diag->newton_iterations_water, "residual",
+                   diag->newton_residual);
+}
+
+bool ng_api_decode_components(ng_problem *p, json_t *components, const char *ptr,
+                              ng_descriptor *out, json_t **diagnostics, double *nominal_cost) {
+  static const char *const allowed[] = {"power", "gas", "water", "nominal_cost", NULL};
+  ng_network net;
+  memset(&net, 0, sizeof net);
+  memset(out, 0, sizeof *out);
+  if (diagnostics)
+    *diagnostics = NULL;
+  if (nominal_cost)
+    *nominal_cost = 0;
+  if (!ng_dec_object(p, components, ptr, allowed))
+    return false;
+  char sp[NG_POINTER_MAX + 32];
+  bool ok = true;
+  json_t *power = json_object_get(components, "power");
+  ng_ptr_key(sp, sizeof sp, ptr, "power");
+  if (!power) {
+    ng_problem_add(p, 400, sp, "missing required member \"power\"");
+    ok = false;
+  } else {
+    ok = dec_power(p, power, sp, &net) && ok;
+  }
+  json_t *gas = json_object_get(components, "gas");
+  if (gas) {
+    ng_ptr_key(sp, sizeof sp, ptr, "gas");
+    ok = dec_gas(p, gas, sp, &net) && ok;
+  }
+  json_t *water = json_object_get(components, "water");
+  if (water) {
+    ng_ptr_key(sp, sizeof sp, ptr, "water");
+    ok = dec_water(p, water, sp, &net) && ok;
+  }
+  ok = ng_dec_number(p, components, ptr, "nominal_cost", false, DBL_MIN, DBL_MAX, 0,
+                     &net.nominal_cost) &&
+       ok;
+  if (!ok) {
+    network_release(&net);
+    return false;
+  }
+  size_t states = 2 * net.n_generators + net.n_buses + net.n_gas_nodes + net.n_water_nodes;
+  if (states > NG_API_MAX_STATES) {
+    ng_problem_add(p, 422, ptr, "the network would have up to %zu states; at most %d are accepted",
+                   states, NG_API_MAX_STATES);
+    network_release(&net);
+    return false;
+  }
+  ng_network_diag diag;
+  ng_error err;
+  ng_error_init(&err);
+  int rc = ng_network_assemble(&net, out, &diag, &err);
+  double nominal = net.nominal_cost;
+  network_release(&net);
+  if (rc != NG_OK) {
+    ng_problem_from_error(p, &err, ptr);
+    return false;
+  }
+  if (diagnostics) {
+    *diagnostics = encode_diag(&diag);
+    if (!*diagnostics) {
+      ng_network_diag_free(&diag);
+      ng_descriptor_free(out);
+      ng_problem_add(p, 500, ptr, "out of memory encoding the diagnostics");
+      return false;
+    }
+  }
+  ng_network_diag_free(&diag);
+  if (nominal_cost)
+    *nominal_cost = nominal;
+  return true;
+}
