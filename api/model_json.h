@@ -14,6 +14,9 @@
 typedef struct ng_network_info {
   double nominal_cost; /* 0 when not given */
   json_t *diagnostics; /* new reference or NULL (components: imbalances, steady state, ...) */
+  char source[NG_POINTER_MAX]; /* pointer of the model's source: ".../descriptor", ".../components"
+                                  or ".../example" */
+  bool from_descriptor;        /* model pointers ("/A/1/2") are valid under source */
 } ng_network_info;
 
 /* Decodes the network object at pointer ptr ("/network"): exactly one of {"descriptor": {...}},
@@ -23,13 +26,26 @@ typedef struct ng_network_info {
 bool ng_api_decode_network(ng_problem *p, json_t *network, const char *ptr, ng_descriptor *out,
                            ng_network_info *info);
 
+/* Analyses a decoded network (ng_model_init) into m. Core errors are added to p under
+ * info->source: with their own pointer for a descriptor ("/network/descriptor/A/1/2"), at the
+ * source itself for components and examples, whose JSON is not laid out like the model. Returns
+ * false on error (m empty). */
+bool ng_api_analyse_network(ng_problem *p, const ng_descriptor *d, const ng_network_info *info,
+                            ng_model *m);
+
 /* Looks a state up by name; returns its index or -1. */
 long ng_api_state_index(const ng_descriptor *d, const char *name);
 
-/* {states: [{name, subsystem, infrastructure, cost_weight, attackable}], E: [...], A: [[...]]}. */
+/* Largest descriptor model a request may give (n states: A alone holds n * n doubles). */
+#define NG_API_MAX_STATES 2048
+
+/* {states: [{name, subsystem, infrastructure, cost_weight, attackable}], E: [...], A: [[...]]}:
+ * the descriptor input format, so the answer decodes back to the same model. New reference, NULL
+ * on allocation failure. Non-finite numbers (never in a validated model) encode as null. */
 json_t *ng_api_encode_descriptor(const ng_descriptor *d);
 
-/* {states, differential, algebraic, spectral_abscissa, stable} of an analysed model. */
+/* {states, differential, algebraic, spectral_abscissa, stable} of an analysed model: counts, the
+ * abscissa (null when there is no differential state) and stability. New reference or NULL. */
 json_t *ng_api_encode_model_summary(const ng_model *m);
 
 #endif

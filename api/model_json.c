@@ -1,0 +1,285 @@
+/* model_json.c: the request's "network" (descriptor, components or example) to a model, and back.
+ */
+#include "model_json.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "components.h"
+#include "examples.h"
+
+/* A JSON number, or null for a non-finite x (JSON has no infinities). */
+static json_t *num(double x) {
+  return isfinite(x) ? json_real(x) : json_null();
+}
+
+/* Reads a[i] as a finite number into *out; 400 on a wrong type, 422 when not finite. */
+static bool dec_entry(ng_problem *p, json_t *a, size_t i, const char *ptr, double *out) {
+  char ep[NG_POINTER_MAX + 32];
+  ng_ptr_index(ep, sizeof ep, ptr, i);
+  json_t *v = json_array_get(a, i);
+  if (!json_is_number(v)) {
+    ng_problem_add(p, 400, ep, "expected a number, got %s", ng_json_type_name(v));
+    return false;
+  }
+  *out = json_number_value(v);
+  if (!isfinite(*out)) {
+    ng_problem_add(p, 422, ep, "must be a finite number");
+    return false;
+  }
+  return true;
+}
+
+/* Decodes one {name, subsystem, infrastructure, cost_weight, attackable} into d->states[i] and
+ * the subsystem table (new subsystem names are appended in order of first appearance). *attackable
+ * is -1 when not given (the default depends on E). */
+static bool dec_state(ng_problem *p, json_t *s, const char *sp, ng_descriptor *d, size_t i,
+                      int *attackable) {
+  static const char *const allowed[] = {"name",        "subsystem",  "infrastructure",
+                                        "cost_weight", "attackable", NULL};
+  static const char *const infras[] = {"power", "gas", "water", NULL};
+  if (!ng_dec_object(p, s, sp, allowed))
+    return false;
+  const char *name = NULL, *sub = NULL;
+  int infra = 0;
+  double w = 0;
+  bool ok = ng_dec_string(p, s, sp, "name", true, NULL, &name);
+  ok = ng_dec_string(p, s, sp, "subsystem", true, NULL, &sub) && ok;
+  ok = ng_dec_enum(p, s, sp, "infrastructure", true, infras, 0, &infra) && ok;
+  ok = ng_dec_number(p, s, sp, "cost_weight", false, -DBL_MAX, DBL_MAX, 0, &w) && ok;
+  *attackable = -1;
+  if (json_object_get(s, "attackable")) {
+    bool a = false;
+    ok = ng_dec_bool(p, s, sp, "attackable", false, false, &a) && ok;
+    *attackable = a ? 1 : 0;
+  }
+  char mp[NG_POINTER_MAX + 64];
+  if (name && (name[0] == '\0' || strlen(name) >= NG_NAME_MAX)) {
+    ng_ptr_key(mp, sizeof mp, sp, "name");
+    ng_problem_add(p, 422, mp, "a state name must have 1 to %d characters", NG_NAME_MAX - 1);
+    ok = false;
+  }
+  if (sub && (sub[0] == '\0' || strlen(sub) >= NG_NAME_MAX)) {
+    ng_ptr_key(mp, sizeof mp, sp, "subsystem");
+    ng_problem_add(p, 422, mp, "a subsystem name must have 1 to %d characters", NG_NAME_MAX - 1);
+    ok = false;
+  }
+  if (!ok)
+    return false;
+  for (size_t k = 0; k < i; k++)
+    if (strcmp(d->states[k].name, name) == 0) {
+      ng_ptr_key(mp, sizeof mp, sp, "name");
+      ng_problem_add(p, 422, mp, "duplicate state name \"%s\" (also state %zu)", name, k);
+      return false;
+    }
+  ng_state *st = &d->states[i];
+  snprintf(st->name, sizeof st->name, "%s", name);
+  st->infra = (ng_infra)infra;
+  st->cost_weight = w;
+  size_t k = 0;
+  while (k < d->n_subsystems && strcmp(d->subsystems[k].name, sub) != 0)
+    k++;
+  if (k == d->n_subsystems) {
+    snprintf(d->subsystems[k].name, sizeof d->subsystems[k].name, "%s", sub);
+    d->subsystems[k].infra = (ng_infra)infra;
+    d->n_subsystems++;
+  }
+  st->subsystem = k;
+  return true;
+}
+
+/* Decodes a descriptor object {states, E, A} at ptr into out (allocated here). */
+static bool dec_descriptor(ng_problem *p, json_t *obj, const char *ptr, ng_descriptor *out) {
+  static const char *const allowed[] = {"states", "E", "A", NULL};
+  if (!ng_dec_object(p, obj, ptr, allowed))
+    return false;
+  json_t *states, *E, *A;
+  bool ok = ng_dec_array(p, obj, ptr, "states", true, 1, NG_API_MAX_STATES, &states);
+  ok = ng_dec_array(p, obj, ptr, "E", true, 0, SIZE_MAX, &E) && ok;
+  ok = ng_dec_array(p, obj, ptr, "A", true, 0, SIZE_MAX, &A) && ok;
+  if (!ok)
+    return false;
+  size_t n = json_array_size(states);
+  char ap[NG_POINTER_MAX + 16], ep[NG_POINTER_MAX + 16], sp[NG_POINTER_MAX + 16];
+  char rp[NG_POINTER_MAX + 32];
+  ng_ptr_key(ap, sizeof ap, ptr, "A");
+  ng_ptr_key(ep, sizeof ep, ptr, "E");
+  ng_ptr_key(sp, sizeof sp, ptr, "states");
+  /* Sizes first: they decide whether the entries can be read at all. */
+  if (json_array_size(A) != n) {
+    ng_problem_add(p, 422, ap, "A must have %zu rows (one per state), got %zu", n,
+                   json_array_size(A));
+    ok = false;
+  }
+  for (size_t i = 0; i < json_array_size(A) && i < n; i++) {
+    json_t *row = json_array_get(A, i);
+    ng_ptr_index(rp, sizeof rp, ap, i);
+    if (!json_is_array(row)) {
+      ng_problem_add(p, 400, rp, "expected an array (a row of A), got %s", ng_json_type_name(row));
+      ok = false;
+    } else if (json_array_size(row) != n) {
+      ng_problem_add(p, 422, rp, "row %zu of A must have %zu entries, got %zu", i, n,
+                     json_array_size(row));
+      ok = false;
+    }
+  }
+  if (json_array_size(E) != n) {
+    ng_problem_add(p, 422, ep, "E must have %zu entries (the diagonal, one per state), got %zu", n,
+                   json_array_size(E));
+    ok = false;
+  }
+  if (!ok)
+    return false;
+  ng_error err;
+  ng_error_init(&err);
+  if (ng_descriptor_alloc(out, n, n, &err) != NG_OK) {
+    ng_problem_from_error(p, &err, ptr);
+    return false;
+  }
+  out->n_subsystems = 0;
+  for (size_t i = 0; i < n; i++) {
+    ok = dec_entry(p, E, i, ep, &out->E[i]) && ok;
+    ng_ptr_index(rp, sizeof rp, ap, i);
+    json_t *row = json_array_get(A, i);
+    for (size_t j = 0; j < n; j++)
+      ok = dec_entry(p, row, j, rp, &out->A[i * n + j]) && ok;
+  }
+  for (size_t i = 0; i < n && ok; i++) {
+    char stp[NG_POINTER_MAX + 32];
+    ng_ptr_index(stp, sizeof stp, sp, i);
+    int attackable;
+    if (!dec_state(p, json_array_get(states, i), stp, out, i, &attackable)) {
+      ok = false;
+      break;
+    }
+    out->states[i].attackable = attackable < 0 ? out->E[i] != 0.0 : attackable == 1;
+  }
+  if (ok && ng_descriptor_validate(out, &err) != NG_OK) {
+    ng_problem_from_error(p, &err, ptr);
+    ok = false;
+  }
+  if (!ok)
+    ng_descriptor_free(out);
+  return ok;
+}
+
+bool ng_api_decode_network(ng_problem *p, json_t *network, const char *ptr, ng_descriptor *out,
+                           ng_network_info *info) {
+  static const char *const allowed[] = {"descriptor", "components", "example", NULL};
+  memset(out, 0, sizeof *out);
+  info->nominal_cost = 0;
+  info->diagnostics = NULL;
+  info->source[0] = '\0';
+  info->from_descriptor = false;
+  if (!ng_dec_object(p, network, ptr, allowed))
+    return false;
+  int given = 0;
+  for (int i = 0; allowed[i]; i++)
+    given += json_object_get(network, allowed[i]) != NULL;
+  if (given != 1) {
+    ng_problem_add(p, 400, ptr,
+                   "give exactly one of \"descriptor\", \"components\" or \"example\" (got %d)",
+                   given);
+    return false;
+  }
+  json_t *v;
+  if ((v = json_object_get(network, "descriptor"))) {
+    ng_ptr_key(info->source, sizeof info->source, ptr, "descriptor");
+    info->from_descriptor = true;
+    return dec_descriptor(p, v, info->source, out);
+  }
+  if ((v = json_object_get(network, "components"))) {
+    ng_ptr_key(info->source, sizeof info->source, ptr, "components");
+    if (!ng_api_decode_components(p, v, info->source, out, &info->diagnostics,
+                                  &info->nominal_cost)) {
+      ng_descriptor_free(out);
+      return false;
+    }
+    return true;
+  }
+  const char *name;
+  if (!ng_dec_string(p, network, ptr, "example", true, NULL, &name))
+    return false;
+  ng_ptr_key(info->source, sizeof info->source, ptr, "example");
+  json_t *example = ng_api_example_network(name);
+  if (!example) {
+    ng_problem_add(p, 422, info->source, "unknown example \"%s\" (GET /v1/examples lists them)",
+                   name);
+    return false;
+  }
+  json_t *comp = json_object_get(example, "components");
+  bool ok = false;
+  if (!comp) {
+    ng_problem_add(p, 500, info->source, "example \"%s\" has no components", name);
+  } else if (ng_api_decode_components(p, comp, info->source, out, &info->diagnostics,
+                                      &info->nominal_cost)) {
+    ok = true;
+  } else {
+    ng_descriptor_free(out);
+  }
+  json_decref(example);
+  return ok;
+}
+
+bool ng_api_analyse_network(ng_problem *p, const ng_descriptor *d, const ng_network_info *info,
+                            ng_model *m) {
+  ng_error err;
+  ng_error_init(&err);
+  if (ng_model_init(m, d, &err) == NG_OK)
+    return true;
+  if (!info->from_descriptor)
+    err.pointer[0] = '\0';
+  ng_problem_from_error(p, &err, info->source);
+  return false;
+}
+
+long ng_api_state_index(const ng_descriptor *d, const char *name) {
+  for (size_t i = 0; i < d->n; i++)
+    if (strcmp(d->states[i].name, name) == 0)
+      return (long)i;
+  return -1;
+}
+
+json_t *ng_api_encode_descriptor(const ng_descriptor *d) {
+  json_t *states = json_array(), *E = json_array(), *A = json_array();
+  json_t *out = json_object();
+  bool ok = states && E && A && out;
+  for (size_t i = 0; ok && i < d->n; i++) {
+    const ng_state *s = &d->states[i];
+    const char *sub = s->subsystem < d->n_subsystems ? d->subsystems[s->subsystem].name : "";
+    ok = json_array_append_new(
+             states, json_pack("{s:s, s:s, s:s, s:o, s:b}", "name", s->name, "subsystem", sub,
+                               "infrastructure", ng_infra_name(s->infra), "cost_weight",
+                               num(s->cost_weight), "attackable", s->attackable)) == 0 &&
+         json_array_append_new(E, num(d->E[i])) == 0;
+    json_t *row = json_array();
+    for (size_t j = 0; row && j < d->n; j++)
+      if (json_array_append_new(row, num(d->A[i * d->n + j])) != 0) {
+        json_decref(row);
+        row = NULL;
+      }
+    ok = ok && row && json_array_append_new(A, row) == 0;
+  }
+  if (!ok) {
+    json_decref(states);
+    json_decref(E);
+    json_decref(A);
+    json_decref(out);
+    return NULL;
+  }
+  /* json_object_set_new steals its value also on failure. */
+  if (json_object_set_new(out, "states", states) == 0 && json_object_set_new(out, "E", E) == 0 &&
+      json_object_set_new(out, "A", A) == 0)
+    return out;
+  json_decref(out);
+  return NULL;
+}
+
+json_t *ng_api_encode_model_summary(const ng_model *m) {
+  return json_pack("{s:I, s:I, s:I, s:o, s:b}", "states", (json_int_t)m->n, "differential",
+                   (json_int_t)m->nd, "algebraic", (json_int_t)m->na, "spectral_abscissa",
+                   num(m->spectral_abscissa), "stable", m->stable);
+}

@@ -1,0 +1,193 @@
+/* sweeps.c: POST /v1/sweeps: one base solve request, one varied field, one solve per value. */
+#include <stdio.h>
+#include <string.h>
+
+#include "encode.h"
+
+/* Longest dotted path of vary.field and its number of segments. */
+#define SWEEP_FIELD_MAX 200
+#define SWEEP_DEPTH_MAX 8
+
+/* The varied field split into segments, and its JSON pointer in a solve request. */
+typedef struct sweep_field {
+  char text[SWEEP_FIELD_MAX + 1];
+  char *seg[SWEEP_DEPTH_MAX];
+  size_t depth;
+  char pointer[NG_POINTER_MAX];
+} sweep_field;
+
+/* Parses "game.connections" into segments; 422 at /vary/field when empty, too deep or with an
+ * empty segment. */
+static bool parse_field(ng_problem *p, const char *field, sweep_field *f) {
+  size_t len = strlen(field);
+  if (len == 0 || len > SWEEP_FIELD_MAX) {
+    ng_problem_add(p, 422, "/vary/field",
+                   "must be a dotted path of 1 to %d characters, such as \"game.connections\"",
+                   SWEEP_FIELD_MAX);
+    return false;
+  }
+  memcpy(f->text, field, len + 1);
+  f->depth = 0;
+  f->pointer[0] = '\0';
+  char *start = f->text;
+  for (;;) {
+    char *dot = strchr(start, '.');
+    if (dot)
+      *dot = '\0';
+    if (*start == '\0' || f->depth == SWEEP_DEPTH_MAX) {
+      ng_problem_add(p, 422, "/vary/field",
+                     "\"%s\" is not a dotted path of at most %d non-empty names (such as "
+                     "\"game.connections\")",
+                     field, SWEEP_DEPTH_MAX);
+      return false;
+    }
+    f->seg[f->depth++] = start;
+    char next[NG_POINTER_MAX];
+    ng_ptr_key(next, sizeof next, f->pointer, start);
+    memcpy(f->pointer, next, sizeof next);
+    if (!dot)
+      break;
+    start = dot + 1;
+  }
+  return true;
+}
+
+/* Sets the varied field of req (a copy of the base) to value (borrowed), creating missing
+ * objects on the way; 422 at /vary/field when the path runs through a non-object. */
+static bool set_field(ng_problem *p, json_t *req, const sweep_field *f, json_t *value) {
+  json_t *obj = req;
+  for (size_t i = 0; i + 1 < f->depth; i++) {
+    json_t *next = json_object_get(obj, f->seg[i]);
+    if (!next) {
+      next = json_object();
+      if (!next || json_object_set_new(obj, f->seg[i], next) != 0) {
+        ng_problem_add(p, 500, "", "out of memory");
+        return false;
+      }
+    } else if (!json_is_object(next)) {
+      ng_problem_add(p, 422, "/vary/field", "\"%s\" runs through \"%s\", which is not an object",
+                     f->text, f->seg[i]);
+      return false;
+    }
+    obj = next;
+  }
+  if (!json_is_object(obj) || json_object_set(obj, f->seg[f->depth - 1], value) != 0) {
+    ng_problem_add(p, 500, "", "out of memory");
+    return false;
+  }
+  return true;
+}
+
+/* Moves the errors of one entry's solve into p: errors at the varied field (or under it) go to
+ * /vary/values/<i>(rest), all others under /base; the first error keeps its status and type. */
+static void report_entry(ng_problem *p, ng_problem *inner, const sweep_field *f, size_t i) {
+  char vp[NG_POINTER_MAX];
+  ng_ptr_index(vp, sizeof vp, "/vary/values", i);
+  size_t flen = strlen(f->pointer);
+  size_t n = json_array_size(inner->errors);
+  for (size_t k = 0; k < n; k++) {
+    json_t *e = json_array_get(inner->errors, k);
+    const char *ptr = json_string_value(json_object_get(e, "pointer"));
+    const char *msg = json_string_value(json_object_get(e, "message"));
+    ptr = ptr ? ptr : "";
+    char out[NG_POINTER_MAX * 2];
+    if (strncmp(ptr, f->pointer, flen) == 0 && (ptr[flen] == '\0' || ptr[flen] == '/'))
+      snprintf(out, sizeof out, "%s%s", vp, ptr + flen);
+    else
+      snprintf(out, sizeof out, "/base%s", ptr);
+    ng_problem_add_typed(p, inner->status, k == 0 ? inner->slug : NULL, out, "value %zu of %s: %s",
+                         i, f->text, msg ? msg : "");
+  }
+  if (n == 0)
+    ng_problem_add_typed(p, inner->status, inner->slug, vp, "value %zu of %s: %s", i, f->text,
+                         inner->detail);
+}
+
+/* Copies member key of src into dst (when present). */
+static bool copy_member(json_t *dst, json_t *src, const char *key) {
+  json_t *v = json_object_get(src, key);
+  return !v || json_object_set(dst, key, v) == 0;
+}
+
+void ng_api_sweeps(json_t *request, const ng_api_config *cfg, ng_api_response *out) {
+  static const char *const allowed[] = {"base", "vary", NULL};
+  static const char *const vary_allowed[] = {"field", "values", NULL};
+  ng_problem p;
+  ng_problem_init(&p);
+  json_t *results = NULL, *values = NULL;
+  const char *field = NULL;
+  sweep_field f;
+  if (!ng_dec_object(&p, request, "", allowed))
+    goto fail;
+  json_t *base = json_object_get(request, "base"), *vary = json_object_get(request, "vary");
+  if (!base)
+    ng_problem_add(&p, 400, "/base", "missing required member \"base\" (a solve request)");
+  else if (!json_is_object(base))
+    ng_problem_add(&p, 400, "/base", "expected an object, got %s", ng_json_type_name(base));
+  if (!vary)
+    ng_problem_add(&p, 400, "/vary", "missing required member \"vary\"");
+  else if (ng_dec_object(&p, vary, "/vary", vary_allowed) &&
+           ng_dec_string(&p, vary, "/vary", "field", true, NULL, &field))
+    ng_dec_array(&p, vary, "/vary", "values", true, 1, cfg->max_sweep_values, &values);
+  if (ng_problem_failed(&p) || !parse_field(&p, field, &f))
+    goto fail;
+  results = json_array();
+  if (!results) {
+    ng_problem_add(&p, 500, "", "out of memory");
+    goto fail;
+  }
+  for (size_t i = 0; i < json_array_size(values); i++) {
+    json_t *value = json_array_get(values, i);
+    json_t *req = json_deep_copy(base);
+    if (!req) {
+      ng_problem_add(&p, 500, "", "out of memory");
+      goto fail;
+    }
+    /* Only the equal-allocation baseline is reported per entry: skip the restricted games unless
+     * the base asks for baselines itself. */
+    json_t *report = json_object_get(req, "report");
+    if (!report) {
+      json_object_set_new(req, "report", json_pack("{s:[s]}", "baselines", "equal_allocation"));
+    }
+    json_t *answer = NULL;
+    ng_problem inner;
+    ng_problem_init(&inner);
+    if (set_field(&p, req, &f, value))
+      answer = ng_api_solve_request(&inner, req, cfg);
+    json_decref(req);
+    if (!answer) {
+      if (ng_problem_failed(&inner))
+        report_entry(&p, &inner, &f, i);
+      ng_problem_clear(&inner);
+      goto fail;
+    }
+    ng_problem_clear(&inner);
+    json_t *entry = json_object();
+    bool ok = entry && json_object_set(entry, "value_of_field", value) == 0 &&
+              copy_member(entry, answer, "value") && copy_member(entry, answer, "value_percent") &&
+              copy_member(entry, answer, "certificate");
+    json_t *eq = json_object_get(json_object_get(answer, "baselines"), "equal_allocation");
+    if (ok && eq)
+      ok = json_object_set_new(entry, "baselines", json_pack("{s:O}", "equal_allocation", eq)) == 0;
+    json_decref(answer);
+    if (!ok || json_array_append_new(results, entry) != 0) {
+      if (!ok)
+        json_decref(entry);
+      ng_problem_add(&p, 500, "", "out of memory");
+      goto fail;
+    }
+  }
+  out->body = json_pack("{s:s, s:o}", "field", field, "results", results);
+  results = NULL;
+  if (!out->body) {
+    ng_problem_add(&p, 500, "", "out of memory");
+    goto fail;
+  }
+  out->status = 200;
+  out->problem = false;
+  ng_problem_clear(&p);
+  return;
+fail:
+  json_decref(results);
+  ng_problem_respond(&p, out);
+}

@@ -1,0 +1,368 @@
+/* run_cases.c: the data-driven API cases: every tests/api/cases/<name>.json file is one request and
+ * its expected answer, checked against the handlers of api.h (one cmocka test per case).
+ *
+ * A case: {"endpoint": "solve"|"matrix"|"assemble"|"simulate"|"sweeps"|"examples",
+ *          "request": {...} | "request_text": "raw body", "status": N,
+ *          "expect": {a subset of the answer}, "pointer": "/p" (one of errors[].pointer),
+ *          "content": "problem" (optional), "tolerance": t (optional, default 1e-9),
+ *          "description": "..." (ignored)}.
+ * "request" is handed to the handler as parsed; "request_text" goes through ng_api_handle_body
+ * (strict parsing). For "examples", request {"name": "city"} gets one example, none the list.
+ * In "expect", objects match members present in the answer recursively, arrays match element by
+ * element with equal length, numbers match to |a - e| <= t |e| + 1e-15, and an object whose keys
+ * all start with "$" is a matcher: $contains (substring), $approx + tolerance, $range [lo, hi],
+ * $length (array entries or object members), $each (pattern for every element), $decreasing /
+ * $increasing / $nonincreasing (member name, or "" for the elements themselves, of an array). */
+#include <dirent.h>
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "api.h"
+
+/* Handlers are referenced weakly (the runner links ng_api whole), so a case whose endpoint has not
+ * landed yet is reported as skipped instead of breaking the link. */
+#if defined(__GNUC__)
+#define NG_WEAK __attribute__((weak))
+#else
+#define NG_WEAK
+#endif
+void ng_api_matrix_solve(json_t *, const ng_api_config *, ng_api_response *) NG_WEAK;
+void ng_api_assemble(json_t *, const ng_api_config *, ng_api_response *) NG_WEAK;
+void ng_api_simulate(json_t *, const ng_api_config *, ng_api_response *) NG_WEAK;
+void ng_api_sweeps(json_t *, const ng_api_config *, ng_api_response *) NG_WEAK;
+void ng_api_solve(json_t *, const ng_api_config *, ng_api_response *) NG_WEAK;
+void ng_api_examples_list(ng_api_response *) NG_WEAK;
+void ng_api_example_get(const char *, ng_api_response *) NG_WEAK;
+
+/* GET /v1/examples[/{name}] as a request handler: {"name": n} or nothing. */
+static void examples_handler(json_t *request, const ng_api_config *cfg, ng_api_response *out) {
+  (void)cfg;
+  const char *name = json_string_value(json_object_get(request, "name"));
+  if (name)
+    ng_api_example_get(name, out);
+  else
+    ng_api_examples_list(out);
+}
+
+static ng_api_handler handler_of(const char *endpoint) {
+  if (strcmp(endpoint, "solve") == 0)
+    return ng_api_solve;
+  if (strcmp(endpoint, "sweeps") == 0)
+    return ng_api_sweeps;
+  if (strcmp(endpoint, "matrix") == 0)
+    return ng_api_matrix_solve;
+  if (strcmp(endpoint, "assemble") == 0)
+    return ng_api_assemble;
+  if (strcmp(endpoint, "simulate") == 0)
+    return ng_api_simulate;
+  if (strcmp(endpoint, "examples") == 0)
+    return ng_api_examples_list && ng_api_example_get ? examples_handler : NULL;
+  return NULL;
+}
+
+typedef struct test_case {
+  char name[256];
+  char path[4096];
+} test_case;
+
+/* Where a mismatch was found: the pointer into the answer and what differed. */
+typedef struct mismatch {
+  char where[512];
+  char what[512];
+} mismatch;
+
+static bool failf(mismatch *m, const char *where, const char *fmt, ...) {
+  snprintf(m->where, sizeof m->where, "%s", where[0] ? where : "(root)");
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(m->what, sizeof m->what, fmt, ap);
+  va_end(ap);
+  return false;
+}
+
+static bool match(json_t *exp, json_t *act, const char *where, double tol, mismatch *m);
+
+static bool is_matcher(json_t *exp) {
+  if (!json_is_object(exp) || json_object_size(exp) == 0)
+    return false;
+  const char *key;
+  json_t *v;
+  json_object_foreach(exp, key, v) {
+    (void)v;
+    if (key[0] != '$' && strcmp(key, "tolerance") != 0)
+      return false;
+  }
+  return json_object_get(exp, "tolerance") == NULL || json_object_size(exp) > 1;
+}
+
+static bool close_to(double e, double a, double tol) {
+  return fabs(a - e) <= tol * fabs(e) + 1e-15;
+}
+
+/* The number to order array element i by: the element or its member. */
+static bool order_key(json_t *arr, size_t i, const char *member, double *out) {
+  json_t *v = json_array_get(arr, i);
+  if (member[0])
+    v = json_object_get(v, member);
+  if (!json_is_number(v))
+    return false;
+  *out = json_number_value(v);
+  return true;
+}
+
+static bool match_matcher(json_t *exp, json_t *act, const char *where, double tol, mismatch *m) {
+  json_t *v;
+  if ((v = json_object_get(exp, "$contains"))) {
+    if (!json_is_string(act) || !strstr(json_string_value(act), json_string_value(v)))
+      return failf(m, where, "expected a string containing \"%s\", got %s", json_string_value(v),
+                   json_is_string(act) ? json_string_value(act) : "a non-string");
+  }
+  if ((v = json_object_get(exp, "$approx"))) {
+    double t = json_is_number(json_object_get(exp, "tolerance"))
+                   ? json_number_value(json_object_get(exp, "tolerance"))
+                   : tol;
+    if (!json_is_number(act) || !close_to(json_number_value(v), json_number_value(act), t))
+      return failf(m, where, "expected %.17g (tolerance %g), got %.17g", json_number_value(v), t,
+                   json_number_value(act));
+  }
+  if ((v = json_object_get(exp, "$range"))) {
+    double lo = json_number_value(json_array_get(v, 0)),
+           hi = json_number_value(json_array_get(v, 1));
+    double a = json_number_value(act);
+    if (!json_is_number(act) || a < lo || a > hi)
+      return failf(m, where, "expected a number in [%.17g, %.17g], got %.17g", lo, hi, a);
+  }
+  if ((v = json_object_get(exp, "$length"))) {
+    size_t len = json_is_object(act) ? json_object_size(act) : json_array_size(act);
+    if ((!json_is_array(act) && !json_is_object(act)) || len != (size_t)json_integer_value(v))
+      return failf(m, where, "expected %lld entries, got %zu", (long long)json_integer_value(v),
+                   len);
+  }
+  if ((v = json_object_get(exp, "$each"))) {
+    if (!json_is_array(act))
+      return failf(m, where, "expected an array");
+    for (size_t i = 0; i < json_array_size(act); i++) {
+      char w[512];
+      snprintf(w, sizeof w, "%s/%zu", where, i);
+      if (!match(v, json_array_get(act, i), w, tol, m))
+        return false;
+    }
+  }
+  static const char *const orders[] = {"$decreasing", "$increasing", "$nonincreasing"};
+  for (int o = 0; o < 3; o++) {
+    if (!(v = json_object_get(exp, orders[o])))
+      continue;
+    const char *member = json_string_value(v) ? json_string_value(v) : "";
+    if (!json_is_array(act))
+      return failf(m, where, "expected an array to be %s", orders[o] + 1);
+    for (size_t i = 1; i < json_array_size(act); i++) {
+      double a, b;
+      if (!order_key(act, i - 1, member, &a) || !order_key(act, i, member, &b))
+        return failf(m, where, "entry %zu has no number \"%s\"", i, member);
+      bool ok = o == 0 ? b < a : o == 1 ? b > a : b <= a;
+      if (!ok)
+        return failf(m, where, "not %s: entry %zu is %.17g after %.17g", orders[o] + 1, i, b, a);
+    }
+  }
+  return true;
+}
+
+static bool match(json_t *exp, json_t *act, const char *where, double tol, mismatch *m) {
+  if (is_matcher(exp))
+    return match_matcher(exp, act, where, tol, m);
+  if (!act)
+    return failf(m, where, "missing from the answer");
+  if (json_is_number(exp)) {
+    if (!json_is_number(act))
+      return failf(m, where, "expected a number, got another type");
+    if (!close_to(json_number_value(exp), json_number_value(act), tol))
+      return failf(m, where, "expected %.17g, got %.17g", json_number_value(exp),
+                   json_number_value(act));
+    return true;
+  }
+  if (json_is_object(exp)) {
+    if (!json_is_object(act))
+      return failf(m, where, "expected an object");
+    const char *key;
+    json_t *v;
+    json_object_foreach(exp, key, v) {
+      char w[512];
+      snprintf(w, sizeof w, "%s/%s", where, key);
+      if (!match(v, json_object_get(act, key), w, tol, m))
+        return false;
+    }
+    return true;
+  }
+  if (json_is_array(exp)) {
+    if (!json_is_array(act) || json_array_size(act) != json_array_size(exp))
+      return failf(m, where, "expected an array of %zu entries, got %zu", json_array_size(exp),
+                   json_array_size(act));
+    for (size_t i = 0; i < json_array_size(exp); i++) {
+      char w[512];
+      snprintf(w, sizeof w, "%s/%zu", where, i);
+      if (!match(json_array_get(exp, i), json_array_get(act, i), w, tol, m))
+        return false;
+    }
+    return true;
+  }
+  if (!json_equal(exp, act)) {
+    char *e = json_dumps(exp, JSON_ENCODE_ANY), *a = json_dumps(act, JSON_ENCODE_ANY);
+    failf(m, where, "expected %s, got %s", e ? e : "?", a ? a : "?");
+    free(e);
+    free(a);
+    return false;
+  }
+  return true;
+}
+
+/* Checks the RFC 9457 shape of a problem answer. */
+static bool check_problem(json_t *body, int status, mismatch *m) {
+  const char *type = json_string_value(json_object_get(body, "type"));
+  if (!type || strncmp(type, "tag:nashgrid,2026:problem/", 26) != 0)
+    return failf(m, "/type", "not a nashgrid problem type");
+  if (!json_is_string(json_object_get(body, "title")) ||
+      !json_is_string(json_object_get(body, "detail")))
+    return failf(m, "", "a problem needs a title and a detail");
+  if (json_integer_value(json_object_get(body, "status")) != status)
+    return failf(m, "/status", "problem status differs from the HTTP status %d", status);
+  json_t *errors = json_object_get(body, "errors");
+  if (!json_is_array(errors))
+    return failf(m, "/errors", "a problem needs an errors list");
+  for (size_t i = 0; i < json_array_size(errors); i++) {
+    json_t *e = json_array_get(errors, i);
+    if (!json_is_string(json_object_get(e, "pointer")) ||
+        !json_is_string(json_object_get(e, "message")))
+      return failf(m, "/errors", "entry %zu lacks pointer or message", i);
+  }
+  return true;
+}
+
+static void run_case(void **state) {
+  const test_case *tc = *state;
+  json_error_t jerr;
+  json_t *c = json_load_file(tc->path, JSON_REJECT_DUPLICATES, &jerr);
+  if (!c)
+    fail_msg("%s: cannot parse the case file: line %d: %s", tc->name, jerr.line, jerr.text);
+  const char *endpoint = json_string_value(json_object_get(c, "endpoint"));
+  if (!endpoint)
+    fail_msg("%s: the case has no endpoint", tc->name);
+  ng_api_handler handler = handler_of(endpoint);
+  if (!handler) {
+    printf("skip %s: no handler for endpoint \"%s\" is linked yet\n", tc->name, endpoint);
+    json_decref(c);
+    skip();
+  }
+  ng_api_config cfg;
+  ng_api_config_init(&cfg);
+  ng_api_response out = {0, false, NULL};
+  json_t *text = json_object_get(c, "request_text");
+  if (json_is_string(text))
+    ng_api_handle_body(handler, json_string_value(text), json_string_length(text), &cfg, &out);
+  else
+    handler(json_object_get(c, "request"), &cfg, &out);
+
+  int status = (int)json_integer_value(json_object_get(c, "status"));
+  double tol = json_is_number(json_object_get(c, "tolerance"))
+                   ? json_number_value(json_object_get(c, "tolerance"))
+                   : 1e-9;
+  const char *content = json_string_value(json_object_get(c, "content"));
+  const char *pointer = json_string_value(json_object_get(c, "pointer"));
+  mismatch m = {"", ""};
+  bool ok = true;
+  char *dump = out.body ? json_dumps(out.body, JSON_COMPACT) : NULL;
+  if (out.status != status) {
+    ok = failf(&m, "", "status %d, expected %d", out.status, status);
+  } else if (!out.body) {
+    ok = failf(&m, "", "no body");
+  } else if ((status >= 400 || (content && strcmp(content, "problem") == 0)) &&
+             (!out.problem || !check_problem(out.body, status, &m))) {
+    if (!out.problem)
+      failf(&m, "", "expected a problem+json answer");
+    ok = false;
+  } else if (pointer) {
+    json_t *errors = json_object_get(out.body, "errors");
+    bool found = false;
+    for (size_t i = 0; i < json_array_size(errors) && !found; i++) {
+      const char *ep = json_string_value(json_object_get(json_array_get(errors, i), "pointer"));
+      found = ep && strcmp(ep, pointer) == 0;
+    }
+    if (!found)
+      ok = failf(&m, "/errors", "no error with pointer \"%s\"", pointer);
+  }
+  json_t *expect = json_object_get(c, "expect");
+  if (ok && expect)
+    ok = match(expect, out.body, "", tol, &m);
+  if (ok) {
+    printf("ok   %s\n", tc->name);
+  } else {
+    printf("FAIL %s: at %s: %s\n     answer: %.2000s\n", tc->name, m.where, m.what,
+           dump ? dump : "(none)");
+  }
+  free(dump);
+  ng_api_response_clear(&out);
+  json_decref(c);
+  if (!ok)
+    fail_msg("case %s failed", tc->name);
+}
+
+static int name_cmp(const void *a, const void *b) {
+  return strcmp(((const test_case *)a)->name, ((const test_case *)b)->name);
+}
+
+int main(int argc, char **argv) {
+  if (argc < 2) {
+    fprintf(stderr, "usage: %s CASES_DIR\n", argv[0]);
+    return 2;
+  }
+  DIR *dir = opendir(argv[1]);
+  if (!dir) {
+    fprintf(stderr, "%s: cannot open %s\n", argv[0], argv[1]);
+    return 2;
+  }
+  size_t n = 0, cap = 0;
+  test_case *cases = NULL;
+  struct dirent *e;
+  while ((e = readdir(dir))) {
+    size_t len = strlen(e->d_name);
+    if (len < 6 || strcmp(e->d_name + len - 5, ".json") != 0 || len - 5 >= sizeof cases->name)
+      continue;
+    if (n == cap) {
+      cap = cap ? 2 * cap : 64;
+      test_case *grown = realloc(cases, cap * sizeof *cases);
+      if (!grown) {
+        fprintf(stderr, "out of memory\n");
+        return 2;
+      }
+      cases = grown;
+    }
+    snprintf(cases[n].name, sizeof cases[n].name, "%.*s", (int)(len - 5), e->d_name);
+    snprintf(cases[n].path, sizeof cases[n].path, "%s/%s", argv[1], e->d_name);
+    n++;
+  }
+  closedir(dir);
+  if (n == 0) {
+    fprintf(stderr, "%s: no cases in %s\n", argv[0], argv[1]);
+    return 2;
+  }
+  qsort(cases, n, sizeof *cases, name_cmp);
+  struct CMUnitTest *tests = calloc(n, sizeof *tests);
+  if (!tests)
+    return 2;
+  for (size_t i = 0; i < n; i++) {
+    tests[i].name = cases[i].name;
+    tests[i].test_func = run_case;
+    tests[i].initial_state = &cases[i];
+  }
+  int rc = _cmocka_run_group_tests("api_cases", tests, n, NULL, NULL);
+  free(tests);
+  free(cases);
+  return rc;
+}
