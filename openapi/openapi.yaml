@@ -1,0 +1,871 @@
+openapi: 3.1.0
+info:
+  title: nashgrid
+  version: 0.1.0
+  summary: Exact equilibria of the gas-power-water security game.
+  description: |
+    nashgrid computes exact mixed equilibria of the zero-sum game between an attacker, who alters
+    up to K states of an interdependent gas-power-water system to raise the power-generation cost,
+    and the operator, who allocates communication connections over the subsystems' attack-detection
+    filters (an attack on a state of subsystem i is detected after T / m_i seconds).
+
+    A request gives a network (a descriptor model `E x' = A x + b v`, a component network that the
+    service linearises and assembles, or the name of an embedded example) and the game parameters.
+    The answer holds both players' mixed strategies, the value (expected cost deviation) and a
+    certificate: `lower` is the attacker mixture's payoff against the defender's best response,
+    `upper` the defender mixture's payoff against the attacker's best response, both computed by
+    exact best-response oracles; `exact` is true only when the relative gap is at most 1e-9.
+
+    Choices where the design is silent:
+    - 400 answers malformed JSON and members of the wrong JSON type; 422 answers well-typed values
+      that are invalid (out of range, unknown names, inconsistent sizes, singular models).
+    - Unknown members are rejected everywhere in requests (422 would hide typos otherwise: 400 with
+      the member's pointer).
+    - Counts of pure strategies are JSON numbers while they are at most 2^53 and decimal strings
+      beyond.
+    - Strategies are sorted by decreasing probability, ties by name, so equal requests give equal
+      answers (apart from `solver.elapsed_ms`).
+    - Errors are `application/problem+json` (RFC 9457) with an `errors` list of JSON pointers
+      (RFC 6901) into the request.
+  license:
+    name: MIT
+    identifier: MIT
+servers:
+  - url: /
+    description: The daemon that serves this document (scripts/run listens on port 8080).
+security:
+  - {}
+  - bearerAuth: []
+tags:
+  - name: games
+    description: Solving security games and matrix games.
+  - name: models
+    description: Assembling and simulating networks.
+  - name: operations
+    description: Health, readiness, metrics and metadata.
+paths:
+  /v1/solve:
+    post:
+      tags: [games]
+      operationId: solve
+      summary: Solve the security game on a network.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/SolveRequest' }
+            examples:
+              city:
+                summary: The embedded example city, the paper's Sec. V setting.
+                value:
+                  network: { example: city }
+                  game: { max_attacked_states: 5, window_s: 5, connections: 1200, allocation_quantum: 100 }
+      responses:
+        '200':
+          description: A certified equilibrium.
+          headers: { X-Request-Id: { $ref: '#/components/headers/X-Request-Id' } }
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/SolveResponse' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '413': { $ref: '#/components/responses/TooLarge' }
+        '422': { $ref: '#/components/responses/Unprocessable' }
+        '500': { $ref: '#/components/responses/Internal' }
+        '503': { $ref: '#/components/responses/Overloaded' }
+        '504': { $ref: '#/components/responses/Timeout' }
+  /v1/matrix-games/solve:
+    post:
+      tags: [games]
+      operationId: solveMatrixGame
+      summary: Solve a two-player zero-sum matrix game (the row player maximises).
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/MatrixGameRequest' }
+            examples:
+              simple:
+                value: { payoffs: [[2, 0], [0, 1]] }
+      responses:
+        '200':
+          description: The value and both players' optimal mixtures, certified.
+          headers: { X-Request-Id: { $ref: '#/components/headers/X-Request-Id' } }
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/MatrixGameResponse' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '413': { $ref: '#/components/responses/TooLarge' }
+        '422': { $ref: '#/components/responses/Unprocessable' }
+        '500': { $ref: '#/components/responses/Internal' }
+        '503': { $ref: '#/components/responses/Overloaded' }
+        '504': { $ref: '#/components/responses/Timeout' }
+  /v1/models/assemble:
+    post:
+      tags: [models]
+      operationId: assembleModel
+      summary: Linearise and assemble a component network into its descriptor model.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/AssembleRequest' }
+      responses:
+        '200':
+          description: The assembled descriptor model.
+          headers: { X-Request-Id: { $ref: '#/components/headers/X-Request-Id' } }
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/AssembleResponse' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '413': { $ref: '#/components/responses/TooLarge' }
+        '422': { $ref: '#/components/responses/Unprocessable' }
+        '503': { $ref: '#/components/responses/Overloaded' }
+  /v1/simulate:
+    post:
+      tags: [models]
+      operationId: simulate
+      summary: Time series of the cost deviation under an attack held over [start_s, end_s] (no detection).
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/SimulateRequest' }
+      responses:
+        '200':
+          description: Sampled time series.
+          headers: { X-Request-Id: { $ref: '#/components/headers/X-Request-Id' } }
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/SimulateResponse' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '413': { $ref: '#/components/responses/TooLarge' }
+        '422': { $ref: '#/components/responses/Unprocessable' }
+        '503': { $ref: '#/components/responses/Overloaded' }
+  /v1/sweeps:
+    post:
+      tags: [games]
+      operationId: sweep
+      summary: Solve one base request for each value of one varied field (paper Fig. 3).
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/SweepRequest' }
+      responses:
+        '200':
+          description: One solution per value.
+          headers: { X-Request-Id: { $ref: '#/components/headers/X-Request-Id' } }
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/SweepResponse' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '413': { $ref: '#/components/responses/TooLarge' }
+        '422': { $ref: '#/components/responses/Unprocessable' }
+        '503': { $ref: '#/components/responses/Overloaded' }
+        '504': { $ref: '#/components/responses/Timeout' }
+  /v1/examples:
+    get:
+      tags: [models]
+      operationId: listExamples
+      summary: The embedded example requests.
+      responses:
+        '200':
+          description: Names and descriptions.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/ExampleList' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+  /v1/examples/{name}:
+    get:
+      tags: [models]
+      operationId: getExample
+      summary: One embedded example request, ready to post.
+      parameters:
+        - name: name
+          in: path
+          required: true
+          schema: { type: string }
+      responses:
+        '200':
+          description: The example request.
+          content:
+            application/json:
+              schema: { type: object }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+  /healthz:
+    get:
+      tags: [operations]
+      operationId: health
+      summary: Liveness; answered even while solves run.
+      security: []
+      responses:
+        '200':
+          description: Alive.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Health' }
+  /readyz:
+    get:
+      tags: [operations]
+      operationId: ready
+      summary: Readiness; 503 while the daemon drains on shutdown.
+      security: []
+      responses:
+        '200':
+          description: Ready.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Health' }
+        '503':
+          description: Draining.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Health' }
+  /metrics:
+    get:
+      tags: [operations]
+      operationId: metrics
+      summary: Prometheus text exposition (requests by route and status, solve-time histogram, in-flight solves).
+      responses:
+        '200':
+          description: Metrics.
+          content:
+            text/plain:
+              schema: { type: string }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+  /openapi.json:
+    get:
+      tags: [operations]
+      operationId: openapi
+      summary: This document, as JSON.
+      responses:
+        '200':
+          description: The OpenAPI document.
+          content:
+            application/json:
+              schema: { type: object }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+  /version:
+    get:
+      tags: [operations]
+      operationId: version
+      summary: Version of the service and of the libraries it uses.
+      responses:
+        '200':
+          description: Versions.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Version' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+components:
+  headers:
+    X-Request-Id:
+      description: The request id the client sent (when it is at most 64 characters of [A-Za-z0-9._-]) or one the service generated.
+      schema: { type: string }
+  securitySchemes:
+    bearerAuth:
+      type: http
+      scheme: bearer
+      description: Only when the daemon is started with a token (--token-file or NASHGRID_TOKEN); /healthz and /readyz stay open.
+  responses:
+    Unauthorized:
+      description: A token is configured and the request has none or a wrong one.
+      headers:
+        WWW-Authenticate:
+          schema: { type: string }
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
+    BadRequest:
+      description: Malformed JSON, a member of the wrong type, an unknown member, a duplicate key.
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
+    TooLarge:
+      description: The body exceeds the configured limit.
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
+    Unprocessable:
+      description: Well-formed but invalid (out of range, unknown names, singular model, too large a game for the method).
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
+    NotFound:
+      description: No such route or example.
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
+    Internal:
+      description: A numerical failure the service could not recover from.
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
+    Overloaded:
+      description: All workers busy and the queue full; retry after the Retry-After seconds.
+      headers:
+        Retry-After:
+          schema: { type: integer }
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
+    Timeout:
+      description: The deadline passed with no answer at all (an answer with bounds is a 200 marked not exact).
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
+  schemas:
+    Problem:
+      type: object
+      description: RFC 9457 problem details.
+      required: [type, title, status]
+      properties:
+        type: { type: string }
+        title: { type: string }
+        status: { type: integer, minimum: 400, maximum: 599 }
+        detail: { type: string }
+        errors:
+          type: array
+          items:
+            type: object
+            required: [pointer, message]
+            properties:
+              pointer: { type: string, description: 'JSON pointer (RFC 6901) into the request; empty for the whole body.' }
+              message: { type: string }
+    Infrastructure:
+      type: string
+      enum: [power, gas, water]
+    Network:
+      description: Exactly one of a descriptor model, a component network or an embedded example.
+      oneOf:
+        - type: object
+          required: [descriptor]
+          additionalProperties: false
+          properties:
+            descriptor: { $ref: '#/components/schemas/Descriptor' }
+        - type: object
+          required: [components]
+          additionalProperties: false
+          properties:
+            components: { $ref: '#/components/schemas/Components' }
+        - type: object
+          required: [example]
+          additionalProperties: false
+          properties:
+            example: { type: string, examples: [city] }
+    Descriptor:
+      type: object
+      description: |
+        The linear descriptor model E x' = A x + b v: E diagonal (a state is differential when
+        E_ii != 0, algebraic otherwise), A dense. The algebraic block must be nonsingular
+        (index 1; refused when its reciprocal condition number is below 1e-12). Subsystems are the
+        distinct subsystem names in order of first appearance.
+      required: [states, E, A]
+      additionalProperties: false
+      properties:
+        states:
+          type: array
+          minItems: 1
+          items:
+            type: object
+            required: [name, subsystem, infrastructure]
+            additionalProperties: false
+            properties:
+              name: { type: string, minLength: 1, maxLength: 63 }
+              subsystem: { type: string, minLength: 1, maxLength: 63 }
+              infrastructure: { $ref: '#/components/schemas/Infrastructure' }
+              cost_weight: { type: number, default: 0 }
+              attackable: { type: boolean, description: 'Default: true for differential states, false for algebraic ones.' }
+        E:
+          type: array
+          description: The diagonal of E, one entry per state.
+          items: { type: number }
+        A:
+          type: array
+          description: Rows of A (n x n).
+          items:
+            type: array
+            items: { type: number }
+    Components:
+      type: object
+      description: |
+        A component network, linearised at its operating point (all quantities are deviations)
+        and assembled into a descriptor model. State names: `delta.<generator>`,
+        `omega.<generator>`, `theta.<bus>`, `head.<gas or water node>`. Differential states:
+        generator angles and speeds, gas storage and water tank heads; algebraic: bus angles and
+        junction heads. Junction heads may be omitted: the steady state is then solved by damped
+        Newton on the nonlinear flow laws. Flows on pipes and compressors are positive from `from`
+        to `to`. A generator's internal node joins its bus with susceptance 1/reactance; a grid
+        tie adds its susceptance to its bus's diagonal.
+      required: [power]
+      additionalProperties: false
+      properties:
+        power:
+          type: object
+          required: [buses, generators, lines]
+          additionalProperties: false
+          properties:
+            buses:
+              type: array
+              items:
+                type: object
+                required: [id, subsystem]
+                additionalProperties: false
+                properties:
+                  id: { type: string }
+                  subsystem: { type: string }
+            generators:
+              type: array
+              items:
+                type: object
+                required: [id, bus, inertia, damping, reactance, cost_angle, cost_speed]
+                additionalProperties: false
+                properties:
+                  id: { type: string }
+                  bus: { type: string }
+                  inertia: { type: number, exclusiveMinimum: 0 }
+                  damping: { type: number, minimum: 0 }
+                  reactance: { type: number, exclusiveMinimum: 0 }
+                  cost_angle: { type: number, description: 'Cost weight of the angle state.' }
+                  cost_speed: { type: number, description: 'Cost weight of the speed state.' }
+                  gas:
+                    type: object
+                    description: 'Gas-fired: draws intake * dh at the node, dPm += heat_rate * intake * dh.'
+                    required: [node, intake, heat_rate]
+                    additionalProperties: false
+                    properties:
+                      node: { type: string }
+                      intake: { type: number }
+                      heat_rate: { type: number }
+                  water:
+                    type: object
+                    description: 'Cooling water: draws intake * dh at the node, dPm += power_per_flow * intake * dh.'
+                    required: [node, intake, power_per_flow]
+                    additionalProperties: false
+                    properties:
+                      node: { type: string }
+                      intake: { type: number }
+                      power_per_flow: { type: number }
+            lines:
+              type: array
+              items:
+                type: object
+                required: [from, to, susceptance]
+                additionalProperties: false
+                properties:
+                  from: { type: string }
+                  to: { type: string }
+                  susceptance: { type: number, exclusiveMinimum: 0 }
+            grid_ties:
+              type: array
+              items:
+                type: object
+                required: [bus, susceptance]
+                additionalProperties: false
+                properties:
+                  bus: { type: string }
+                  susceptance: { type: number, exclusiveMinimum: 0 }
+        gas:
+          type: object
+          required: [nodes]
+          additionalProperties: false
+          properties:
+            nodes:
+              type: array
+              items:
+                type: object
+                required: [id, kind, subsystem]
+                additionalProperties: false
+                properties:
+                  id: { type: string }
+                  kind: { type: string, enum: [source, storage, junction] }
+                  head: { type: number, description: 'Required for sources and storages; optional for junctions.' }
+                  capacity: { type: number, exclusiveMinimum: 0, description: 'Storage charging ratio R (storages only).' }
+                  subsystem: { type: string }
+                  demand: { type: number, default: 0 }
+            pipes:
+              type: array
+              items:
+                type: object
+                description: 'Q = sgn C sqrt|h_from^2 - h_to^2|.'
+                required: [from, to, coefficient]
+                additionalProperties: false
+                properties:
+                  from: { type: string }
+                  to: { type: string }
+                  coefficient: { type: number, exclusiveMinimum: 0 }
+            compressors:
+              type: array
+              items:
+                type: object
+                description: 'Q = sgn P / (k2 - k1 r^alpha), r = max(h)/min(h); an electric load power_per_flow * dQ at its bus.'
+                required: [from, to, power, k1, k2, alpha, bus]
+                additionalProperties: false
+                properties:
+                  from: { type: string }
+                  to: { type: string }
+                  power: { type: number }
+                  k1: { type: number }
+                  k2: { type: number }
+                  alpha: { type: number }
+                  bus: { type: string }
+                  power_per_flow: { type: number, description: 'Default k2 - k1 r0^alpha.' }
+        water:
+          type: object
+          required: [nodes]
+          additionalProperties: false
+          properties:
+            nodes:
+              type: array
+              items:
+                type: object
+                required: [id, kind, subsystem]
+                additionalProperties: false
+                properties:
+                  id: { type: string }
+                  kind: { type: string, enum: [reservoir, tank, junction] }
+                  head: { type: number }
+                  capacity: { type: number, exclusiveMinimum: 0 }
+                  subsystem: { type: string }
+                  demand: { type: number, default: 0 }
+            pipes:
+              type: array
+              items:
+                type: object
+                description: 'Q = sgn C |h_from - h_to|^exponent.'
+                required: [from, to, coefficient]
+                additionalProperties: false
+                properties:
+                  from: { type: string }
+                  to: { type: string }
+                  coefficient: { type: number, exclusiveMinimum: 0 }
+                  exponent: { type: number, exclusiveMinimum: 0, default: 0.5405405405405405 }
+            treatment_plants:
+              type: array
+              items:
+                type: object
+                description: 'Draws intake * dh at its node; an electric load power_per_flow * intake * dh at its bus.'
+                required: [id, node, intake, bus, power_per_flow]
+                additionalProperties: false
+                properties:
+                  id: { type: string }
+                  node: { type: string }
+                  intake: { type: number }
+                  bus: { type: string }
+                  power_per_flow: { type: number }
+        nominal_cost:
+          type: number
+          exclusiveMinimum: 0
+          description: Nominal power-generation cost; lets answers give deviations in percent.
+    Game:
+      type: object
+      additionalProperties: false
+      properties:
+        max_attacked_states: { type: integer, minimum: 1, default: 5, description: 'K: most states attacked together.' }
+        window_s: { type: number, exclusiveMinimum: 0, default: 5, description: 'T: the monitoring window.' }
+        connections: { type: integer, minimum: 1, default: 12, description: 'B: connections per window (the paper''s T M).' }
+        allocation_quantum: { type: integer, minimum: 1, default: 1, description: 'q: allocations are multiples of q, each at least q.' }
+        impact: { type: string, enum: [separable, signed, joint], default: separable }
+        attack_magnitude: { type: number, exclusiveMinimum: 0, default: 1 }
+        attackable_states:
+          type: array
+          description: 'State names the attacker may target (default: the model''s attackable states).'
+          items: { type: string }
+        defended_subsystems:
+          type: array
+          description: 'Subsystems that may receive more than the quantum (default: all).'
+          items: { type: string }
+    Solver:
+      type: object
+      additionalProperties: false
+      properties:
+        method: { type: string, enum: [auto, matrix-lp, compact-lp, fictitious-play], default: auto }
+        tolerance: { type: number, exclusiveMinimum: 0, default: 1.0e-9, description: 'Relative gap at which fictitious play stops.' }
+        time_limit_s: { type: number, exclusiveMinimum: 0, default: 10, description: 'Capped by the server''s maximum.' }
+        max_iterations: { type: integer, minimum: 1, default: 100000 }
+    SolveRequest:
+      type: object
+      required: [network]
+      additionalProperties: false
+      properties:
+        network: { $ref: '#/components/schemas/Network' }
+        game: { $ref: '#/components/schemas/Game' }
+        solver: { $ref: '#/components/schemas/Solver' }
+        report:
+          type: object
+          additionalProperties: false
+          properties:
+            baselines:
+              description: true (default) for every cheap baseline, false for none, or a list.
+              oneOf:
+                - type: boolean
+                - type: array
+                  items: { type: string, enum: [equal_allocation, defend_power_only, attack_power_only] }
+    Certificate:
+      type: object
+      required: [lower, upper, gap, exact]
+      properties:
+        lower: { type: number }
+        upper: { type: number }
+        gap: { type: number, minimum: 0 }
+        exact: { type: boolean }
+    Count:
+      description: A number of pure strategies; a decimal string when beyond 2^53.
+      oneOf:
+        - type: integer
+          minimum: 0
+        - type: string
+          pattern: '^[0-9]+$'
+    SolveResponse:
+      type: object
+      required: [value, certificate, attacker, defender, game, solver, model]
+      properties:
+        value: { type: number, description: Expected cost deviation at equilibrium. }
+        value_percent: { type: number, description: 'value / nominal_cost * 100, when nominal_cost is known.' }
+        certificate: { $ref: '#/components/schemas/Certificate' }
+        attacker:
+          type: object
+          required: [strategies, marginals]
+          properties:
+            strategies:
+              type: array
+              items:
+                type: object
+                required: [states, probability]
+                properties:
+                  states: { type: array, items: { type: string } }
+                  probability: { type: number, minimum: 0, maximum: 1 }
+            marginals:
+              type: array
+              items:
+                type: object
+                required: [state, probability]
+                properties:
+                  state: { type: string }
+                  probability: { type: number, minimum: 0, maximum: 1 }
+        defender:
+          type: object
+          required: [strategies, expected_connections]
+          properties:
+            strategies:
+              type: array
+              items:
+                type: object
+                required: [allocation, probability]
+                properties:
+                  allocation:
+                    type: object
+                    additionalProperties: { type: integer, minimum: 1 }
+                  probability: { type: number, minimum: 0, maximum: 1 }
+            expected_connections:
+              type: array
+              items:
+                type: object
+                required: [subsystem, connections]
+                properties:
+                  subsystem: { type: string }
+                  connections: { type: number, minimum: 0 }
+        baselines:
+          type: object
+          properties:
+            equal_allocation:
+              type: object
+              required: [attacker_equilibrium, attacker_best_response, best_response_states]
+              properties:
+                attacker_equilibrium: { type: number, description: 'Equal allocation (tau = T N / B) against the attacker''s equilibrium mixture.' }
+                attacker_best_response: { type: number, description: 'Equal allocation against the attacker''s best response.' }
+                best_response_states: { type: array, items: { type: string } }
+            defend_power_only: { $ref: '#/components/schemas/RestrictedValue' }
+            attack_power_only: { $ref: '#/components/schemas/RestrictedValue' }
+        game:
+          type: object
+          required: [attacker_strategies, defender_strategies]
+          properties:
+            attacker_strategies: { $ref: '#/components/schemas/Count' }
+            defender_strategies: { $ref: '#/components/schemas/Count' }
+        solver: { $ref: '#/components/schemas/SolverReport' }
+        model: { $ref: '#/components/schemas/ModelSummary' }
+        diagnostics: { type: object }
+    RestrictedValue:
+      description: Value of a restricted game (paper Sec. V).
+      type: object
+      required: [value, exact]
+      properties:
+        value: { type: number }
+        exact: { type: boolean }
+    SolverReport:
+      type: object
+      required: [method, fallback, iterations, elapsed_ms]
+      properties:
+        method: { type: string, enum: [matrix-lp, compact-lp, fictitious-play] }
+        fallback: { type: boolean }
+        fallback_reason: { type: string }
+        iterations: { type: integer, minimum: 0 }
+        elapsed_ms: { type: number, minimum: 0 }
+    ModelSummary:
+      type: object
+      required: [states, differential, algebraic, spectral_abscissa, stable]
+      properties:
+        states: { type: integer, minimum: 1 }
+        differential: { type: integer, minimum: 0 }
+        algebraic: { type: integer, minimum: 0 }
+        spectral_abscissa: { type: [number, 'null'], description: 'Null when the model has no differential state.' }
+        stable: { type: boolean }
+    MatrixGameRequest:
+      type: object
+      description: Exactly one of payoffs (the row player maximises) and nfg (a two-player zero-sum Gambit strategic-form file, payoff or outcome version).
+      additionalProperties: false
+      properties:
+        payoffs:
+          type: array
+          minItems: 1
+          items:
+            type: array
+            minItems: 1
+            items: { type: number }
+        nfg: { type: string }
+        solver:
+          type: object
+          additionalProperties: false
+          properties:
+            time_limit_s: { type: number, exclusiveMinimum: 0 }
+      oneOf:
+        - required: [payoffs]
+        - required: [nfg]
+    MatrixGameResponse:
+      type: object
+      required: [value, row_strategy, column_strategy, certificate, solver]
+      properties:
+        value: { type: number }
+        row_strategy: { type: array, items: { type: number, minimum: 0, maximum: 1 } }
+        column_strategy: { type: array, items: { type: number, minimum: 0, maximum: 1 } }
+        row_labels: { type: array, items: { type: string } }
+        column_labels: { type: array, items: { type: string } }
+        certificate: { $ref: '#/components/schemas/Certificate' }
+        solver: { $ref: '#/components/schemas/SolverReport' }
+    AssembleRequest:
+      type: object
+      required: [network]
+      additionalProperties: false
+      properties:
+        network: { $ref: '#/components/schemas/Network' }
+    AssembleResponse:
+      type: object
+      required: [states, E, A, subsystems]
+      properties:
+        states:
+          type: array
+          items:
+            type: object
+            required: [name, subsystem, infrastructure, cost_weight, attackable]
+            properties:
+              name: { type: string }
+              subsystem: { type: string }
+              infrastructure: { $ref: '#/components/schemas/Infrastructure' }
+              cost_weight: { type: number }
+              attackable: { type: boolean }
+        E: { type: array, items: { type: number } }
+        A: { type: array, items: { type: array, items: { type: number } } }
+        subsystems:
+          type: array
+          items:
+            type: object
+            required: [name, infrastructure]
+            properties:
+              name: { type: string }
+              infrastructure: { $ref: '#/components/schemas/Infrastructure' }
+        diagnostics: { type: object }
+    SimulateRequest:
+      type: object
+      required: [network, attack]
+      additionalProperties: false
+      properties:
+        network: { $ref: '#/components/schemas/Network' }
+        attack:
+          type: object
+          required: [states]
+          additionalProperties: false
+          properties:
+            states: { type: array, minItems: 1, items: { type: string } }
+            magnitude: { type: number, default: 1 }
+            magnitudes: { type: array, items: { type: number } }
+            start_s: { type: number, minimum: 0, default: 0 }
+            end_s: { type: number, minimum: 0 }
+        horizon_s: { type: number, exclusiveMinimum: 0 }
+        step_s: { type: number, exclusiveMinimum: 0 }
+        samples: { type: integer, minimum: 2 }
+        outputs: { type: array, items: { type: string }, description: State names whose series to return. }
+    SimulateResponse:
+      type: object
+      required: [times_s, cost_deviation, cost_deviation_abs, states]
+      properties:
+        times_s: { type: array, items: { type: number } }
+        cost_deviation: { type: array, items: { type: number }, description: 'sum_i c_i x_i(t).' }
+        cost_deviation_abs: { type: array, items: { type: number }, description: 'sum_i c_i |x_i(t)|.' }
+        cost_deviation_percent: { type: array, items: { type: number } }
+        states:
+          type: array
+          items:
+            type: object
+            required: [name, values]
+            properties:
+              name: { type: string }
+              values: { type: array, items: { type: number } }
+    SweepRequest:
+      type: object
+      required: [base, vary]
+      additionalProperties: false
+      properties:
+        base: { $ref: '#/components/schemas/SolveRequest' }
+        vary:
+          type: object
+          required: [field, values]
+          additionalProperties: false
+          properties:
+            field: { type: string, examples: [game.connections, game.max_attacked_states] }
+            values: { type: array, minItems: 1 }
+    SweepResponse:
+      type: object
+      required: [field, results]
+      properties:
+        field: { type: string }
+        results:
+          type: array
+          items:
+            type: object
+            required: [value, certificate]
+            properties:
+              value: { type: number }
+              certificate: { $ref: '#/components/schemas/Certificate' }
+              baselines: { type: object }
+    ExampleList:
+      type: object
+      required: [examples]
+      properties:
+        examples:
+          type: array
+          items:
+            type: object
+            required: [name, description]
+            properties:
+              name: { type: string }
+              description: { type: string }
+    Health:
+      type: object
+      required: [status]
+      properties:
+        status: { type: string, enum: [ok, ready, draining] }
+    Version:
+      type: object
+      required: [version]
+      properties:
+        version: { type: string }
+        glpk: { type: string }
+        jansson: { type: string }
+        microhttpd: { type: string }
