@@ -1,0 +1,1 @@
+# libFuzzer harnesses (configure with -DNG_FUZZ=ON and CC=clang)
