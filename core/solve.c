@@ -367,6 +367,8 @@ int ng_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s, ng_err
   ng_error attempt;
   ng_error_init(&attempt);
   bool lp_method = method == NG_METHOD_MATRIX_LP || method == NG_METHOD_COMPACT_LP;
+  /* With fallback allowed an LP gets three quarters of the time: the rest is the fallback's. */
+  double lp_share = p->allow_fallback ? 0.75 : 1.0;
   if (remaining(deadline) <= 0.0) {
     rc = ng_error_set(&attempt, NG_ETIMEOUT, "/solver/time_limit_s",
                       "the time limit of %g s passed before %s could start", p->time_limit_s,
@@ -374,10 +376,10 @@ int ng_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s, ng_err
   } else if (method == NG_METHOD_MATRIX_LP) {
     rc = ng_payoff_matrix_build(g, p->matrix_limit_bytes, remaining(deadline), &pm, &attempt);
     if (rc == NG_OK)
-      rc = run_matrix_lp(g, &pm, deadline, s, &attempt);
+      rc = run_matrix_lp(g, &pm, ng_clock_s() + lp_share * remaining(deadline), s, &attempt);
   } else if (method == NG_METHOD_COMPACT_LP) {
     ng_solver_params cp = *p;
-    cp.time_limit_s = remaining(deadline);
+    cp.time_limit_s = lp_share * remaining(deadline);
     rc = cp.time_limit_s > 0.0 ? ng_compact_solve(g, &cp, s, &attempt)
                                : ng_error_set(&attempt, NG_ETIMEOUT, "/solver/time_limit_s",
                                               "the time limit passed before compact-lp started");

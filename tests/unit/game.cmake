@@ -1,2 +1,3 @@
 # game unit tests: counts and enumeration, solve dispatch and certificates, fictitious play, baselines
 ng_add_unit_test(test_game unit/test_game.c)
+ng_add_unit_test(test_solve unit/test_solve.c)

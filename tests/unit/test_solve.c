@@ -1,0 +1,326 @@
+/* test_solve.c: ng_solve's methods agree, every answer certifies, errors and fallback behave. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "descriptor.h"
+#include "enumerate.h"
+#include "game.h"
+#include "model.h"
+#include "solve.h"
+
+/* Deterministic uniform [0, 1) from a 64-bit LCG (independent of rand()). */
+static double uniform(uint64_t *s) {
+  *s = *s * 6364136223846793005ull + 1442695040888963407ull;
+  return (double)(*s >> 11) / 9007199254740992.0;
+}
+
+/* A synthetic game without a model: n targets round-robin over N subsystems. Separable: damage
+ * w_j h_j(l) decreasing in the level; signed: some targets have negative damage. */
+static void synthetic_game(ng_game *g, size_t n, size_t N, size_t K, long B, ng_impact impact,
+                           uint64_t seed) {
+  memset(g, 0, sizeof *g);
+  g->n_targets = n;
+  g->n_subsystems = N;
+  g->K = K < n ? K : n;
+  g->B = B;
+  g->q = 1;
+  g->window_s = 5.0;
+  g->impact = impact;
+  g->n_levels = (size_t)B - (N - 1);
+  g->target_state = calloc(n, sizeof *g->target_state);
+  g->target_subsystem = calloc(n, sizeof *g->target_subsystem);
+  g->magnitude = calloc(n, sizeof *g->magnitude);
+  g->defended = calloc(N, sizeof *g->defended);
+  g->damage = calloc(n * g->n_levels, sizeof *g->damage);
+  assert_non_null(g->damage);
+  for (size_t j = 0; j < n; j++) {
+    g->target_state[j] = j;
+    g->target_subsystem[j] = j % N;
+    g->magnitude[j] = 1.0;
+  }
+  for (size_t i = 0; i < N; i++)
+    g->defended[i] = true;
+  for (size_t j = 0; j < n; j++) {
+    double w = 0.2 + uniform(&seed), rate = 0.3 + uniform(&seed);
+    double sign = impact == NG_IMPACT_SIGNED && uniform(&seed) < 0.3 ? -1.0 : 1.0;
+    for (size_t l = 0; l < g->n_levels; l++) /* 1 - exp(-rate tau), tau = T / (l + 1) */
+      g->damage[j * g->n_levels + l] = sign * w * (1.0 - exp(-rate * 5.0 / (double)(l + 1)));
+  }
+}
+
+static double rel_diff(double a, double b) {
+  return fabs(a - b) / fmax(fmax(fabs(a), fabs(b)), 1e-300);
+}
+
+/* Independent certificate from the full payoff matrix: upper = max_r (P p_def)_r, lower =
+ * min_c (p_att^T P)_c, mixtures matched to rows/columns by ng_game_payoff sums. */
+static void matrix_certificate(const ng_game *g, const ng_solution *s, double *lower,
+                               double *upper) {
+  ng_payoff_matrix pm;
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_payoff_matrix_build(g, (size_t)512 << 20, 0.0, &pm, &err), NG_OK);
+  size_t R = pm.rows.n, C = pm.cols.n, N = g->n_subsystems;
+  *upper = -INFINITY;
+  *lower = INFINITY;
+  for (size_t r = 0; r < R; r++) {
+    double v = 0.0;
+    for (size_t b = 0; b < s->n_allocs; b++) {
+      double x;
+      assert_int_equal(ng_game_payoff(g, pm.rows.set + r * pm.rows.K, pm.rows.size[r],
+                                      s->alloc + b * N, &x, &err),
+                       NG_OK);
+      v += s->alloc_prob[b] * x;
+    }
+    *upper = fmax(*upper, v);
+  }
+  for (size_t c = 0; c < C; c++) {
+    double v = 0.0;
+    for (size_t a = 0; a < s->n_attacks; a++) {
+      double x;
+      assert_int_equal(ng_game_payoff(g, s->attack_set + a * s->K, s->attack_size[a],
+                                      pm.cols.alloc + c * N, &x, &err),
+                       NG_OK);
+      v += s->attack_prob[a] * x;
+    }
+    *lower = fmin(*lower, v);
+  }
+  ng_payoff_matrix_free(&pm);
+}
+
+/* The structural promises of every answer: probabilities positive and summing to 1, strategies
+ * legal, marginals and expected connections consistent. */
+static void check_solution_shape(const ng_game *g, const ng_solution *s) {
+  double sa = 0.0, sd = 0.0, ksum = 0.0;
+  for (size_t a = 0; a < s->n_attacks; a++) {
+    assert_true(s->attack_prob[a] > 0.0);
+    assert_true(s->attack_size[a] <= g->K);
+    sa += s->attack_prob[a];
+    ksum += s->attack_prob[a] * (double)s->attack_size[a];
+  }
+  double msum = 0.0;
+  for (size_t j = 0; j < g->n_targets; j++) {
+    assert_true(s->marginal[j] >= -1e-12 && s->marginal[j] <= 1.0 + 1e-12);
+    msum += s->marginal[j];
+  }
+  assert_true(fabs(msum - ksum) < 1e-9);
+  double conn[64] = {0};
+  for (size_t b = 0; b < s->n_allocs; b++) {
+    assert_true(s->alloc_prob[b] > 0.0);
+    sd += s->alloc_prob[b];
+    long used = 0;
+    for (size_t i = 0; i < g->n_subsystems; i++) {
+      long m = s->alloc[b * g->n_subsystems + i];
+      assert_true(m >= g->q && m % g->q == 0);
+      used += m;
+      conn[i] += s->alloc_prob[b] * (double)m;
+    }
+    assert_true(used <= g->B);
+  }
+  for (size_t i = 0; i < g->n_subsystems; i++)
+    assert_true(fabs(conn[i] - s->expected_connections[i]) < 1e-9);
+  assert_true(fabs(sa - 1.0) < 1e-9);
+  assert_true(fabs(sd - 1.0) < 1e-9);
+}
+
+static void solve_with(const ng_game *g, ng_method m, ng_solution *s) {
+  ng_solver_params p;
+  ng_solver_params_init(&p);
+  p.method = m;
+  ng_error err;
+  ng_error_init(&err);
+  int rc = ng_solve(g, &p, s, &err);
+  if (rc != NG_OK)
+    fail_msg("%s: %s (%s)", ng_method_name(m), err.message, err.pointer);
+}
+
+static void test_matrix_lp_equals_compact_lp_on_random_separable_games(void **state) {
+  (void)state;
+  for (uint64_t seed = 1; seed <= 6; seed++) {
+    ng_game g;
+    size_t n = 6 + (size_t)seed, N = 2 + (size_t)seed % 3, K = 1 + (size_t)seed % 4;
+    synthetic_game(&g, n, N, K, (long)(N + 5), NG_IMPACT_SEPARABLE, seed);
+    ng_solution a, b;
+    solve_with(&g, NG_METHOD_MATRIX_LP, &a);
+    solve_with(&g, NG_METHOD_COMPACT_LP, &b);
+    assert_true(a.exact && b.exact);
+    assert_true(a.gap <= 1e-9 && b.gap <= 1e-9);
+    assert_true(rel_diff(a.value, b.value) <= 1e-9);
+    assert_true(rel_diff(a.lower, b.upper) <= 1e-9);
+    assert_int_equal(a.method, NG_METHOD_MATRIX_LP);
+    assert_int_equal(b.method, NG_METHOD_COMPACT_LP);
+    check_solution_shape(&g, &a);
+    check_solution_shape(&g, &b);
+    ng_solution_free(&a);
+    ng_solution_free(&b);
+    ng_game_free(&g);
+  }
+}
+
+static void test_matrix_lp_equals_compact_lp_on_signed_games(void **state) {
+  (void)state;
+  for (uint64_t seed = 11; seed <= 14; seed++) {
+    ng_game g;
+    synthetic_game(&g, 9, 3, 3, 8, NG_IMPACT_SIGNED, seed);
+    ng_solution a, b;
+    solve_with(&g, NG_METHOD_MATRIX_LP, &a);
+    solve_with(&g, NG_METHOD_COMPACT_LP, &b);
+    assert_true(a.exact && b.exact);
+    assert_true(rel_diff(a.value, b.value) <= 1e-9);
+    /* A negative-damage target is never attacked at equilibrium. */
+    for (size_t j = 0; j < g.n_targets; j++)
+      if (g.damage[j * g.n_levels] < 0.0)
+        assert_true(a.marginal[j] == 0.0 && b.marginal[j] < 1e-12);
+    ng_solution_free(&a);
+    ng_solution_free(&b);
+    ng_game_free(&g);
+  }
+}
+
+static void test_certificates_match_the_full_matrix(void **state) {
+  (void)state;
+  ng_game g;
+  synthetic_game(&g, 10, 4, 3, 9, NG_IMPACT_SEPARABLE, 21);
+  for (int m = NG_METHOD_MATRIX_LP; m <= NG_METHOD_FICTITIOUS_PLAY; m++) {
+    ng_solution s;
+    solve_with(&g, (ng_method)m, &s);
+    double lo, up;
+    matrix_certificate(&g, &s, &lo, &up);
+    assert_true(fabs(lo - s.lower) <= 1e-12 * fmax(1.0, fabs(lo)));
+    assert_true(fabs(up - s.upper) <= 1e-12 * fmax(1.0, fabs(up)));
+    assert_true(s.lower <= s.upper + 1e-12);
+    assert_true(s.elapsed_ms > 0.0);
+    ng_solution_free(&s);
+  }
+  ng_game_free(&g);
+}
+
+static void test_degenerate_game_with_duplicate_targets_certifies(void **state) {
+  (void)state;
+  ng_game g;
+  synthetic_game(&g, 8, 2, 2, 6, NG_IMPACT_SEPARABLE, 31);
+  /* Targets 0, 2, 4 identical (subsystem 0); 1 and 3 identical (subsystem 1): many equilibria. */
+  for (size_t l = 0; l < g.n_levels; l++) {
+    g.damage[2 * g.n_levels + l] = g.damage[4 * g.n_levels + l] = g.damage[l];
+    g.damage[3 * g.n_levels + l] = g.damage[1 * g.n_levels + l];
+  }
+  ng_solution a, b;
+  solve_with(&g, NG_METHOD_MATRIX_LP, &a);
+  solve_with(&g, NG_METHOD_COMPACT_LP, &b);
+  assert_true(a.exact && b.exact);
+  assert_true(rel_diff(a.value, b.value) <= 1e-9);
+  check_solution_shape(&g, &a);
+  ng_solution_free(&a);
+  ng_solution_free(&b);
+  ng_game_free(&g);
+}
+
+static void test_auto_uses_compact_for_separable(void **state) {
+  (void)state;
+  ng_game g;
+  synthetic_game(&g, 8, 3, 2, 7, NG_IMPACT_SEPARABLE, 41);
+  ng_solution s;
+  solve_with(&g, NG_METHOD_AUTO, &s);
+  assert_int_equal(s.method, NG_METHOD_COMPACT_LP);
+  assert_true(s.exact);
+  assert_false(s.fallback);
+  ng_solution_free(&s);
+  ng_game_free(&g);
+}
+
+static void test_errors_name_the_field_and_the_alternative(void **state) {
+  (void)state;
+  ng_game g;
+  synthetic_game(&g, 12, 6, 5, 12, NG_IMPACT_SEPARABLE, 51);
+  ng_solver_params p;
+  ng_solution s;
+  ng_error err;
+
+  ng_solver_params_init(&p);
+  p.method = NG_METHOD_MATRIX_LP;
+  p.matrix_limit_bytes = 1 << 20; /* the paper-sized matrix needs ~12 MiB */
+  ng_error_init(&err);
+  assert_int_equal(ng_solve(&g, &p, &s, &err), NG_ETOOBIG);
+  assert_string_equal(err.pointer, "/solver/method");
+  assert_non_null(strstr(err.message, "compact-lp"));
+  assert_null(s.attack_prob);
+
+  ng_solver_params_init(&p);
+  p.time_limit_s = 1e-9;
+  ng_error_init(&err);
+  assert_int_equal(ng_solve(&g, &p, &s, &err), NG_ETIMEOUT);
+
+  ng_solver_params_init(&p);
+  p.tolerance = -1.0;
+  ng_error_init(&err);
+  assert_int_equal(ng_solve(&g, &p, &s, &err), NG_EINVAL);
+  assert_string_equal(err.pointer, "/solver/tolerance");
+
+  g.impact = NG_IMPACT_JOINT; /* compact-lp cannot answer joint impact */
+  ng_solver_params_init(&p);
+  p.method = NG_METHOD_COMPACT_LP;
+  ng_error_init(&err);
+  assert_int_equal(ng_solve(&g, &p, &s, &err), NG_EUNSUPPORTED);
+  assert_string_equal(err.pointer, "/solver/method");
+  g.impact = NG_IMPACT_SEPARABLE;
+  ng_game_free(&g);
+}
+
+static void test_timed_out_lp_falls_back_to_fictitious_play(void **state) {
+  (void)state;
+  /* The large instance: compact-lp needs far more than 20 ms, so it times out and fictitious
+   * play answers with its (inexact) certificate in the time left. */
+  ng_game g;
+  synthetic_game(&g, 60, 15, 8, 150, NG_IMPACT_SEPARABLE, 61);
+  ng_solver_params p;
+  ng_solver_params_init(&p);
+  p.method = NG_METHOD_COMPACT_LP;
+  p.time_limit_s = 0.02;
+  ng_solution s;
+  ng_error err;
+  ng_error_init(&err);
+  int rc = ng_solve(&g, &p, &s, &err);
+  if (rc == NG_OK && !s.fallback) {
+    /* compact-lp was fast enough: then it must be exact. */
+    assert_true(s.exact);
+  } else {
+    assert_int_equal(rc, NG_OK);
+    assert_true(s.fallback);
+    assert_int_equal(s.method, NG_METHOD_FICTITIOUS_PLAY);
+    assert_non_null(strstr(s.fallback_reason, "compact-lp"));
+    assert_true(s.lower <= s.upper);
+    assert_true(s.exact == (s.gap <= 1e-9));
+    assert_true(s.elapsed_ms < 200.0);
+    check_solution_shape(&g, &s);
+  }
+  ng_solution_free(&s);
+
+  /* Without fallback the timeout is the answer. */
+  p.allow_fallback = false;
+  ng_error_init(&err);
+  rc = ng_solve(&g, &p, &s, &err);
+  assert_true(rc == NG_ETIMEOUT || (rc == NG_OK && s.exact));
+  ng_solution_free(&s);
+  ng_game_free(&g);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_matrix_lp_equals_compact_lp_on_random_separable_games),
+      cmocka_unit_test(test_matrix_lp_equals_compact_lp_on_signed_games),
+      cmocka_unit_test(test_certificates_match_the_full_matrix),
+      cmocka_unit_test(test_degenerate_game_with_duplicate_targets_certifies),
+      cmocka_unit_test(test_auto_uses_compact_for_separable),
+      cmocka_unit_test(test_errors_name_the_field_and_the_alternative),
+      cmocka_unit_test(test_timed_out_lp_falls_back_to_fictitious_play),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
