@@ -102,12 +102,13 @@ export function parseMetrics(text) {
   return out;
 }
 
-// A deterministic pseudo-random n x m payoff matrix (values in [0, 1)) for long solves.
+// A deterministic pseudo-random n x m payoff matrix (values in [0, 1), 3 decimals) for long
+// solves.
 export function randomMatrix(n, m, seed = 1) {
   let s = seed >>> 0;
   const next = () => {
     s = (Math.imul(s, 1664525) + 1013904223) >>> 0;
-    return s / 2 ** 32;
+    return Math.round((s / 2 ** 32) * 1000) / 1000;
   };
   return Array.from({ length: n }, () => Array.from({ length: m }, next));
 }

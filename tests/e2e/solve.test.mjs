@@ -10,6 +10,7 @@ import { NASHGRID, get, parseMetrics, post, randomMatrix, startDaemon } from './
 const MATRIX = '/v1/matrix-games/solve';
 // Large enough that one solve takes a good fraction of a second on this machine.
 const LONG = { payoffs: randomMatrix(450, 450, 7) };
+const BIG_BODIES = ['--max-body', String(8 << 20)];
 
 // The probabilities of a strategy, whether encoded as numbers or as {probability} objects.
 function probs(strategy) {
@@ -81,7 +82,7 @@ test('nashgrid matrix prints exactly the daemon answer, exit 0 / 2', async () =>
 });
 
 test('health and metrics answer while a long solve runs', async () => {
-  const d = await startDaemon(['--workers', '1']);
+  const d = await startDaemon(['--workers', '1', ...BIG_BODIES]);
   try {
     let solved = false;
     const long = post(d.base, MATRIX, LONG).then((r) => {
@@ -111,7 +112,7 @@ test('health and metrics answer while a long solve runs', async () => {
 });
 
 test('more solves than workers plus queue answer 503 with Retry-After', async () => {
-  const d = await startDaemon(['--workers', '1', '--queue', '1']);
+  const d = await startDaemon(['--workers', '1', '--queue', '1', ...BIG_BODIES]);
   try {
     const answers = await Promise.all(
       [1, 2, 3, 4, 5].map((s) => post(d.base, MATRIX, { payoffs: randomMatrix(350, 350, s) })),
@@ -134,7 +135,7 @@ test('more solves than workers plus queue answer 503 with Retry-After', async ()
 });
 
 test('SIGTERM during a solve lets it finish, then the daemon exits 0', async () => {
-  const d = await startDaemon(['--workers', '1']);
+  const d = await startDaemon(['--workers', '1', ...BIG_BODIES]);
   const long = post(d.base, MATRIX, LONG);
   for (let i = 0; i < 200; i++) {
     const m = parseMetrics((await get(d.base, '/metrics')).text);
