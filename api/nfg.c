@@ -389,11 +389,6 @@ static int parse_outcome_body(parse *ps, double *payoff) {
     }
     if (!rc)
       rc = expect(lx, T_RBRACE, "'}' closing an outcome after its two payoffs");
-    if (!rc && fabs(u[0] + u[1]) > 1e-9 * fmax(fabs(u[0]), fabs(u[1])))
-      rc = ng_error_set(lx->err, NG_EUNSUPPORTED, NULL,
-                        "the game is not zero-sum: outcome %zu pays %.17g and %.17g; only "
-                        "two-player zero-sum games can be solved",
-                        n_out + 1, u[0], u[1]);
     if (!rc && n_out == cap) {
       size_t ncap = cap ? 2 * cap : 16;
       double *p = ncap <= SIZE_MAX / (2 * sizeof *p) ? realloc(out, ncap * 2 * sizeof *p) : NULL;
@@ -427,9 +422,16 @@ static int parse_outcome_body(parse *ps, double *payoff) {
       snprintf(msg, sizeof msg, "outcome index %.17g is not one of 0..%zu", lx->number, n_out);
       rc = lex_fail(lx, NG_EINVAL, msg);
     }
+    size_t o = rc ? 0 : (size_t)lx->uval;
+    double u1 = o ? out[2 * (o - 1)] : 0.0, u2 = o ? out[2 * (o - 1) + 1] : 0.0;
+    /* only outcomes in use must be zero-sum */
+    if (!rc && fabs(u1 + u2) > 1e-9 * fmax(fabs(u1), fabs(u2)))
+      rc = ng_error_set(lx->err, NG_EUNSUPPORTED, NULL,
+                        "the game is not zero-sum: outcome %zu at profile (%zu, %zu) pays %.17g "
+                        "and %.17g; only two-player zero-sum games can be solved",
+                        o, k % rows + 1, k / rows + 1, u1, u2);
     if (!rc) {
-      size_t o = (size_t)lx->uval;
-      payoff[(k % rows) * cols + k / rows] = o ? out[2 * (o - 1)] : 0.0;
+      payoff[(k % rows) * cols + k / rows] = u1;
       rc = lex_next(lx);
     }
   }

@@ -3,6 +3,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <string.h>
 
 #include <cmocka.h>
@@ -85,13 +86,21 @@ static void test_nfg_non_zero_sum_payoffs_are_refused_with_the_profile(void **st
   assert_non_null(strstr(err.message, "(1, 1)"));
 }
 
-static void test_nfg_non_zero_sum_outcome_is_refused(void **state) {
-  const char *text = "NFG 1 R \"x\" { \"1\" \"2\" } { { \"a\" } { \"b\" } }\n"
-                     "{ { \"o\" 1, 0.999 } }\n1\n";
+/* Only outcomes that some profile uses must be zero-sum. */
+static void test_nfg_non_zero_sum_outcome_in_use_is_refused(void **state) {
+  const char *text = "NFG 1 R \"x\" { \"1\" \"2\" } { { \"a\" } { \"b\" \"c\" } }\n"
+                     "{ { \"fair\" 2, -2 } { \"gift\" 1, 0.999 } }\n";
+  char full[256];
   ng_nfg_game g;
   ng_error err;
-  assert_int_equal(parse(text, &g, &err), NG_EUNSUPPORTED);
-  assert_non_null(strstr(err.message, "outcome 1"));
+  snprintf(full, sizeof full, "%s1 1\n", text);
+  assert_int_equal(parse(full, &g, &err), NG_OK);
+  const double expect[] = {2, 2};
+  assert_matrix(&g, 1, 2, expect);
+  ng_nfg_game_free(&g);
+  snprintf(full, sizeof full, "%s1 2\n", text);
+  assert_int_equal(parse(full, &g, &err), NG_EUNSUPPORTED);
+  assert_non_null(strstr(err.message, "outcome 2 at profile (1, 2)"));
 }
 
 static void test_nfg_tiny_rounding_in_payoffs_is_accepted_as_zero_sum(void **state) {
@@ -178,7 +187,7 @@ int main(void) {
       cmocka_unit_test(test_nfg_outcome_version_maps_indices_and_keeps_labels),
       cmocka_unit_test(test_nfg_three_players_are_refused),
       cmocka_unit_test(test_nfg_non_zero_sum_payoffs_are_refused_with_the_profile),
-      cmocka_unit_test(test_nfg_non_zero_sum_outcome_is_refused),
+      cmocka_unit_test(test_nfg_non_zero_sum_outcome_in_use_is_refused),
       cmocka_unit_test(test_nfg_tiny_rounding_in_payoffs_is_accepted_as_zero_sum),
       cmocka_unit_test(test_nfg_syntax_errors_name_line_and_column),
       cmocka_unit_test(test_nfg_games_over_the_limit_are_refused_before_allocating),
