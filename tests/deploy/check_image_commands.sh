@@ -1,0 +1,124 @@
+#!/usr/bin/env bash
+# check_image_commands.sh: runs the image's own commands against the built daemon, on loopback:
+# the Dockerfile's CMD (port 0 and bind 127.0.0.1 substituted) under the environment of
+# compose.yaml and then of the Kubernetes Deployment, must come up and pass the Dockerfile's
+# HEALTHCHECK command and the Deployment's probe paths (200), then exit 0 on SIGTERM, after which
+# the HEALTHCHECK must fail. So a deployment file that sets a value nashgridd rejects, or probes a
+# path it does not serve, fails here.
+# Usage: check_image_commands.sh DOCKER_DIR NASHGRIDD. Exit 0 when all hold, 1 otherwise.
+set -euo pipefail
+dir=$1 daemon=$2
+for tool in python3 curl; do
+  command -v "$tool" >/dev/null 2>&1 || { echo "check_image_commands: $tool missing"; exit 1; }
+done
+tmp=$(mktemp -d)
+pid=""
+cleanup() {
+  if [ -n "$pid" ]; then kill -KILL "$pid" 2>/dev/null || true; fi
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+
+# Extract the commands, the environments and the probe paths (python3-yaml is a build package).
+python3 - "$dir" "$tmp" <<'EOF'
+import json, os, re, sys
+import yaml
+d, out = sys.argv[1], sys.argv[2]
+text = re.sub(r"\\\n", "", open(os.path.join(d, "Dockerfile")).read())
+runtime = text.split("\nFROM ")[-1]
+cmd = json.loads(re.search(r"^CMD (\[.*\])$", runtime, re.M).group(1))
+hc = json.loads(re.search(r"^HEALTHCHECK .*?CMD (\[.*\])$", runtime, re.M).group(1))
+compose = yaml.safe_load(open(os.path.join(d, "compose.yaml")))["services"]["nashgridd"]
+cenv = compose.get("environment") or {}
+if isinstance(cenv, list):
+    cenv = dict(e.split("=", 1) for e in cenv)
+dep = yaml.safe_load(open(os.path.join(d, "k8s", "deployment.yaml")))
+c = next(x for x in dep["spec"]["template"]["spec"]["containers"] if x["name"] == "nashgridd")
+kenv = {}
+for e in c.get("env", []):
+    # resourceFieldRef limits.cpu with divisor 1 yields the CPU limit rounded up.
+    kenv[e["name"]] = str(e["value"]) if "value" in e else "2"
+probes = [c[p]["httpGet"]["path"] for p in ("startupProbe", "livenessProbe", "readinessProbe") if p in c]
+def lines(name, items):
+    with open(os.path.join(out, name), "w") as f:
+        f.write("".join(str(i) + "\n" for i in items))
+lines("cmd", cmd)
+lines("hc", hc)
+lines("env.compose", ["%s=%s" % kv for kv in cenv.items()])
+lines("env.k8s", ["%s=%s" % kv for kv in kenv.items()])
+lines("probes", probes)
+EOF
+
+mapfile -t cmd <"$tmp/cmd"
+mapfile -t hc <"$tmp/hc"
+mapfile -t probes <"$tmp/probes"
+problems=0
+fail() {
+  echo "check_image_commands: $*"
+  problems=$((problems + 1))
+}
+[ "${cmd[0]}" = nashgridd ] || fail "CMD must start nashgridd, not ${cmd[0]}"
+[ "${hc[0]}" = nashgridd ] || fail "HEALTHCHECK must run nashgridd, not ${hc[0]}"
+
+# argv_with ARRAY PORT BIND: the command with the built binary, PORT and BIND substituted.
+argv_with() {
+  local -n src=$1
+  local port=$2 bind=$3 i
+  out=("$daemon")
+  for ((i = 1; i < ${#src[@]}; i++)); do
+    case "${src[$((i - 1))]}" in
+      --port) out+=("$port") ;;
+      --bind) out+=("$bind") ;;
+      *) out+=("${src[$i]}") ;;
+    esac
+  done
+}
+
+for envname in compose k8s; do
+  mapfile -t env <"$tmp/env.$envname"
+  before=$problems
+  argv_with cmd 0 127.0.0.1
+  : >"$tmp/log"
+  env -u NASHGRID_PORT -u NASHGRID_BIND "${env[@]}" "${out[@]}" >"$tmp/log" 2>&1 &
+  pid=$!
+  port=""
+  for _ in $(seq 100); do
+    port=$(sed -n 's/.*"event":"listening".*"port":\([0-9]*\).*/\1/p' "$tmp/log" | head -n1)
+    [ -n "$port" ] && break
+    kill -0 "$pid" 2>/dev/null || break
+    sleep 0.1
+  done
+  if [ -z "$port" ]; then
+    fail "$envname environment: nashgridd did not start: $(head -c 400 "$tmp/log")"
+    kill -KILL "$pid" 2>/dev/null || true
+    wait "$pid" 2>/dev/null || true
+    pid=""
+    continue
+  fi
+  argv_with hc "$port" 127.0.0.1
+  "${out[@]}" >/dev/null 2>&1 || fail "$envname environment: the HEALTHCHECK command failed on a live daemon"
+  for path in "${probes[@]}"; do
+    code=$(curl -s -o /dev/null -w '%{http_code}' --max-time 5 "http://127.0.0.1:$port$path" || true)
+    [ "$code" = 200 ] || fail "$envname environment: probe $path answered $code, want 200"
+  done
+  kill -TERM "$pid"
+  rc=0
+  for _ in $(seq 400); do
+    kill -0 "$pid" 2>/dev/null || break
+    sleep 0.1
+  done
+  if kill -0 "$pid" 2>/dev/null; then
+    fail "$envname environment: nashgridd still running 40 s after SIGTERM"
+    kill -KILL "$pid"
+  fi
+  wait "$pid" || rc=$?
+  pid=""
+  [ "$rc" -eq 0 ] || fail "$envname environment: nashgridd exited $rc after SIGTERM, want 0"
+  if "${out[@]}" >/dev/null 2>&1; then
+    fail "$envname environment: the HEALTHCHECK passed with the daemon stopped"
+  fi
+  if [ "$problems" -eq "$before" ]; then
+    echo "check_image_commands: $envname environment ok (port $port, probes ${probes[*]})"
+  fi
+done
+[ "$problems" -eq 0 ]
