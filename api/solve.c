@@ -291,12 +291,17 @@ static json_t *encode_baselines(ng_problem *p, solve_ctx *c) {
   if (c->want[BASE_EQUAL]) {
     ng_equal_baseline b;
     ng_error_init(&err);
-    if (ng_baseline_equal(&c->g, &c->s, &b, &err) != NG_OK) {
+    int rc = ng_baseline_equal(&c->g, &c->s, &b, &err);
+    /* By default a baseline the game is too large for (joint impact: found by enumeration) is
+     * left out; asked for explicitly, it is an error. */
+    bool skip =
+        rc != NG_OK && !c->explicit_baselines && (rc == NG_ETOOBIG || rc == NG_EUNSUPPORTED);
+    if (rc != NG_OK && !skip) {
       ng_problem_from_error(p, &err, "/report/baselines");
       json_decref(out);
       return NULL;
     }
-    if (!put(out, "equal_allocation", ng_api_encode_equal_baseline(&c->d, &c->g, &b))) {
+    if (!skip && !put(out, "equal_allocation", ng_api_encode_equal_baseline(&c->d, &c->g, &b))) {
       ng_problem_add(p, 500, "", "out of memory");
       json_decref(out);
       return NULL;

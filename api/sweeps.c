@@ -10,7 +10,8 @@
 
 /* The varied field split into segments, and its JSON pointer in a solve request. */
 typedef struct sweep_field {
-  char text[SWEEP_FIELD_MAX + 1];
+  char text[SWEEP_FIELD_MAX + 1]; /* the path as given */
+  char buf[SWEEP_FIELD_MAX + 1];  /* the path cut into segments */
   char *seg[SWEEP_DEPTH_MAX];
   size_t depth;
   char pointer[NG_POINTER_MAX];
@@ -27,9 +28,10 @@ static bool parse_field(ng_problem *p, const char *field, sweep_field *f) {
     return false;
   }
   memcpy(f->text, field, len + 1);
+  memcpy(f->buf, field, len + 1);
   f->depth = 0;
   f->pointer[0] = '\0';
-  char *start = f->text;
+  char *start = f->buf;
   for (;;) {
     char *dot = strchr(start, '.');
     if (dot)
