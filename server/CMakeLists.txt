@@ -25,8 +25,8 @@ add_custom_command(
   COMMENT "Embedding openapi/openapi.yaml as JSON"
   VERBATIM)
 
-add_executable(nashgridd main.c config.c http.c pool.c metrics.c log.c signals.c healthcheck.c
+add_executable(nashgridd main.c config.c http.c pool.c metrics.c log.c signals.c healthcheck.c threads.c
                          ${NG_OPENAPI_C})
-target_link_libraries(nashgridd PRIVATE ng_wire PkgConfig::MHD Threads::Threads)
+target_link_libraries(nashgridd PRIVATE ng_wire ng_glpk PkgConfig::MHD Threads::Threads)
 target_compile_definitions(nashgridd PRIVATE NG_VERSION="${PROJECT_VERSION}")
 ng_target_defaults(nashgridd)

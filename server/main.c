@@ -8,6 +8,7 @@
 #include "log.h"
 #include "pool.h"
 #include "signals.h"
+#include "threads.h"
 
 #ifndef NG_VERSION
 #define NG_VERSION "unknown"
@@ -38,7 +39,7 @@ int main(int argc, char **argv) {
     ng_log_event(NG_LOG_ERROR, "startup_failed", json_pack("{s:s}", "reason", "sigaction"));
     return 1;
   }
-  ng_pool *pool = ng_pool_create(cfg.workers, cfg.queue);
+  ng_pool *pool = ng_pool_create(cfg.workers, cfg.queue, ng_threads_release);
   if (!pool) {
     ng_log_event(NG_LOG_ERROR, "startup_failed", json_pack("{s:s}", "reason", "worker threads"));
     return 1;

@@ -20,6 +20,7 @@ struct ng_pool {
   unsigned running, workers_started;
   unsigned workers, queue;
   bool stopping;
+  void (*thread_exit)(void);
   pthread_t *threads;
 };
 
@@ -42,10 +43,12 @@ static void *worker_main(void *p) {
     pthread_cond_broadcast(&pool->idle);
   }
   pthread_mutex_unlock(&pool->lock);
+  if (pool->thread_exit)
+    pool->thread_exit();
   return NULL;
 }
 
-ng_pool *ng_pool_create(unsigned workers, unsigned queue) {
+ng_pool *ng_pool_create(unsigned workers, unsigned queue, void (*thread_exit)(void)) {
   if (workers == 0)
     return NULL;
   ng_pool *pool = calloc(1, sizeof *pool);
@@ -53,6 +56,7 @@ ng_pool *ng_pool_create(unsigned workers, unsigned queue) {
     return NULL;
   pool->workers = workers;
   pool->queue = queue;
+  pool->thread_exit = thread_exit;
   pool->capacity = (size_t)workers + queue;
   pool->ring = calloc(pool->capacity, sizeof *pool->ring);
   pool->threads = calloc(workers, sizeof *pool->threads);

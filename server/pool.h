@@ -10,9 +10,10 @@ typedef struct ng_pool ng_pool;
 /* A job: fn(arg) runs on a worker thread. */
 typedef void (*ng_pool_fn)(void *arg);
 
-/* Starts workers threads with room for queue waiting jobs. Returns NULL when a thread or the
- * memory cannot be had (nothing is left running then). */
-ng_pool *ng_pool_create(unsigned workers, unsigned queue);
+/* Starts workers threads with room for queue waiting jobs. Each worker calls thread_exit (may be
+ * NULL) just before it ends, to release per-thread state of the libraries the jobs use. Returns
+ * NULL when a thread or the memory cannot be had (nothing is left running then). */
+ng_pool *ng_pool_create(unsigned workers, unsigned queue, void (*thread_exit)(void));
 
 /* Hands fn(arg) to an idle worker or queues it. Returns false, without running it, when every
  * worker is busy and the queue is full, or when the pool is shutting down. Thread-safe. */
