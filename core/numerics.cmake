@@ -1,1 +1,2 @@
-# numerics sources of ng_core: target_sources(ng_core PRIVATE ...)
+# numerics sources of ng_core: descriptor validation and reduction, expm, responses, damage.
+target_sources(ng_core PRIVATE model.c linalg.c expm.c response.c damage.c)

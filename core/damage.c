@@ -1,0 +1,814 @@
+/* damage.c: attack damage integrals (separable, signed, joint) on exact piecewise responses. */
+#include "damage.h"
+
+#include <complex.h>
+#include <lapacke.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "expm.h"
+#include "linalg.h"
+
+/* Method.
+ * Within a segment of constant input u the reduced state obeys x_d' = F x_d + g (g = G u) and the
+ * weighted outputs y_i = c_i x_i = Cy_i x_d + e_i (Cy = c H, e = c J u) are exact combinations of
+ * the modes of F. Two exact evaluators give y, y' and int_0^s y at any s:
+ *  - spectral (fast path, used when the eigenvector matrix V of F has rcond >= EIG_RCOND_MIN):
+ *    x_d(s) = V (e^{L s} a + s phi1(L s) b), a = V^-1 x_d(0), b = V^-1 g, phi functions evaluated
+ *    by series near 0; error about eps / rcond(V) relative to the response's size;
+ *  - Van Loan (fallback for defective or badly conditioned F): the augmented state
+ *    z = [x_d; 1; int y] with z' = M z, stepped with exact block exponentials (Pade, expm.c), one
+ *    exponential per distinct step length per segment and one per root iterate.
+ * Sign changes: a time grid per segment starts with a tiny step (so the sign just after a switch
+ * is resolved), grows geometrically from 1/(4 rho) (rho = spectral radius: fast modes are resolved
+ * while they are alive) to h_max = min(L/16, 1/omega) (omega = largest |Im lambda|: at most about
+ * a sixth of a period per step, so two roots cannot share a step). A step where a weighted output
+ * changes sign is refined by safeguarded Newton on the exact expression; a step with the same sign
+ * at both ends is bisected (to depth DIP_DEPTH) when the exact end values and derivatives allow a
+ * dip to zero (the Hermite cubic comes within half of the smaller end value of zero). Each
+ * sign-constant piece is integrated exactly (difference of the exact int y at its ends); a root
+ * located to within delta changes the integral by about |y'| delta^2, far below 1e-9 relative. */
+
+#define EIG_RCOND_MIN 1e-7 /* eps / rcond <= 2e-9 * eps-scale: about 1e-11 relative error */
+#define DIP_DEPTH 5
+#define MAX_STEPS 2000000 /* grid steps per segment before NG_ETOOBIG */
+
+typedef double complex cplx;
+
+/* What a call computes once: weighted outputs and the spectral decomposition of F. */
+typedef struct spec {
+  const ng_model *m;
+  size_t n, nd, nw;
+  size_t *wout;  /* nw weighted states */
+  double *csign; /* nw: sign of c_i, since c_i |x_i| = sign(c_i) |c_i x_i| */
+  double *Cy;    /* nw x nd */
+  double *Dy;    /* nw x n */
+  double rho, omega;
+  int eigen;   /* the spectral evaluator is usable */
+  size_t nm;   /* modes kept (one of each conjugate pair) */
+  cplx *lam;   /* nm */
+  double *wt;  /* nm: 1 for a real mode, 2 for a pair */
+  size_t *col; /* nm: column of V */
+  cplx *V;     /* nd x nd */
+  cplx *LU;    /* nd x nd, LU of V */
+  lapack_int *ipiv;
+  cplx *W; /* nw x nd: Cy V */
+} spec;
+
+/* One segment of constant input: an evaluator for y, y', int y from its start. */
+typedef struct seg {
+  const spec *sp;
+  double *e; /* nw */
+  double *g; /* nd */
+  /* spectral */
+  cplx *a, *b;        /* nd: V^-1 x0, V^-1 g */
+  cplx *Wa, *Wb, *Wd; /* nw x nm: W a, W b, W (a lam + b) per mode */
+  /* Van Loan */
+  size_t N;       /* nd + 1 + nw */
+  double *M;      /* N x N */
+  double *Z;      /* N: augmented state at the current grid point */
+  double *Zn;     /* N: at the next grid point */
+  double *Zt;     /* N: scratch */
+  double *X;      /* N x N: exp(M h) for the cached step */
+  double *Xt;     /* N x N: scratch exponential */
+  double *Mh;     /* N x N: scratch M h */
+  double h_cache; /* step of X, or -1 */
+  double *fx;     /* nd scratch */
+} seg;
+
+static void spec_free(spec *sp) {
+  free(sp->wout);
+  free(sp->csign);
+  free(sp->Cy);
+  free(sp->Dy);
+  free(sp->lam);
+  free(sp->wt);
+  free(sp->col);
+  free(sp->V);
+  free(sp->LU);
+  free(sp->ipiv);
+  free(sp->W);
+  memset(sp, 0, sizeof *sp);
+}
+
+/* Prepares outputs and spectrum of m. NG_ENOMEM on allocation failure; a failed or badly
+ * conditioned eigendecomposition only selects the Van Loan evaluator. */
+static int spec_init(spec *sp, const ng_model *m, ng_error *err) {
+  memset(sp, 0, sizeof *sp);
+  sp->m = m;
+  size_t n = m->n, nd = m->nd;
+  sp->n = n;
+  sp->nd = nd;
+  const ng_descriptor *d = m->d;
+  size_t nw = 0;
+  for (size_t i = 0; i < n; i++)
+    if (d->states[i].cost_weight != 0.0)
+      nw++;
+  sp->nw = nw;
+  sp->wout = ng_linalg_calloc(nw, 1, 1, sizeof(size_t));
+  sp->csign = ng_linalg_calloc(nw, 1, 1, sizeof(double));
+  sp->Cy = ng_linalg_calloc(nw, nd, 1, sizeof(double));
+  sp->Dy = ng_linalg_calloc(nw, n, 1, sizeof(double));
+  sp->lam = ng_linalg_calloc(nd, 1, 1, sizeof(cplx));
+  sp->wt = ng_linalg_calloc(nd, 1, 1, sizeof(double));
+  sp->col = ng_linalg_calloc(nd, 1, 1, sizeof(size_t));
+  sp->V = ng_linalg_calloc(nd, nd, 1, sizeof(cplx));
+  sp->LU = ng_linalg_calloc(nd, nd, 1, sizeof(cplx));
+  sp->ipiv = ng_linalg_calloc(nd, 1, 1, sizeof(lapack_int));
+  sp->W = ng_linalg_calloc(nw, nd, 1, sizeof(cplx));
+  double *work = ng_linalg_calloc(nd, 2 * nd + 2, 1, sizeof(double));
+  if (!sp->wout || !sp->csign || !sp->Cy || !sp->Dy || !sp->lam || !sp->wt || !sp->col || !sp->V ||
+      !sp->LU || !sp->ipiv || !sp->W || !work) {
+    free(work);
+    spec_free(sp);
+    return ng_error_set(err, NG_ENOMEM, "", "out of memory for the damage of %zu states", n);
+  }
+  nw = 0;
+  for (size_t i = 0; i < n; i++) {
+    double c = d->states[i].cost_weight;
+    if (c == 0.0)
+      continue;
+    sp->wout[nw] = i;
+    sp->csign[nw] = c > 0.0 ? 1.0 : -1.0;
+    for (size_t k = 0; k < nd; k++)
+      sp->Cy[nw * nd + k] = c * m->H[i * nd + k];
+    for (size_t j = 0; j < n; j++)
+      sp->Dy[nw * n + j] = c * m->J[i * n + j];
+    nw++;
+  }
+  if (nd == 0) {
+    sp->eigen = 1;
+    free(work);
+    return NG_OK;
+  }
+  double *a = work, *vr = work + nd * nd, *wr = vr + nd * nd, *wi = wr + nd;
+  memcpy(a, m->F, nd * nd * sizeof *a);
+  lapack_int info = LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'V', (lapack_int)nd, a, (lapack_int)nd, wr,
+                                  wi, NULL, 1, vr, (lapack_int)nd);
+  if (info != 0) {
+    double f = ng_linalg_norm1(nd, nd, m->F);
+    sp->rho = sp->omega = f;
+    free(work);
+    return NG_OK;
+  }
+  size_t nm = 0;
+  for (size_t j = 0; j < nd; j++) {
+    double r = hypot(wr[j], wi[j]);
+    if (r > sp->rho)
+      sp->rho = r;
+    if (fabs(wi[j]) > sp->omega)
+      sp->omega = fabs(wi[j]);
+    if (wi[j] == 0.0) {
+      for (size_t i = 0; i < nd; i++)
+        sp->V[i * nd + j] = vr[i * nd + j];
+      sp->lam[nm] = wr[j];
+      sp->wt[nm] = 1.0;
+      sp->col[nm++] = j;
+    } else if (j + 1 < nd) {
+      for (size_t i = 0; i < nd; i++) {
+        cplx v = vr[i * nd + j] + I * vr[i * nd + j + 1];
+        sp->V[i * nd + j] = v;
+        sp->V[i * nd + j + 1] = conj(v);
+      }
+      sp->lam[nm] = wr[j] + I * wi[j];
+      sp->wt[nm] = 2.0;
+      sp->col[nm++] = j;
+      j++;
+    }
+  }
+  sp->nm = nm;
+  free(work);
+  memcpy(sp->LU, sp->V, nd * nd * sizeof *sp->LU);
+  double anorm = 0.0;
+  for (size_t j = 0; j < nd; j++) {
+    double s = 0.0;
+    for (size_t i = 0; i < nd; i++)
+      s += cabs(sp->V[i * nd + j]);
+    if (s > anorm)
+      anorm = s;
+  }
+  double rcond = 0.0;
+  if (LAPACKE_zgetrf(LAPACK_ROW_MAJOR, (lapack_int)nd, (lapack_int)nd, sp->LU, (lapack_int)nd,
+                     sp->ipiv) == 0 &&
+      LAPACKE_zgecon(LAPACK_ROW_MAJOR, '1', (lapack_int)nd, sp->LU, (lapack_int)nd, anorm,
+                     &rcond) == 0 &&
+      rcond >= EIG_RCOND_MIN) {
+    sp->eigen = 1;
+    for (size_t i = 0; i < sp->nw; i++)
+      for (size_t k = 0; k < nd; k++) {
+        cplx s = 0.0;
+        for (size_t l = 0; l < nd; l++)
+          s += sp->Cy[i * nd + l] * sp->V[l * nd + k];
+        sp->W[i * nd + k] = s;
+      }
+  }
+  return NG_OK;
+}
+
+/* e^z, phi1(z) = (e^z - 1) / z and phi2(z) = (e^z - 1 - z) / z^2; series for |z| < 1 (error
+ * below 1e-19), the recurrences otherwise (a few ulps). */
+static void phis(cplx z, cplx *E, cplx *p1, cplx *p2) {
+  *E = cexp(z);
+  if (cabs(z) < 1.0) {
+    cplx t1 = 0.0, t2 = 0.0, zk = 1.0;
+    double f = 1.0; /* (k + 1)! */
+    for (int k = 0; k < 22; k++) {
+      f *= (double)(k + 1);
+      t1 += zk / f;
+      t2 += zk / (f * (double)(k + 2));
+      zk *= z;
+    }
+    *p1 = t1;
+    *p2 = t2;
+  } else {
+    *p1 = (*E - 1.0) / z;
+    *p2 = (*p1 - 1.0) / z;
+  }
+}
+
+static void seg_free(seg *s) {
+  free(s->e);
+  free(s->g);
+  free(s->a);
+  free(s->b);
+  free(s->Wa);
+  free(s->Wb);
+  free(s->Wd);
+  free(s->M);
+  free(s->Z);
+  free(s->Zn);
+  free(s->Zt);
+  free(s->X);
+  free(s->Xt);
+  free(s->Mh);
+  free(s->fx);
+  memset(s, 0, sizeof *s);
+}
+
+/* Allocates the evaluator buffers for sp once; segments reuse them. */
+static int seg_alloc(seg *s, const spec *sp, ng_error *err) {
+  memset(s, 0, sizeof *s);
+  s->sp = sp;
+  size_t nd = sp->nd, nw = sp->nw;
+  s->e = ng_linalg_calloc(nw, 1, 1, sizeof(double));
+  s->g = ng_linalg_calloc(nd, 1, 1, sizeof(double));
+  s->fx = ng_linalg_calloc(nd, 1, 1, sizeof(double));
+  int ok = s->e && s->g && s->fx;
+  if (sp->eigen) {
+    s->a = ng_linalg_calloc(nd, 1, 1, sizeof(cplx));
+    s->b = ng_linalg_calloc(nd, 1, 1, sizeof(cplx));
+    s->Wa = ng_linalg_calloc(nw, sp->nm, 1, sizeof(cplx));
+    s->Wb = ng_linalg_calloc(nw, sp->nm, 1, sizeof(cplx));
+    s->Wd = ng_linalg_calloc(nw, sp->nm, 1, sizeof(cplx));
+    ok = ok && s->a && s->b && s->Wa && s->Wb && s->Wd;
+  } else {
+    s->N = nd + 1 + nw;
+    s->M = ng_linalg_calloc(s->N, s->N, 1, sizeof(double));
+    s->X = ng_linalg_calloc(s->N, s->N, 1, sizeof(double));
+    s->Xt = ng_linalg_calloc(s->N, s->N, 1, sizeof(double));
+    s->Mh = ng_linalg_calloc(s->N, s->N, 1, sizeof(double));
+    s->Z = ng_linalg_calloc(s->N, 1, 1, sizeof(double));
+    s->Zn = ng_linalg_calloc(s->N, 1, 1, sizeof(double));
+    s->Zt = ng_linalg_calloc(s->N, 1, 1, sizeof(double));
+    ok = ok && s->M && s->X && s->Xt && s->Mh && s->Z && s->Zn && s->Zt;
+  }
+  if (!ok) {
+    seg_free(s);
+    return ng_error_set(err, NG_ENOMEM, "", "out of memory for the damage evaluator");
+  }
+  return NG_OK;
+}
+
+/* Starts a segment from reduced state x0 (nd) under input u (n). */
+static void seg_start(seg *s, const double *x0, const double *u) {
+  const spec *sp = s->sp;
+  const ng_model *m = sp->m;
+  size_t nd = sp->nd, nw = sp->nw, n = sp->n, nm = sp->nm;
+  ng_linalg_matvec(nw, n, sp->Dy, u, s->e);
+  ng_linalg_matvec(nd, n, m->G, u, s->g);
+  if (sp->eigen) {
+    if (nd == 0)
+      return;
+    for (size_t k = 0; k < nd; k++) {
+      s->a[k] = x0[k];
+      s->b[k] = s->g[k];
+    }
+    LAPACKE_zgetrs(LAPACK_ROW_MAJOR, 'N', (lapack_int)nd, 1, sp->LU, (lapack_int)nd, sp->ipiv, s->a,
+                   1);
+    LAPACKE_zgetrs(LAPACK_ROW_MAJOR, 'N', (lapack_int)nd, 1, sp->LU, (lapack_int)nd, sp->ipiv, s->b,
+                   1);
+    for (size_t i = 0; i < nw; i++)
+      for (size_t k = 0; k < nm; k++) {
+        size_t c = sp->col[k];
+        cplx w = sp->W[i * nd + c] * sp->wt[k];
+        s->Wa[i * nm + k] = w * s->a[c];
+        s->Wb[i * nm + k] = w * s->b[c];
+        s->Wd[i * nm + k] = w * (s->a[c] * sp->lam[k] + s->b[c]);
+      }
+    return;
+  }
+  size_t N = s->N;
+  memset(s->M, 0, N * N * sizeof *s->M);
+  for (size_t k = 0; k < nd; k++) {
+    memcpy(s->M + k * N, m->F + k * nd, nd * sizeof *s->M);
+    s->M[k * N + nd] = s->g[k];
+  }
+  for (size_t i = 0; i < nw; i++) {
+    memcpy(s->M + (nd + 1 + i) * N, sp->Cy + i * nd, nd * sizeof *s->M);
+    s->M[(nd + 1 + i) * N + nd] = s->e[i];
+  }
+  memset(s->Z, 0, N * sizeof *s->Z);
+  memcpy(s->Z, x0, nd * sizeof *s->Z);
+  s->Z[nd] = 1.0;
+  s->h_cache = -1.0;
+}
+
+/* Outputs y, y', int y of an augmented Van Loan state z. */
+static void vl_outputs(seg *s, const double *z, double *y, double *yp, double *iy) {
+  const spec *sp = s->sp;
+  size_t nd = sp->nd, nw = sp->nw;
+  ng_linalg_matvec(nd, nd, sp->m->F, z, s->fx);
+  for (size_t k = 0; k < nd; k++)
+    s->fx[k] += s->g[k];
+  for (size_t i = 0; i < nw; i++) {
+    const double *c = sp->Cy + i * nd;
+    double v = s->e[i], dv = 0.0;
+    for (size_t k = 0; k < nd; k++) {
+      v += c[k] * z[k];
+      dv += c[k] * s->fx[k];
+    }
+    y[i] = v;
+    yp[i] = dv;
+    iy[i] = z[nd + 1 + i];
+  }
+}
+
+/* exp(M h) into out (N x N). */
+static int vl_exp(seg *s, double h, double *out, ng_error *err) {
+  size_t NN = s->N * s->N;
+  for (size_t k = 0; k < NN; k++)
+    s->Mh[k] = s->M[k] * h;
+  return ng_expm(s->Mh, s->N, out, err);
+}
+
+/* y, y', int_0^t y at time t of the segment; base is the grid time whose augmented state is in
+ * s->Z (Van Loan only). With x_end (nd) not NULL also writes x_d(t). */
+static int seg_eval(seg *s, double base, double t, double *y, double *yp, double *iy, double *x_end,
+                    ng_error *err) {
+  const spec *sp = s->sp;
+  size_t nd = sp->nd, nw = sp->nw, nm = sp->nm;
+  if (sp->eigen) {
+    cplx Ebuf[64], P1buf[64], P2buf[64];
+    cplx *E = Ebuf, *P1 = P1buf, *P2 = P2buf, *heap = NULL;
+    if (nm > 64) {
+      heap = ng_linalg_calloc(nm, 3, 1, sizeof(cplx));
+      if (!heap)
+        return ng_error_set(err, NG_ENOMEM, "", "out of memory for the damage evaluator");
+      E = heap;
+      P1 = heap + nm;
+      P2 = heap + 2 * nm;
+    }
+    for (size_t k = 0; k < nm; k++) {
+      cplx p1, p2;
+      phis(sp->lam[k] * t, &E[k], &p1, &p2);
+      P1[k] = p1 * t;
+      P2[k] = p2 * t * t;
+    }
+    for (size_t i = 0; i < nw; i++) {
+      const cplx *wa = s->Wa + i * nm, *wb = s->Wb + i * nm, *wd = s->Wd + i * nm;
+      double v = s->e[i], dv = 0.0, iv = s->e[i] * t;
+      for (size_t k = 0; k < nm; k++) {
+        v += creal(wa[k] * E[k] + wb[k] * P1[k]);
+        dv += creal(wd[k] * E[k]);
+        iv += creal(wa[k] * P1[k] + wb[k] * P2[k]);
+      }
+      y[i] = v;
+      yp[i] = dv;
+      iy[i] = iv;
+    }
+    if (x_end) {
+      for (size_t r = 0; r < nd; r++) {
+        double v = 0.0;
+        for (size_t k = 0; k < nm; k++) {
+          size_t c = sp->col[k];
+          v += sp->wt[k] * creal(sp->V[r * nd + c] * (s->a[c] * E[k] + s->b[c] * P1[k]));
+        }
+        x_end[r] = v;
+      }
+    }
+    free(heap);
+    return NG_OK;
+  }
+  int rc = vl_exp(s, t - base, s->Xt, err);
+  if (rc != NG_OK)
+    return rc;
+  ng_linalg_matvec(s->N, s->N, s->Xt, s->Z, s->Zt);
+  vl_outputs(s, s->Zt, y, yp, iy);
+  if (x_end)
+    memcpy(x_end, s->Zt, nd * sizeof *x_end);
+  return NG_OK;
+}
+
+/* Scratch per segment run: end values and the per-output accumulators. */
+typedef struct run {
+  double *ya, *da, *ia; /* at the step start */
+  double *yb, *db, *ib; /* at the step end */
+  double *ym, *dm, *im; /* at a probe */
+  double *prev_i, *cum; /* per output: int y at the last split, |.| integral up to it */
+  const double *csign;  /* per output: sign of its cost weight */
+  double *buf;          /* owns all of the above arrays (they are swapped around) */
+} run;
+
+/* True when the exact end values and slopes leave room for a double root (a dip to zero) inside
+ * a step of length h whose ends have the same sign (or a zero end). */
+static int dip_possible(double ya, double yb, double da, double db, double h) {
+  if (ya == 0.0 && yb == 0.0)
+    return da != 0.0 || db != 0.0;
+  if (ya == 0.0)
+    return (yb > 0 ? da : -da) < 0.0;
+  if (yb == 0.0)
+    return (ya > 0 ? db : -db) > 0.0;
+  double sg = ya > 0 ? 1.0 : -1.0;
+  double ma = sg * ya, mb = sg * yb, sa = sg * da * h, sb = sg * db * h;
+  if (sa >= 0.0 && sb <= 0.0)
+    return 0;
+  double floor_v = 0.5 * (ma < mb ? ma : mb);
+  for (int j = 1; j < 16; j++) {
+    double u = j / 16.0, u2 = u * u, u3 = u2 * u;
+    double p = (2 * u3 - 3 * u2 + 1) * ma + (u3 - 2 * u2 + u) * sa + (-2 * u3 + 3 * u2) * mb +
+               (u3 - u2) * sb;
+    if (p < floor_v)
+      return 1;
+  }
+  return 0;
+}
+
+/* Refines the root of output i in (l, r) where it changes sign, by Newton steps safeguarded with
+ * bisection on the exact evaluator; returns int y at the root in *iroot. */
+static int refine_root(seg *s, run *w, size_t i, double base, double l, double r, double yl,
+                       double *iroot, ng_error *err) {
+  double len = r - l, x = 0.5 * (l + r);
+  int rc = NG_OK;
+  for (int it = 0; it < 60; it++) {
+    rc = seg_eval(s, base, x, w->ym, w->dm, w->im, NULL, err);
+    if (rc != NG_OK)
+      return rc;
+    double fx = w->ym[i], dfx = w->dm[i];
+    if (fx == 0.0)
+      break;
+    if ((fx > 0) == (yl > 0)) {
+      l = x;
+      yl = fx;
+    } else {
+      r = x;
+    }
+    double xn = dfx != 0.0 ? x - fx / dfx : 0.5 * (l + r);
+    if (!(xn > l && xn < r))
+      xn = 0.5 * (l + r);
+    if (fabs(xn - x) <= 1e-11 * len || r - l <= 1e-11 * len)
+      break;
+    x = xn;
+  }
+  *iroot = w->im[i];
+  return rc;
+}
+
+/* Splits the |.| integral of output i at a point whose int y is iy. */
+static void split_at(run *w, size_t i, double iy) {
+  w->cum[i] += w->csign[i] * fabs(iy - w->prev_i[i]);
+  w->prev_i[i] = iy;
+}
+
+/* Finds and splits at the roots of output i inside (a, b), given exact ends, recursing on
+ * possible dips. */
+static int roots_in(seg *s, run *w, size_t i, double base, double a, double b, double ya, double yb,
+                    double da, double db, int depth, ng_error *err) {
+  if ((ya > 0 && yb < 0) || (ya < 0 && yb > 0)) {
+    double ir;
+    int rc = refine_root(s, w, i, base, a, b, ya, &ir, err);
+    if (rc == NG_OK)
+      split_at(w, i, ir);
+    return rc;
+  }
+  if (depth >= DIP_DEPTH || !dip_possible(ya, yb, da, db, b - a))
+    return NG_OK;
+  double mid = 0.5 * (a + b);
+  int rc = seg_eval(s, base, mid, w->ym, w->dm, w->im, NULL, err);
+  if (rc != NG_OK)
+    return rc;
+  double ym = w->ym[i], dm = w->dm[i], im = w->im[i];
+  rc = roots_in(s, w, i, base, a, mid, ya, ym, da, dm, depth + 1, err);
+  if (rc != NG_OK)
+    return rc;
+  if (ym == 0.0)
+    split_at(w, i, im);
+  return roots_in(s, w, i, base, mid, b, ym, yb, dm, db, depth + 1, err);
+}
+
+/* Runs one segment of length L from the state set by seg_start: for each sorted query time q[p]
+ * in [0, L] adds sum_i int_0^q |y_i| to abs_out[p] (when abs_out) and sum_i int_0^q y_i to
+ * signed_out[p] (when signed_out); writes x_d(L) into x_end when not NULL. */
+static int seg_run(seg *s, run *w, double L, const double *q, size_t nq, double *abs_out,
+                   double *signed_out, double *x_end, ng_error *err) {
+  const spec *sp = s->sp;
+  size_t nw = sp->nw, nd = sp->nd;
+  int rc = NG_OK;
+  size_t p = 0;
+  while (p < nq && q[p] <= 0.0)
+    p++; /* a query at 0 adds nothing */
+  if (!abs_out) {
+    /* Signed: the exact integral at each query, stepping from query to query. */
+    double base = 0.0;
+    for (; p < nq; p++) {
+      rc = seg_eval(s, base, q[p], w->yb, w->db, w->ib, NULL, err);
+      if (rc != NG_OK)
+        return rc;
+      double sum = 0.0;
+      for (size_t i = 0; i < nw; i++)
+        sum += w->ib[i];
+      signed_out[p] += sum;
+      if (!sp->eigen) {
+        memcpy(s->Z, s->Zt, s->N * sizeof *s->Z);
+        base = q[p];
+      }
+    }
+    if (x_end && L > 0.0)
+      rc = seg_eval(s, base, L, w->yb, w->db, w->ib, x_end, err);
+    return rc;
+  }
+  double hmax = L / 16.0;
+  if (sp->omega > 0.0 && 1.0 / sp->omega < hmax)
+    hmax = 1.0 / sp->omega;
+  double hlev = sp->rho > 0.0 ? 0.25 / sp->rho : hmax;
+  if (hlev > hmax)
+    hlev = hmax;
+  rc = seg_eval(s, 0.0, 0.0, w->ya, w->da, w->ia, NULL, err);
+  if (rc != NG_OK)
+    return rc;
+  for (size_t i = 0; i < nw; i++) {
+    w->prev_i[i] = 0.0;
+    w->cum[i] = 0.0;
+    w->ia[i] = 0.0;
+  }
+  double t = 0.0;
+  int first = 1;
+  size_t steps = 0;
+  while (t < L) {
+    if (++steps > MAX_STEPS)
+      return ng_error_set(err, NG_ETOOBIG, "",
+                          "the response oscillates too fast (%g rad/s) for exact damage over "
+                          "%g s",
+                          sp->omega, L);
+    double h = first ? hlev / 1024.0 : hlev;
+    double next = t + h;
+    if (next >= L || L - next < 1e-6 * h)
+      next = L;
+    if (p < nq && q[p] < next)
+      next = q[p];
+    if (sp->eigen) {
+      rc = seg_eval(s, 0.0, next, w->yb, w->db, w->ib, NULL, err);
+    } else {
+      double hs = next - t;
+      if (hs != s->h_cache) {
+        rc = vl_exp(s, hs, s->X, err);
+        s->h_cache = rc == NG_OK ? hs : -1.0;
+      }
+      if (rc == NG_OK) {
+        ng_linalg_matvec(s->N, s->N, s->X, s->Z, s->Zn);
+        vl_outputs(s, s->Zn, w->yb, w->db, w->ib);
+      }
+    }
+    if (rc != NG_OK)
+      return rc;
+    for (size_t i = 0; i < nw; i++) {
+      rc = roots_in(s, w, i, t, t, next, w->ya[i], w->yb[i], w->da[i], w->db[i], 0, err);
+      if (rc != NG_OK)
+        return rc;
+      if (w->yb[i] == 0.0)
+        split_at(w, i, w->ib[i]);
+    }
+    t = next;
+    if (!first && hlev < hmax)
+      hlev = 2.0 * hlev < hmax ? 2.0 * hlev : hmax;
+    first = 0;
+    for (; p < nq && q[p] <= t; p++) {
+      double sa = 0.0, ss = 0.0;
+      for (size_t i = 0; i < nw; i++) {
+        sa += w->cum[i] + w->csign[i] * fabs(w->ib[i] - w->prev_i[i]);
+        ss += w->ib[i];
+      }
+      abs_out[p] += sa;
+      if (signed_out)
+        signed_out[p] += ss;
+    }
+    double *tmp;
+    tmp = w->ya, w->ya = w->yb, w->yb = tmp;
+    tmp = w->da, w->da = w->db, w->db = tmp;
+    tmp = w->ia, w->ia = w->ib, w->ib = tmp;
+    if (!sp->eigen) {
+      tmp = s->Z, s->Z = s->Zn, s->Zn = tmp;
+    }
+  }
+  if (x_end) {
+    if (sp->eigen)
+      rc = seg_eval(s, 0.0, L, w->yb, w->db, w->ib, x_end, err);
+    else
+      memcpy(x_end, s->Z, nd * sizeof *x_end);
+  }
+  return rc;
+}
+
+static void run_free(run *w) {
+  free(w->buf);
+  memset(w, 0, sizeof *w);
+}
+
+static int run_alloc(run *w, const spec *sp, ng_error *err) {
+  size_t nw = sp->nw;
+  memset(w, 0, sizeof *w);
+  w->csign = sp->csign;
+  double *buf = ng_linalg_calloc(nw, 11, 1, sizeof(double));
+  if (!buf)
+    return ng_error_set(err, NG_ENOMEM, "", "out of memory for the damage evaluator");
+  w->buf = buf;
+  double **v[11] = {&w->ya, &w->da, &w->ia, &w->yb,     &w->db, &w->ib,
+                    &w->ym, &w->dm, &w->im, &w->prev_i, &w->cum};
+  for (size_t k = 0; k < 11; k++)
+    *v[k] = buf + k * (nw ? nw : 1);
+  return NG_OK;
+}
+
+typedef struct keyed {
+  double v;
+  size_t k;
+} keyed;
+
+static int keyed_cmp(const void *x, const void *y) {
+  double a = ((const keyed *)x)->v, b = ((const keyed *)y)->v;
+  return a < b ? -1 : a > b ? 1 : 0;
+}
+
+/* Checks the attacked states and magnitudes of a damage call. */
+static int check_attacks(const ng_model *m, const size_t *states, const double *magnitude, size_t k,
+                         ng_error *err) {
+  char ptr[NG_POINTER_MAX];
+  for (size_t r = 0; r < k; r++) {
+    if (states[r] >= m->n) {
+      snprintf(ptr, sizeof ptr, "/states/%zu", r);
+      return ng_error_set(err, NG_EINVAL, ptr, "state index %zu is out of range (%zu states)",
+                          states[r], m->n);
+    }
+    if (!isfinite(magnitude[r])) {
+      snprintf(ptr, sizeof ptr, "/magnitude/%zu", r);
+      return ng_error_set(err, NG_EINVAL, ptr, "the attack magnitude must be finite");
+    }
+  }
+  return NG_OK;
+}
+
+int ng_damage_table(const ng_model *m, ng_impact impact, const size_t *states,
+                    const double *magnitude, size_t n_states, const double *taus_s, size_t n_taus,
+                    double *out, ng_error *err) {
+  char ptr[NG_POINTER_MAX];
+  if (impact != NG_IMPACT_SEPARABLE && impact != NG_IMPACT_SIGNED)
+    return ng_error_set(err, NG_EINVAL, "/impact",
+                        "a damage table is defined for the separable and signed impacts only");
+  int rc = check_attacks(m, states, magnitude, n_states, err);
+  if (rc != NG_OK)
+    return rc;
+  for (size_t k = 0; k < n_taus; k++)
+    if (!isfinite(taus_s[k]) || taus_s[k] < 0.0) {
+      snprintf(ptr, sizeof ptr, "/taus_s/%zu", k);
+      return ng_error_set(err, NG_EINVAL, ptr, "detection time %g must be finite and >= 0",
+                          taus_s[k]);
+    }
+  if (n_states == 0 || n_taus == 0)
+    return NG_OK;
+  spec sp;
+  seg s;
+  run w;
+  rc = spec_init(&sp, m, err);
+  if (rc != NG_OK)
+    return rc;
+  rc = seg_alloc(&s, &sp, err);
+  if (rc != NG_OK) {
+    spec_free(&sp);
+    return rc;
+  }
+  rc = run_alloc(&w, &sp, err);
+  keyed *order = ng_linalg_calloc(n_taus, 1, 1, sizeof(keyed));
+  double *q = ng_linalg_calloc(n_taus, 3, 1, sizeof(double));
+  double *u = ng_linalg_calloc(m->n, 2, 1, sizeof(double));
+  if (rc == NG_OK && (!order || !q || !u))
+    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for a damage table");
+  if (rc == NG_OK) {
+    double *acc_abs = q + n_taus, *acc_signed = acc_abs + n_taus, *x0 = u + m->n;
+    for (size_t k = 0; k < n_taus; k++) {
+      order[k].v = taus_s[k];
+      order[k].k = k;
+    }
+    qsort(order, n_taus, sizeof *order, keyed_cmp);
+    for (size_t k = 0; k < n_taus; k++)
+      q[k] = order[k].v;
+    double L = q[n_taus - 1];
+    for (size_t r = 0; r < n_states && rc == NG_OK; r++) {
+      memset(u, 0, m->n * sizeof *u);
+      memset(x0, 0, m->n * sizeof *x0);
+      u[states[r]] = magnitude[r];
+      memset(acc_abs, 0, 2 * n_taus * sizeof *acc_abs);
+      seg_start(&s, x0, u);
+      if (impact == NG_IMPACT_SIGNED)
+        rc = seg_run(&s, &w, L, q, n_taus, NULL, acc_signed, NULL, err);
+      else
+        rc = seg_run(&s, &w, L, q, n_taus, acc_abs, NULL, NULL, err);
+      for (size_t k = 0; k < n_taus && rc == NG_OK; k++)
+        out[r * n_taus + order[k].k] = impact == NG_IMPACT_SIGNED ? acc_signed[k] : acc_abs[k];
+    }
+  }
+  free(order);
+  free(q);
+  free(u);
+  run_free(&w);
+  seg_free(&s);
+  spec_free(&sp);
+  return rc;
+}
+
+int ng_damage_joint(const ng_model *m, const size_t *states, const double *magnitude,
+                    const double *taus_s, size_t k, double window_s, double *out, ng_error *err) {
+  char ptr[NG_POINTER_MAX];
+  *out = 0.0;
+  if (!isfinite(window_s) || window_s < 0.0)
+    return ng_error_set(err, NG_EINVAL, "/window_s", "the window %g must be finite and >= 0",
+                        window_s);
+  int rc = check_attacks(m, states, magnitude, k, err);
+  if (rc != NG_OK)
+    return rc;
+  for (size_t r = 0; r < k; r++)
+    if (isnan(taus_s[r]) || taus_s[r] < 0.0) {
+      snprintf(ptr, sizeof ptr, "/taus_s/%zu", r);
+      return ng_error_set(err, NG_EINVAL, ptr, "detection time %g must be >= 0", taus_s[r]);
+    }
+  if (k == 0 || window_s == 0.0)
+    return NG_OK;
+  spec sp;
+  seg s;
+  run w;
+  rc = spec_init(&sp, m, err);
+  if (rc != NG_OK)
+    return rc;
+  rc = seg_alloc(&s, &sp, err);
+  if (rc != NG_OK) {
+    spec_free(&sp);
+    return rc;
+  }
+  rc = run_alloc(&w, &sp, err);
+  double *stop = ng_linalg_calloc(k + 1, 1, 1, sizeof(double));
+  double *u = ng_linalg_calloc(m->n, 1, 1, sizeof(double));
+  double *x = ng_linalg_calloc(m->nd, 2, 1, sizeof(double));
+  if (rc == NG_OK && (!stop || !u || !x))
+    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for a joint damage");
+  if (rc == NG_OK) {
+    for (size_t r = 0; r < k; r++)
+      stop[r] = taus_s[r] < window_s ? taus_s[r] : window_s;
+    stop[k] = window_s;
+    /* sort the k + 1 switching times (small k: insertion sort) */
+    for (size_t a = 1; a <= k; a++)
+      for (size_t b = a; b > 0 && stop[b - 1] > stop[b]; b--) {
+        double t = stop[b];
+        stop[b] = stop[b - 1];
+        stop[b - 1] = t;
+      }
+    double t0 = 0.0, total = 0.0;
+    double *xn = x + m->nd;
+    for (size_t sw = 0; sw <= k && rc == NG_OK; sw++) {
+      double t1 = stop[sw];
+      if (t1 <= t0)
+        continue;
+      memset(u, 0, m->n * sizeof *u);
+      for (size_t r = 0; r < k; r++) {
+        double sr = taus_s[r] < window_s ? taus_s[r] : window_s;
+        if (sr > t0)
+          u[states[r]] += magnitude[r];
+      }
+      seg_start(&s, x, u);
+      double L = t1 - t0, acc = 0.0;
+      rc = seg_run(&s, &w, L, &L, 1, &acc, NULL, xn, err);
+      total += acc;
+      memcpy(x, xn, m->nd * sizeof *x);
+      t0 = t1;
+    }
+    if (rc == NG_OK)
+      *out = total;
+  }
+  free(stop);
+  free(u);
+  free(x);
+  run_free(&w);
+  seg_free(&s);
+  spec_free(&sp);
+  return rc;
+}
