@@ -56,6 +56,44 @@ static void synthetic_game(ng_game *g, size_t n, size_t N, size_t K, long B, ng_
   }
 }
 
+/* Paper-sized random stable descriptor system (same recipe as test_baseline.c): 12 differential
+ * attackable states, two per subsystem (0-1 power, 2-3 gas, 4-5 water), 2 algebraic power states;
+ * A_dd = -diag(1 + u) + 0.05 coupling (stable by Gershgorin), A_aa = -2 I, cost on power. */
+typedef struct fixture {
+  ng_descriptor d;
+  ng_model m;
+} fixture;
+
+static void random_model(fixture *f, uint64_t seed) {
+  ng_error err;
+  ng_error_init(&err);
+  size_t n = 14, nd = 12;
+  assert_int_equal(ng_descriptor_alloc(&f->d, n, 6, &err), NG_OK);
+  for (size_t i = 0; i < 6; i++) {
+    snprintf(f->d.subsystems[i].name, NG_NAME_MAX, "sub%zu", i);
+    f->d.subsystems[i].infra = i < 2 ? NG_INFRA_POWER : i < 4 ? NG_INFRA_GAS : NG_INFRA_WATER;
+  }
+  for (size_t i = 0; i < n; i++) {
+    ng_state *s = &f->d.states[i];
+    snprintf(s->name, NG_NAME_MAX, "x%zu", i);
+    s->subsystem = i < nd ? i / 2 : i - nd;
+    s->infra = f->d.subsystems[s->subsystem].infra;
+    s->cost_weight = s->infra == NG_INFRA_POWER ? 0.5 + uniform(&seed) : 0.0;
+    s->attackable = i < nd;
+    f->d.E[i] = i < nd ? 0.5 + uniform(&seed) : 0.0;
+    for (size_t j = 0; j < n; j++)
+      f->d.A[i * n + j] =
+          i == j ? (i < nd ? -(1.0 + uniform(&seed)) : -2.0) : 0.05 * (2.0 * uniform(&seed) - 1.0);
+  }
+  assert_int_equal(ng_model_init(&f->m, &f->d, &err), NG_OK);
+  assert_true(f->m.stable);
+}
+
+static void fixture_free(fixture *f) {
+  ng_model_free(&f->m);
+  ng_descriptor_free(&f->d);
+}
+
 static double rel_diff(double a, double b) {
   return fabs(a - b) / fmax(fmax(fabs(a), fabs(b)), 1e-300);
 }
@@ -276,14 +314,14 @@ static void test_errors_name_the_field_and_the_alternative(void **state) {
 
 static void test_timed_out_lp_falls_back_to_fictitious_play(void **state) {
   (void)state;
-  /* The large instance: compact-lp needs far more than 20 ms, so it times out and fictitious
-   * play answers with its (inexact) certificate in the time left. */
+  /* 120 targets, 30 subsystems, K = 16, B = 300: compact-lp needs seconds, so it times out
+   * after its three quarters of the 0.2 s and fictitious play answers, inexact, in the rest. */
   ng_game g;
-  synthetic_game(&g, 60, 15, 8, 150, NG_IMPACT_SEPARABLE, 61);
+  synthetic_game(&g, 120, 30, 16, 300, NG_IMPACT_SEPARABLE, 61);
   ng_solver_params p;
   ng_solver_params_init(&p);
   p.method = NG_METHOD_COMPACT_LP;
-  p.time_limit_s = 0.02;
+  p.time_limit_s = 0.2;
   ng_solution s;
   ng_error err;
   ng_error_init(&err);
@@ -298,7 +336,7 @@ static void test_timed_out_lp_falls_back_to_fictitious_play(void **state) {
     assert_non_null(strstr(s.fallback_reason, "compact-lp"));
     assert_true(s.lower <= s.upper);
     assert_true(s.exact == (s.gap <= 1e-9));
-    assert_true(s.elapsed_ms < 200.0);
+    assert_true(s.elapsed_ms < 400.0);
     check_solution_shape(&g, &s);
   }
   ng_solution_free(&s);
@@ -312,6 +350,109 @@ static void test_timed_out_lp_falls_back_to_fictitious_play(void **state) {
   ng_game_free(&g);
 }
 
+static void test_matrix_lp_equals_compact_lp_on_random_stable_descriptor_systems(void **state) {
+  (void)state;
+  for (uint64_t seed = 1; seed <= 3; seed++) {
+    for (int imp = NG_IMPACT_SEPARABLE; imp <= NG_IMPACT_SIGNED; imp++) {
+      fixture f;
+      random_model(&f, seed);
+      ng_game_params gp;
+      ng_game_params_init(&gp); /* paper size: 12 targets, 6 subsystems, K = 5, B = 12, q = 1 */
+      gp.impact = (ng_impact)imp;
+      ng_game g;
+      ng_error err;
+      ng_error_init(&err);
+      assert_int_equal(ng_game_init(&g, &f.m, &gp, &err), NG_OK);
+      assert_int_equal(g.n_targets, 12);
+      ng_solution a, b;
+      solve_with(&g, NG_METHOD_MATRIX_LP, &a);
+      solve_with(&g, NG_METHOD_AUTO, &b);
+      assert_int_equal(b.method, NG_METHOD_COMPACT_LP);
+      assert_true(a.exact && b.exact);
+      assert_true(rel_diff(a.value, b.value) <= 1e-9);
+      check_solution_shape(&g, &a);
+      check_solution_shape(&g, &b);
+      ng_solution_free(&a);
+      ng_solution_free(&b);
+      ng_game_free(&g);
+      fixture_free(&f);
+    }
+  }
+}
+
+/* A small joint game on a descriptor system: 12 targets, K = 2, B = 8 (m_i in 1..3). */
+static void joint_game(fixture *f, ng_game *g, uint64_t seed) {
+  random_model(f, seed);
+  ng_game_params gp;
+  ng_game_params_init(&gp);
+  gp.impact = NG_IMPACT_JOINT;
+  gp.max_attacked = 2;
+  gp.connections = 8;
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_game_init(g, &f->m, &gp, &err), NG_OK);
+}
+
+static void test_joint_auto_is_matrix_lp_and_certifies_by_enumeration(void **state) {
+  (void)state;
+  fixture f;
+  ng_game g;
+  joint_game(&f, &g, 4);
+  ng_solution s;
+  solve_with(&g, NG_METHOD_AUTO, &s);
+  assert_int_equal(s.method, NG_METHOD_MATRIX_LP);
+  assert_true(s.exact);
+  check_solution_shape(&g, &s);
+  /* The public certificate enumerates best responses itself (no matrix): same bounds. */
+  double lo = s.lower, up = s.upper;
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_solution_certify(&g, &s, &err), NG_OK);
+  assert_true(fabs(s.lower - lo) <= 1e-12 * fabs(lo) && fabs(s.upper - up) <= 1e-12 * fabs(up));
+  double mlo, mup;
+  matrix_certificate(&g, &s, &mlo, &mup);
+  assert_true(fabs(mlo - lo) <= 1e-12 * fabs(lo) && fabs(mup - up) <= 1e-12 * fabs(up));
+  ng_solution_free(&s);
+  ng_game_free(&g);
+  fixture_free(&f);
+}
+
+static void test_joint_fictitious_play_brackets_the_matrix_lp_value(void **state) {
+  (void)state;
+  fixture f;
+  ng_game g;
+  joint_game(&f, &g, 5);
+  ng_solution exact;
+  solve_with(&g, NG_METHOD_MATRIX_LP, &exact);
+  double v = exact.value, eps = 1e-12 * fabs(v);
+  ng_solution_free(&exact);
+  ng_solver_params p;
+  ng_solver_params_init(&p);
+  ng_error err;
+  ng_solution s;
+  /* With the matrix stored. */
+  p.method = NG_METHOD_FICTITIOUS_PLAY;
+  p.max_iterations = 2000;
+  ng_error_init(&err);
+  assert_int_equal(ng_solve(&g, &p, &s, &err), NG_OK);
+  assert_true(s.lower <= v + eps && v <= s.upper + eps);
+  assert_true(s.gap < 0.05);
+  ng_solution_free(&s);
+  /* Matrix over the limit: auto plays on the lists, computing payoffs as it goes. */
+  p.method = NG_METHOD_AUTO;
+  p.matrix_limit_bytes = 20000;
+  p.max_iterations = 30;
+  ng_error_init(&err);
+  assert_int_equal(ng_solve(&g, &p, &s, &err), NG_OK);
+  assert_int_equal(s.method, NG_METHOD_FICTITIOUS_PLAY);
+  assert_int_equal(s.iterations, 30);
+  assert_true(s.lower <= v + eps && v <= s.upper + eps);
+  check_solution_shape(&g, &s);
+  ng_solution_free(&s);
+  ng_game_free(&g);
+  fixture_free(&f);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_matrix_lp_equals_compact_lp_on_random_separable_games),
@@ -321,6 +462,9 @@ int main(void) {
       cmocka_unit_test(test_auto_uses_compact_for_separable),
       cmocka_unit_test(test_errors_name_the_field_and_the_alternative),
       cmocka_unit_test(test_timed_out_lp_falls_back_to_fictitious_play),
+      cmocka_unit_test(test_matrix_lp_equals_compact_lp_on_random_stable_descriptor_systems),
+      cmocka_unit_test(test_joint_auto_is_matrix_lp_and_certifies_by_enumeration),
+      cmocka_unit_test(test_joint_fictitious_play_brackets_the_matrix_lp_value),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

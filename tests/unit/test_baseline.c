@@ -1,0 +1,243 @@
+/* test_baseline.c: equal allocation and restricted games on a random stable descriptor system. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "baseline.h"
+#include "descriptor.h"
+#include "enumerate.h"
+#include "game.h"
+#include "model.h"
+#include "solve.h"
+
+static double uniform(uint64_t *s) {
+  *s = *s * 6364136223846793005ull + 1442695040888963407ull;
+  return (double)(*s >> 11) / 9007199254740992.0;
+}
+
+/* Paper-sized random system: 12 differential attackable states, two per subsystem (subsystems
+ * 0-1 power, 2-3 gas, 4-5 water), plus 2 algebraic power states. A_dd = -diag(1 + u) + 0.05
+ * coupling (Gershgorin: stable), A_aa = -2 I; cost weights on the power states. */
+typedef struct fixture {
+  ng_descriptor d;
+  ng_model m;
+} fixture;
+
+static void random_model(fixture *f, uint64_t seed) {
+  ng_error err;
+  ng_error_init(&err);
+  size_t n = 14, nd = 12;
+  assert_int_equal(ng_descriptor_alloc(&f->d, n, 6, &err), NG_OK);
+  for (size_t i = 0; i < 6; i++) {
+    snprintf(f->d.subsystems[i].name, NG_NAME_MAX, "sub%zu", i);
+    f->d.subsystems[i].infra = i < 2 ? NG_INFRA_POWER : i < 4 ? NG_INFRA_GAS : NG_INFRA_WATER;
+  }
+  for (size_t i = 0; i < n; i++) {
+    ng_state *s = &f->d.states[i];
+    snprintf(s->name, NG_NAME_MAX, "x%zu", i);
+    s->subsystem = i < nd ? i / 2 : i - nd;
+    s->infra = f->d.subsystems[s->subsystem].infra;
+    s->cost_weight = s->infra == NG_INFRA_POWER ? 0.5 + uniform(&seed) : 0.0;
+    s->attackable = i < nd;
+    f->d.E[i] = i < nd ? 0.5 + uniform(&seed) : 0.0;
+    for (size_t j = 0; j < n; j++)
+      f->d.A[i * n + j] =
+          i == j ? (i < nd ? -(1.0 + uniform(&seed)) : -2.0) : 0.05 * (2.0 * uniform(&seed) - 1.0);
+  }
+  assert_int_equal(ng_model_init(&f->m, &f->d, &err), NG_OK);
+  assert_true(f->m.stable);
+}
+
+static void fixture_free(fixture *f) {
+  ng_model_free(&f->m);
+  ng_descriptor_free(&f->d);
+}
+
+static void solve_exact(const ng_game *g, ng_solution *s) {
+  ng_solver_params p;
+  ng_solver_params_init(&p);
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_solve(g, &p, s, &err), NG_OK);
+  assert_true(s->exact);
+}
+
+static void test_equal_allocation_best_response_beats_equilibrium_mixture(void **state) {
+  (void)state;
+  fixture f;
+  random_model(&f, 7);
+  ng_game_params gp;
+  ng_game_params_init(&gp); /* K = 5, B = 12, 6 subsystems: equal allocation m = 2 is legal */
+  ng_game g;
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_game_init(&g, &f.m, &gp, &err), NG_OK);
+  ng_solution s;
+  solve_exact(&g, &s);
+  ng_equal_baseline b;
+  assert_int_equal(ng_baseline_equal(&g, &s, &b, &err), NG_OK);
+  assert_true(b.vs_best_response >= b.vs_equilibrium - 1e-12);
+  /* Equal allocation is one defender strategy: the attacker gets at least the value there. */
+  assert_true(b.vs_best_response >= s.value * (1.0 - 1e-9));
+  /* m = 2 everywhere: the same numbers from the game's own table and ng_game_payoff. */
+  long alloc[6] = {2, 2, 2, 2, 2, 2};
+  double v;
+  assert_int_equal(ng_game_payoff(&g, b.best_response, b.best_response_size, alloc, &v, &err),
+                   NG_OK);
+  assert_true(fabs(v - b.vs_best_response) <= 1e-9 * v);
+  double mix = 0.0;
+  for (size_t a = 0; a < s.n_attacks; a++) {
+    assert_int_equal(ng_game_payoff(&g, s.attack_set + a * s.K, s.attack_size[a], alloc, &v, &err),
+                     NG_OK);
+    mix += s.attack_prob[a] * v;
+  }
+  assert_true(fabs(mix - b.vs_equilibrium) <= 1e-9 * mix);
+  /* The best response is the best over every attack set against m = 2. */
+  ng_attack_list rows;
+  assert_int_equal(ng_enumerate_attacks(&g, &rows, &err), NG_OK);
+  double best = 0.0;
+  for (size_t r = 0; r < rows.n; r++) {
+    assert_int_equal(ng_game_payoff(&g, rows.set + r * rows.K, rows.size[r], alloc, &v, &err),
+                     NG_OK);
+    best = fmax(best, v);
+  }
+  assert_true(fabs(best - b.vs_best_response) <= 1e-12 * best);
+  ng_attack_list_free(&rows);
+  ng_solution_free(&s);
+  ng_game_free(&g);
+  fixture_free(&f);
+}
+
+static void test_unrounded_equal_allocation_lies_between_neighbouring_levels(void **state) {
+  (void)state;
+  fixture f;
+  random_model(&f, 8);
+  ng_game_params gp;
+  ng_game_params_init(&gp);
+  gp.connections = 9; /* m = 1.5 per subsystem: tau = 10/3 s, between m = 1 and m = 2 */
+  ng_game g;
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_game_init(&g, &f.m, &gp, &err), NG_OK);
+  ng_solution s;
+  solve_exact(&g, &s);
+  ng_equal_baseline b;
+  assert_int_equal(ng_baseline_equal(&g, &s, &b, &err), NG_OK);
+  /* D_j(tau) grows with tau (separable: an integral of a non-negative function), so the best
+   * response at m = 1.5 is bracketed by the top-K sums of the tables at m = 2 and m = 1. */
+  double hi[12], lo[12];
+  for (size_t j = 0; j < g.n_targets; j++) {
+    hi[j] = g.damage[j * g.n_levels + 0];
+    lo[j] = g.damage[j * g.n_levels + 1];
+  }
+  double top_hi = 0.0, top_lo = 0.0;
+  for (size_t k = 0; k < g.K; k++) {
+    size_t bh = 0, bl = 0;
+    for (size_t j = 1; j < g.n_targets; j++) {
+      bh = hi[j] > hi[bh] ? j : bh;
+      bl = lo[j] > lo[bl] ? j : bl;
+    }
+    top_hi += hi[bh];
+    top_lo += lo[bl];
+    hi[bh] = lo[bl] = -1.0;
+  }
+  assert_true(b.vs_best_response > top_lo && b.vs_best_response < top_hi);
+  assert_int_equal(b.best_response_size, g.K);
+  ng_solution_free(&s);
+  ng_game_free(&g);
+  fixture_free(&f);
+}
+
+static void test_restricted_games_bound_the_full_value(void **state) {
+  (void)state;
+  fixture f;
+  random_model(&f, 9);
+  ng_game_params gp;
+  ng_game_params_init(&gp);
+  ng_game g;
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_game_init(&g, &f.m, &gp, &err), NG_OK);
+  ng_solution s;
+  solve_exact(&g, &s);
+  ng_solver_params sp;
+  ng_solver_params_init(&sp);
+  double v_def, v_att;
+  bool ex_def, ex_att;
+  assert_int_equal(
+      ng_baseline_restricted(&f.m, &gp, NG_RESTRICT_DEFEND_POWER_ONLY, &sp, &v_def, &ex_def, &err),
+      NG_OK);
+  assert_int_equal(
+      ng_baseline_restricted(&f.m, &gp, NG_RESTRICT_ATTACK_POWER_ONLY, &sp, &v_att, &ex_att, &err),
+      NG_OK);
+  assert_true(ex_def && ex_att);
+  /* A defender that guards less concedes more; an attacker with fewer targets gets less. */
+  assert_true(v_def >= s.value * (1.0 - 1e-9));
+  assert_true(v_att <= s.value * (1.0 + 1e-9));
+  assert_true(v_att > 0.0);
+  ng_solution_free(&s);
+  ng_game_free(&g);
+  fixture_free(&f);
+}
+
+static void test_joint_equal_allocation_best_response_is_the_enumerated_maximum(void **state) {
+  (void)state;
+  fixture f;
+  random_model(&f, 10);
+  ng_game_params gp;
+  ng_game_params_init(&gp);
+  gp.impact = NG_IMPACT_JOINT;
+  gp.max_attacked = 2;
+  ng_game g;
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_game_init(&g, &f.m, &gp, &err), NG_OK);
+  /* A one-strategy "solution" is enough for the baseline: the attacker plays {0, 3}. */
+  ng_solution s;
+  assert_int_equal(ng_solution_alloc(&s, g.K, 1, g.n_targets, g.n_subsystems, 1), NG_OK);
+  s.attack_size[0] = 2;
+  s.attack_set[0] = 0;
+  s.attack_set[1] = 3;
+  s.attack_prob[0] = 1.0;
+  for (size_t i = 0; i < g.n_subsystems; i++)
+    s.alloc[i] = 2;
+  s.alloc_prob[0] = 1.0;
+  ng_equal_baseline b;
+  assert_int_equal(ng_baseline_equal(&g, &s, &b, &err), NG_OK);
+  long alloc[6] = {2, 2, 2, 2, 2, 2};
+  double v;
+  size_t set[2] = {0, 3};
+  assert_int_equal(ng_game_payoff(&g, set, 2, alloc, &v, &err), NG_OK);
+  assert_true(fabs(v - b.vs_equilibrium) <= 1e-12 * v);
+  ng_attack_list rows;
+  assert_int_equal(ng_enumerate_attacks(&g, &rows, &err), NG_OK);
+  double best = 0.0;
+  for (size_t r = 0; r < rows.n; r++) {
+    assert_int_equal(ng_game_payoff(&g, rows.set + r * rows.K, rows.size[r], alloc, &v, &err),
+                     NG_OK);
+    best = fmax(best, v);
+  }
+  assert_true(fabs(best - b.vs_best_response) <= 1e-12 * best);
+  assert_true(b.vs_best_response >= b.vs_equilibrium);
+  ng_attack_list_free(&rows);
+  ng_solution_free(&s);
+  ng_game_free(&g);
+  fixture_free(&f);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_equal_allocation_best_response_beats_equilibrium_mixture),
+      cmocka_unit_test(test_unrounded_equal_allocation_lies_between_neighbouring_levels),
+      cmocka_unit_test(test_restricted_games_bound_the_full_value),
+      cmocka_unit_test(test_joint_equal_allocation_best_response_is_the_enumerated_maximum),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
