@@ -651,7 +651,7 @@ int ng_network_steady_state(ng_infra infra, ng_net_node *nodes, size_t nn, const
   double eps = 1e-9 * (scale > 1 ? scale : 1);
   double mf = 0;
   if (!balances(infra, nodes, nn, pipes, np, comps, nc, h, col, nu, eps, f, J, &mf)) {
-    rc = ng_error_set(err, NG_ENUMERIC, "",
+    rc = ng_error_set(err, NG_EINVAL, infra == NG_INFRA_GAS ? "/gas" : "/water",
                       "the %s network's steady state could not be started: a law is undefined at "
                       "the initial heads",
                       net_name);
@@ -661,7 +661,7 @@ int ng_network_steady_state(ng_infra infra, ng_net_node *nodes, size_t nn, const
   int it = 0;
   while (norm > params->tolerance * (1 + mf)) {
     if (it >= params->max_iterations) {
-      rc = ng_error_set(err, NG_ENUMERIC, "",
+      rc = ng_error_set(err, NG_EINVAL, infra == NG_INFRA_GAS ? "/gas" : "/water",
                         "the steady state of the %s network did not converge in %d Newton steps "
                         "(junction imbalance %.3g): give the junction heads or check demands",
                         net_name, it, norm);
@@ -674,7 +674,7 @@ int ng_network_steady_state(ng_infra infra, ng_net_node *nodes, size_t nn, const
     lapack_int info = LAPACKE_dgesv(LAPACK_COL_MAJOR, (lapack_int)nu, 1, J, (lapack_int)nu, ipiv,
                                     dx, (lapack_int)nu);
     if (info != 0) {
-      rc = ng_error_set(err, NG_ENUMERIC, "",
+      rc = ng_error_set(err, NG_EINVAL, infra == NG_INFRA_GAS ? "/gas" : "/water",
                         "the steady state of the %s network failed: singular Jacobian at Newton "
                         "step %d (a junction group without a fixed head?)",
                         net_name, it);
@@ -693,9 +693,10 @@ int ng_network_steady_state(ng_infra infra, ng_net_node *nodes, size_t nn, const
         accepted = true;
     }
     if (!accepted) {
-      rc = ng_error_set(err, NG_ENUMERIC, "",
+      rc = ng_error_set(err, NG_EINVAL, infra == NG_INFRA_GAS ? "/gas" : "/water",
                         "the steady state of the %s network failed: no Newton step reduces the "
-                        "junction imbalance %.3g (step %d)",
+                        "junction imbalance %.3g (step %d): the demands cannot be met; check them "
+                        "or give the junction heads",
                         net_name, norm, it);
       goto done;
     }

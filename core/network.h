@@ -176,9 +176,9 @@ void ng_network_diag_free(ng_network_diag *diag);
  *
  * Junctions without a head are solved first by ng_network_steady_state. On error (NG_EINVAL for a
  * bad value or zero pressure drop, NG_ENOTFOUND for an unknown id, NG_ESINGULAR for a junction or
- * bus group without a reference, NG_ENUMERIC when Newton fails, NG_ENOMEM) err->pointer is relative
- * to the components object ("/gas/pipes/2", "/power/generators/0/inertia"), out is left empty and
- * diag (may be NULL) is emptied. */
+ * bus group without a reference, NG_EINVAL at "/gas" or "/water" when Newton fails, NG_ENOMEM)
+ * err->pointer is relative to the components object ("/gas/pipes/2",
+ * "/power/generators/0/inertia"), out is left empty and diag (may be NULL) is emptied. */
 int ng_network_assemble(const ng_network *net, ng_descriptor *out, ng_network_diag *diag,
                         ng_error *err);
 
@@ -195,8 +195,10 @@ void ng_steady_params_init(ng_steady_params *p);
  * pipe and compressor laws (the Jacobian solved by LAPACKE dgesv, steps halved until the residual
  * decreases; a drop that vanishes is regularised while iterating). Writes the heads into nodes
  * (has_head set) and the iterations into *iterations and the final residual into *residual.
- * Converges quadratically near a regular solution; NG_ENUMERIC naming the network when it fails
- * within max_iterations or the Jacobian is singular. nodes must already be validated. */
+ * Converges quadratically near a regular solution; NG_EINVAL with pointer "/gas" or "/water" and a
+ * message naming the network when it fails within max_iterations, no step reduces the imbalance
+ * or the Jacobian is singular (the demands cannot be met: a property of the input). nodes must
+ * already be validated. */
 int ng_network_steady_state(ng_infra infra, ng_net_node *nodes, size_t n_nodes,
                             const ng_net_pipe *pipes, size_t n_pipes,
                             const ng_net_compressor *compressors, size_t n_compressors,

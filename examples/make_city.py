@@ -8,7 +8,18 @@ nashgrid recovers them with its steady-state solve.
 """
 import json
 import math
+import os
 import sys
+
+# Time scale: detection comes after tau = T / m = 5 s / 100..700 connections, 7 to 50 ms, so the
+# dynamics are fast: inertia in per-unit seconds (M = 2H / omega_s), small storage capacities.
+TUNE = json.loads(os.environ.get("NG_CITY_TUNE", "{}"))
+M_SCALE = TUNE.get("m_scale", 0.02)  # multiplies the inertias below
+D_SCALE = TUNE.get("d_scale", 0.5)  # multiplies the dampings below
+R_GAS = TUNE.get("r_gas", 0.08)  # gas storage capacity (charging ratio)
+R_WATER = TUNE.get("r_water", 0.1)  # water tank capacity
+HEAT_RATE = TUNE.get("heat_rate", 6.0)  # gas-fired generators: power per unit fuel flow
+PPF_WATER = TUNE.get("ppf_water", 3.0)  # all generators: power per unit cooling water
 
 E_W = 1 / 1.85  # water pipe exponent (paper eq. 6)
 
@@ -57,20 +68,20 @@ city = {
                 {"id": "b4", "subsystem": "E2"},
             ],
             "generators": [
-                {"id": "G1", "bus": "b1", "inertia": 4.0, "damping": 1.5, "reactance": 0.25,
+                {"id": "G1", "bus": "b1", "inertia": 4.0 * M_SCALE, "damping": 1.5 * D_SCALE, "reactance": 0.25,
                  "cost_angle": 1.0, "cost_speed": 2.0,
-                 "gas": {"node": "gj1", "intake": 0.5, "heat_rate": 2.0},
-                 "water": {"node": "wj1", "intake": 0.3, "power_per_flow": 1.0}},
-                {"id": "G2", "bus": "b2", "inertia": 5.0, "damping": 2.0, "reactance": 0.2,
+                 "gas": {"node": "gj1", "intake": 0.5, "heat_rate": HEAT_RATE},
+                 "water": {"node": "wj1", "intake": 0.3, "power_per_flow": PPF_WATER}},
+                {"id": "G2", "bus": "b2", "inertia": 5.0 * M_SCALE, "damping": 2.0 * D_SCALE, "reactance": 0.2,
                  "cost_angle": 0.8, "cost_speed": 1.6,
-                 "water": {"node": "wj1", "intake": 0.3, "power_per_flow": 1.0}},
-                {"id": "G3", "bus": "b3", "inertia": 4.5, "damping": 1.5, "reactance": 0.25,
+                 "water": {"node": "wj1", "intake": 0.3, "power_per_flow": PPF_WATER}},
+                {"id": "G3", "bus": "b3", "inertia": 4.5 * M_SCALE, "damping": 1.5 * D_SCALE, "reactance": 0.25,
                  "cost_angle": 1.0, "cost_speed": 2.0,
-                 "gas": {"node": "gj2", "intake": 0.5, "heat_rate": 2.0},
-                 "water": {"node": "wj2", "intake": 0.3, "power_per_flow": 1.0}},
-                {"id": "G4", "bus": "b4", "inertia": 5.5, "damping": 2.0, "reactance": 0.2,
+                 "gas": {"node": "gj2", "intake": 0.5, "heat_rate": HEAT_RATE},
+                 "water": {"node": "wj2", "intake": 0.3, "power_per_flow": PPF_WATER}},
+                {"id": "G4", "bus": "b4", "inertia": 5.5 * M_SCALE, "damping": 2.0 * D_SCALE, "reactance": 0.2,
                  "cost_angle": 0.8, "cost_speed": 1.6,
-                 "water": {"node": "wj2", "intake": 0.3, "power_per_flow": 1.0}},
+                 "water": {"node": "wj2", "intake": 0.3, "power_per_flow": PPF_WATER}},
             ],
             "lines": [
                 {"from": "b1", "to": "b2", "susceptance": 10.0},
@@ -83,10 +94,10 @@ city = {
         "gas": {
             "nodes": [
                 {"id": "gw1", "kind": "source", "head": 70.0, "subsystem": "NG1"},
-                {"id": "gs1", "kind": "storage", "head": 60.0, "capacity": 2.0, "subsystem": "NG1"},
+                {"id": "gs1", "kind": "storage", "head": 60.0, "capacity": R_GAS, "subsystem": "NG1"},
                 {"id": "gj1", "kind": "junction", "demand": d_gj1, "subsystem": "NG1"},
                 {"id": "gw2", "kind": "source", "head": 60.0, "subsystem": "NG2"},
-                {"id": "gs2", "kind": "storage", "head": 50.0, "capacity": 2.0, "subsystem": "NG2"},
+                {"id": "gs2", "kind": "storage", "head": 50.0, "capacity": R_GAS, "subsystem": "NG2"},
                 {"id": "gj2", "kind": "junction", "demand": d_gj2, "subsystem": "NG2"},
             ],
             "pipes": [
@@ -100,10 +111,10 @@ city = {
         "water": {
             "nodes": [
                 {"id": "wr1", "kind": "reservoir", "head": 40.0, "subsystem": "W1"},
-                {"id": "wt1", "kind": "tank", "head": 36.0, "capacity": 3.0, "subsystem": "W1"},
+                {"id": "wt1", "kind": "tank", "head": 36.0, "capacity": R_WATER, "subsystem": "W1"},
                 {"id": "wj1", "kind": "junction", "demand": d_wj1, "subsystem": "W1"},
                 {"id": "wr2", "kind": "reservoir", "head": 38.0, "subsystem": "W2"},
-                {"id": "wt2", "kind": "tank", "head": 34.0, "capacity": 3.0, "subsystem": "W2"},
+                {"id": "wt2", "kind": "tank", "head": 34.0, "capacity": R_WATER, "subsystem": "W2"},
                 {"id": "wj2", "kind": "junction", "demand": d_wj2, "subsystem": "W2"},
             ],
             "pipes": [
