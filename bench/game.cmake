@@ -1,1 +1,4 @@
-# game benchmarks
+# game benchmarks: paper-sized and large exact solves, matrix LP, fictitious-play gaps.
+add_executable(bench_solve bench_solve.c)
+target_link_libraries(bench_solve PRIVATE ng_core)
+ng_target_defaults(bench_solve)
