@@ -121,6 +121,17 @@ static bool request_id_safe(const char *s) {
   return n > 0;
 }
 
+/* Copies at most size-1 bytes of src, replacing anything but printable ASCII with '?', so that
+ * client-chosen text (a URL, a method) is always valid UTF-8 in JSON and safe in a log line. */
+static void ascii_copy(char *dst, size_t size, const char *src) {
+  size_t i = 0;
+  for (; src[i] && i + 1 < size; i++) {
+    unsigned char c = (unsigned char)src[i];
+    dst[i] = c >= 0x20 && c < 0x7f && c != '"' && c != '\\' ? (char)c : '?';
+  }
+  dst[i] = '\0';
+}
+
 static size_t route_of(const char *url, bool *is_post) {
   *is_post = false;
   const ng_wire_endpoint *e = ng_wire_find_path(url);
@@ -281,8 +292,9 @@ static enum MHD_Result answer_now(request *req, const char *url, const char *met
   bool is_post = req->route < R_EXAMPLES;
   bool is_options = strcmp(method, MHD_HTTP_METHOD_OPTIONS) == 0;
   if (req->route == R_UNMATCHED) {
-    char detail[160];
-    snprintf(detail, sizeof detail, "no route %.120s; see /openapi.json", url);
+    char shown[121], detail[160];
+    ascii_copy(shown, sizeof shown, url);
+    snprintf(detail, sizeof detail, "no route %s; see /openapi.json", shown);
     return respond_problem(req, 404, "Not Found", detail, NULL, NULL);
   }
   const char *allow = is_post ? ALLOW_POST : ALLOW_GET;
@@ -311,8 +323,8 @@ static enum MHD_Result answer_now(request *req, const char *url, const char *met
                               strcmp(method, MHD_HTTP_METHOD_HEAD) == 0);
   if (!method_ok) {
     char detail[160];
-    snprintf(detail, sizeof detail, "%s does not accept %.16s; use %s", route_labels[req->route],
-             method, is_post ? "POST" : "GET");
+    snprintf(detail, sizeof detail, "%s does not accept %s; use %s", route_labels[req->route],
+             req->method, is_post ? "POST" : "GET");
     return respond_problem(req, 405, "Method Not Allowed", detail, MHD_HTTP_HEADER_ALLOW, allow);
   }
   if (!is_post)
@@ -336,11 +348,10 @@ static enum MHD_Result begin(request *req, const char *url, const char *method) 
   const char *ct =
       MHD_lookup_connection_value(req->conn, MHD_HEADER_KIND, MHD_HTTP_HEADER_CONTENT_TYPE);
   if (!content_type_ok(ct)) {
-    char detail[200];
+    char shown[101], detail[200];
+    ascii_copy(shown, sizeof shown, ct);
     snprintf(detail, sizeof detail,
-             "the body must be JSON (Content-Type: application/json), "
-             "not %.100s",
-             ct);
+             "the body must be JSON (Content-Type: application/json), not %s", shown);
     return respond_problem(req, 415, "Unsupported Media Type", detail, NULL, NULL);
   }
   const char *cl =
@@ -397,7 +408,7 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const 
     req->http = http;
     req->conn = conn;
     clock_gettime(CLOCK_MONOTONIC, &req->start);
-    snprintf(req->method, sizeof req->method, "%s", method);
+    ascii_copy(req->method, sizeof req->method, method);
     const char *given = MHD_lookup_connection_value(conn, MHD_HEADER_KIND, "X-Request-Id");
     if (given && request_id_safe(given))
       snprintf(req->id, sizeof req->id, "%s", given);

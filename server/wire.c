@@ -52,6 +52,29 @@ const ng_wire_endpoint *ng_wire_find_path(const char *path) {
   return NULL;
 }
 
+/* The handler of an endpoint this build lacks: the body is still parsed first, so malformed JSON
+ * answers 400 everywhere. */
+static void not_implemented(json_t *request, const ng_api_config *cfg, ng_api_response *out) {
+  ng_wire_problem(501, "Not Implemented", "this build of nashgrid does not implement this endpoint",
+                  out);
+}
+
+/* Every answer has a body: a handler that produced none (its encoding failed) answers a problem
+ * with its error status, or 500 when it claimed success. */
+static void ensure_body(ng_api_response *out) {
+  if (out->body)
+    return;
+  int status = out->status >= 400 && out->status <= 599 ? out->status : 500;
+  ng_wire_problem(status, status == 500 ? "Internal Server Error" : "Error",
+                  "the answer could not be encoded", out);
+}
+
+void ng_wire_handle(const ng_wire_endpoint *e, const char *body, size_t len,
+                    const ng_api_config *cfg, ng_api_response *out) {
+  ng_api_handle_body(e->handler ? e->handler : not_implemented, body, len, cfg, out);
+  ensure_body(out);
+}
+
 void ng_wire_examples(const char *name, ng_api_response *out) {
   if (!ng_api_examples_list || !ng_api_example_get)
     ng_wire_problem(501, "Not Implemented", "this build of nashgrid does not hold the examples",
@@ -60,18 +83,7 @@ void ng_wire_examples(const char *name, ng_api_response *out) {
     ng_api_example_get(name, out);
   else
     ng_api_examples_list(out);
-}
-
-/* The handler of an endpoint this build lacks: the body is still parsed first, so malformed JSON
- * answers 400 everywhere. */
-static void not_implemented(json_t *request, const ng_api_config *cfg, ng_api_response *out) {
-  ng_wire_problem(501, "Not Implemented", "this build of nashgrid does not implement this endpoint",
-                  out);
-}
-
-void ng_wire_handle(const ng_wire_endpoint *e, const char *body, size_t len,
-                    const ng_api_config *cfg, ng_api_response *out) {
-  ng_api_handle_body(e->handler ? e->handler : not_implemented, body, len, cfg, out);
+  ensure_body(out);
 }
 
 char *ng_wire_dump(const json_t *body, size_t *len) {
@@ -92,4 +104,7 @@ void ng_wire_problem(int status, const char *title, const char *detail, ng_api_r
   out->problem = true;
   out->body = json_pack("{s:s, s:s, s:i, s:s, s:[]}", "type", "about:blank", "title", title,
                         "status", status, "detail", detail, "errors");
+  if (!out->body) /* detail was not valid UTF-8 (or memory ran out): answer without it */
+    out->body = json_pack("{s:s, s:s, s:i, s:s, s:[]}", "type", "about:blank", "title", title,
+                          "status", status, "detail", title, "errors");
 }

@@ -53,6 +53,15 @@ test('unknown route answers 404 problem+json', async () => {
   assertProblem(await post(d.base, '/v1/solve/extra', {}), 404);
 });
 
+test('invalid UTF-8 in the URL or headers still answers a valid problem', async () => {
+  assertProblem(await get(d.base, '/%FF%FE/x'), 404);
+  const ex = await get(d.base, '/v1/examples/%FF%C3');
+  assert.ok(ex.status === 404 || ex.status === 501, `status ${ex.status}`);
+  assert.equal(ex.body.status, ex.status);
+  const ct = await post(d.base, '/v1/solve', '{}', { 'Content-Type': 'image/png\u00ff' });
+  assertProblem(ct, 415);
+});
+
 test('wrong method answers 405 with Allow', async () => {
   const r = await get(d.base, '/v1/solve');
   assertProblem(r, 405);
