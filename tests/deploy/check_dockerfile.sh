@@ -56,10 +56,21 @@ fail() {
 }
 # One instruction per line: join backslash continuations, drop comments.
 joined=$(sed -e ':a' -e '/\\$/N; s/\\\n//; ta' "$df" | grep -v '^[[:space:]]*#')
-# has REGEX MESSAGE: some instruction matches REGEX (extended), else report MESSAGE.
-has() { grep -Eq -- "$1" <<<"$joined" || fail "$2"; }
+mapfile -t all <<<"$joined"
 last_stage=$(awk '/^FROM /{n++; body=""} {body = body $0 "\n"} END {printf "%s", body}' <<<"$joined")
-in_runtime() { grep -Eq -- "$1" <<<"$last_stage" || fail "runtime stage: $2"; }
+mapfile -t runtime <<<"$last_stage"
+# matches REGEX LINE...: some line matches the extended REGEX (bash's own matcher: no forks).
+matches() {
+  local re=$1 line
+  shift
+  for line in "$@"; do
+    [[ "$line" =~ $re ]] && return 0
+  done
+  return 1
+}
+# has REGEX MESSAGE: some instruction matches REGEX, else report MESSAGE.
+has() { matches "$1" "${all[@]}" || fail "$2"; }
+in_runtime() { matches "$1" "${runtime[@]}" || fail "runtime stage: $2"; }
 
 froms=$(grep -E '^FROM ' <<<"$joined")
 [ "$(grep -c . <<<"$froms")" -ge 2 ] || fail "needs a build stage and a runtime stage"
