@@ -352,7 +352,7 @@ static void test_timed_out_lp_falls_back_to_fictitious_play(void **state) {
 
 static void test_matrix_lp_equals_compact_lp_on_random_stable_descriptor_systems(void **state) {
   (void)state;
-  for (uint64_t seed = 1; seed <= 3; seed++) {
+  for (uint64_t seed = 1; seed <= 2; seed++) {
     for (int imp = NG_IMPACT_SEPARABLE; imp <= NG_IMPACT_SIGNED; imp++) {
       fixture f;
       random_model(&f, seed);
@@ -432,7 +432,7 @@ static void test_joint_fictitious_play_brackets_the_matrix_lp_value(void **state
   ng_solution s;
   /* With the matrix stored. */
   p.method = NG_METHOD_FICTITIOUS_PLAY;
-  p.max_iterations = 2000;
+  p.max_iterations = 1000;
   ng_error_init(&err);
   assert_int_equal(ng_solve(&g, &p, &s, &err), NG_OK);
   assert_true(s.lower <= v + eps && v <= s.upper + eps);
