@@ -22,9 +22,10 @@
  *  - Van Loan (fallback for defective or badly conditioned F): the augmented state
  *    z = [x_d; 1; int y] with z' = M z, stepped with exact block exponentials (Pade, expm.c), one
  *    exponential per distinct step length per segment and one per root iterate.
- * Sign changes: a time grid per segment starts with a tiny step (so the sign just after a switch
- * is resolved), grows geometrically from 1/(4 rho) (rho = spectral radius: fast modes are resolved
- * while they are alive) to h_max = min(L/16, 1/omega) (omega = largest |Im lambda|: at most about
+ * Sign changes: a time grid per segment starts with a tiny step of 1/(4096 rho) (rho = spectral
+ * radius), so the sign just after a switch is resolved, and doubles each step (fast modes are
+ * resolved while they are alive, and a response rising like t^k after the switch is cubic-like
+ * on every step) up to h_max = min(L/16, 1/omega) (omega = largest |Im lambda|: at most about
  * a sixth of a period per step, so two roots cannot share a step). A step where a weighted output
  * changes sign is refined by safeguarded Newton on the exact expression; a step with the same sign
  * at both ends is bisected (to depth DIP_DEPTH) when the exact end values and derivatives allow a
@@ -213,13 +214,14 @@ static int spec_init(spec *sp, const ng_model *m, ng_error *err) {
 static void phis(cplx z, cplx *E, cplx *p1, cplx *p2) {
   *E = cexp(z);
   if (cabs(z) < 1.0) {
-    cplx t1 = 0.0, t2 = 0.0, zk = 1.0;
-    double f = 1.0; /* (k + 1)! */
-    for (int k = 0; k < 22; k++) {
-      f *= (double)(k + 1);
-      t1 += zk / f;
-      t2 += zk / (f * (double)(k + 2));
-      zk *= z;
+    /* term k of phi1 is z^k / (k+1)!, of phi2 z^k / (k+2)!; stop below 1e-17 (|z| < 1) */
+    cplx t1 = 1.0, t2 = 0.5, term = 1.0; /* term = z^k / (k+1)! */
+    for (int k = 1; k < 24; k++) {
+      term *= z / (double)(k + 1);
+      t1 += term;
+      t2 += term / (double)(k + 2);
+      if (fabs(creal(term)) + fabs(cimag(term)) < 1e-17)
+        break;
     }
     *p1 = t1;
     *p2 = t2;
@@ -426,21 +428,24 @@ typedef struct run {
  * a step of length h whose ends have the same sign (or a zero end). */
 static int dip_possible(double ya, double yb, double da, double db, double h) {
   if (ya == 0.0 && yb == 0.0)
-    return da != 0.0 || db != 0.0;
+    return 0; /* no information and nothing to integrate at either end */
+  /* slopes that move y by less than 1e-9 of the other end over the step are rounding noise */
   if (ya == 0.0)
-    return (yb > 0 ? da : -da) < 0.0;
+    return (yb > 0 ? da : -da) * h < -1e-9 * fabs(yb);
   if (yb == 0.0)
-    return (ya > 0 ? db : -db) > 0.0;
+    return (ya > 0 ? db : -db) * h > 1e-9 * fabs(ya);
   double sg = ya > 0 ? 1.0 : -1.0;
   double ma = sg * ya, mb = sg * yb, sa = sg * da * h, sb = sg * db * h;
   if (sa >= 0.0 && sb <= 0.0)
     return 0;
-  double floor_v = 0.5 * (ma < mb ? ma : mb);
+  /* a predicted undershoot below half the smaller end value, unless it is negligible against the
+   * larger end value (a function rising from near zero, like t^3 after a switch) */
+  double floor_v = 0.5 * (ma < mb ? ma : mb), big = ma > mb ? ma : mb;
   for (int j = 1; j < 16; j++) {
     double u = j / 16.0, u2 = u * u, u3 = u2 * u;
     double p = (2 * u3 - 3 * u2 + 1) * ma + (u3 - 2 * u2 + u) * sa + (-2 * u3 + 3 * u2) * mb +
                (u3 - u2) * sb;
-    if (p < floor_v)
+    if (p < floor_v && floor_v - p > 1e-9 * big)
       return 1;
   }
   return 0;
@@ -449,8 +454,10 @@ static int dip_possible(double ya, double yb, double da, double db, double h) {
 /* Refines the root of output i in (l, r) where it changes sign, by Newton steps safeguarded with
  * bisection on the exact evaluator; returns int y at the root in *iroot. */
 static int refine_root(seg *s, run *w, size_t i, double base, double l, double r, double yl,
-                       double *iroot, ng_error *err) {
-  double len = r - l, x = 0.5 * (l + r);
+                       double yr, double *iroot, ng_error *err) {
+  double len = r - l, x = l - yl * (r - l) / (yr - yl); /* secant start */
+  if (!(x > l && x < r))
+    x = 0.5 * (l + r);
   int rc = NG_OK;
   for (int it = 0; it < 60; it++) {
     rc = seg_eval(s, base, x, w->ym, w->dm, w->im, NULL, err);
@@ -459,16 +466,16 @@ static int refine_root(seg *s, run *w, size_t i, double base, double l, double r
     double fx = w->ym[i], dfx = w->dm[i];
     if (fx == 0.0)
       break;
-    if ((fx > 0) == (yl > 0)) {
+    if ((fx > 0) == (yl > 0))
       l = x;
-      yl = fx;
-    } else {
+    else
       r = x;
-    }
     double xn = dfx != 0.0 ? x - fx / dfx : 0.5 * (l + r);
     if (!(xn > l && xn < r))
       xn = 0.5 * (l + r);
-    if (fabs(xn - x) <= 1e-11 * len || r - l <= 1e-11 * len)
+    /* a root off by delta changes the integral by about |y'| delta^2: 1e-9 of the step is
+     * ample, and Newton's last step makes the evaluated point far more accurate still */
+    if (fabs(xn - x) <= 1e-9 * len || r - l <= 1e-12 * len)
       break;
     x = xn;
   }
@@ -488,7 +495,7 @@ static int roots_in(seg *s, run *w, size_t i, double base, double a, double b, d
                     double da, double db, int depth, ng_error *err) {
   if ((ya > 0 && yb < 0) || (ya < 0 && yb > 0)) {
     double ir;
-    int rc = refine_root(s, w, i, base, a, b, ya, &ir, err);
+    int rc = refine_root(s, w, i, base, a, b, ya, yb, &ir, err);
     if (rc == NG_OK)
       split_at(w, i, ir);
     return rc;
@@ -545,6 +552,8 @@ static int seg_run(seg *s, run *w, double L, const double *q, size_t nq, double 
   double hlev = sp->rho > 0.0 ? 0.25 / sp->rho : hmax;
   if (hlev > hmax)
     hlev = hmax;
+  hlev /= 1024.0; /* the ramp starts tiny and doubles, so every step spans at most a factor 2 in
+                     time since the switch: responses growing like t^k stay cubic-like */
   rc = seg_eval(s, 0.0, 0.0, w->ya, w->da, w->ia, NULL, err);
   if (rc != NG_OK)
     return rc;
@@ -562,7 +571,7 @@ static int seg_run(seg *s, run *w, double L, const double *q, size_t nq, double 
                           "the response oscillates too fast (%g rad/s) for exact damage over "
                           "%g s",
                           sp->omega, L);
-    double h = first ? hlev / 1024.0 : hlev;
+    double h = hlev;
     double next = t + h;
     if (next >= L || L - next < 1e-6 * h)
       next = L;
@@ -584,14 +593,16 @@ static int seg_run(seg *s, run *w, double L, const double *q, size_t nq, double 
     if (rc != NG_OK)
       return rc;
     for (size_t i = 0; i < nw; i++) {
-      rc = roots_in(s, w, i, t, t, next, w->ya[i], w->yb[i], w->da[i], w->db[i], 0, err);
+      /* the first, tiny step holds no dip worth finding */
+      rc = roots_in(s, w, i, t, t, next, w->ya[i], w->yb[i], w->da[i], w->db[i],
+                    first ? DIP_DEPTH : 0, err);
       if (rc != NG_OK)
         return rc;
       if (w->yb[i] == 0.0)
         split_at(w, i, w->ib[i]);
     }
     t = next;
-    if (!first && hlev < hmax)
+    if (hlev < hmax)
       hlev = 2.0 * hlev < hmax ? 2.0 * hlev : hmax;
     first = 0;
     for (; p < nq && q[p] <= t; p++) {
