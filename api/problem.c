@@ -85,13 +85,50 @@ bool ng_problem_failed(const ng_problem *p) {
   return p->status != 0;
 }
 
+/* Makes s valid UTF-8 in place, so that jansson accepts it: an incomplete sequence at the end
+ * (left by truncation) is cut off, any other invalid byte becomes '?'. */
+static void utf8_clean(char *s) {
+  unsigned char *u = (unsigned char *)s;
+  size_t i = 0;
+  while (u[i]) {
+    size_t len = u[i] < 0x80             ? 1
+                 : (u[i] & 0xE0) == 0xC0 ? 2
+                 : (u[i] & 0xF0) == 0xE0 ? 3
+                 : (u[i] & 0xF8) == 0xF0 ? 4
+                                         : 0;
+    size_t k = 1;
+    while (len > 1 && k < len && (u[i + k] & 0xC0) == 0x80)
+      k++;
+    if (len > 1 && k < len && u[i + k] == '\0') {
+      u[i] = '\0';
+      return;
+    }
+    bool valid = len == 1 || (len > 1 && k == len);
+    if (valid && len > 1) {
+      /* Overlong forms, surrogates and code points beyond U+10FFFF. */
+      unsigned cp = u[i] & (0x7F >> len);
+      for (size_t j = 1; j < len; j++)
+        cp = (cp << 6) | (u[i + j] & 0x3F);
+      static const unsigned min_cp[5] = {0, 0, 0x80, 0x800, 0x10000};
+      valid = cp >= min_cp[len] && cp <= 0x10FFFF && (cp < 0xD800 || cp > 0xDFFF);
+    }
+    if (!valid) {
+      u[i++] = '?';
+      continue;
+    }
+    i += len;
+  }
+}
+
 /* Appends one {pointer, message}; the first call also fixes status, title, slug and detail. */
 static void problem_addv(ng_problem *p, int status, const char *slug, const char *pointer,
                          const char *fmt, va_list ap) {
-  char message[NG_MESSAGE_MAX];
+  char message[NG_MESSAGE_MAX], ptr[NG_POINTER_MAX * 2];
   vsnprintf(message, sizeof message, fmt, ap);
-  if (!pointer)
-    pointer = "";
+  snprintf(ptr, sizeof ptr, "%s", pointer ? pointer : "");
+  utf8_clean(message);
+  utf8_clean(ptr);
+  pointer = ptr;
   if (p->status == 0) {
     p->status = status;
     snprintf(p->title, sizeof p->title, "%s", status_title(status));
@@ -100,6 +137,7 @@ static void problem_addv(ng_problem *p, int status, const char *slug, const char
       snprintf(p->detail, sizeof p->detail, "%.200s: %.300s", pointer, message);
     else
       snprintf(p->detail, sizeof p->detail, "%s", message);
+    utf8_clean(p->detail);
   }
   p->n_errors++;
   if (p->n_errors > NG_PROBLEM_MAX_ERRORS)
@@ -183,6 +221,7 @@ void ng_problem_respond(ng_problem *p, ng_api_response *out) {
              p->n_errors > 2 ? "s" : "");
   else
     snprintf(detail, sizeof detail, "%s", p->detail);
+  utf8_clean(detail);
   json_t *errors = p->errors ? p->errors : json_array();
   p->errors = NULL;
   out->status = p->status;

@@ -127,6 +127,23 @@ static void test_empty_problem_responds_500(void **state) {
   ng_api_response_clear(&out);
 }
 
+static void test_invalid_utf8_is_repaired_not_lost(void **state) {
+  (void)state;
+  ng_problem p;
+  ng_problem_init(&p);
+  /* A pointer ending in half an e-acute (truncation) and a message with a stray 0xFF byte. */
+  ng_problem_add(&p, 400, "/x\xc3\xa9\xc3", "bad \xff key \xe2\x82\xac");
+  ng_api_response out;
+  ng_problem_respond(&p, &out);
+  assert_non_null(out.body);
+  json_t *e = json_array_get(json_object_get(out.body, "errors"), 0);
+  assert_string_equal(json_string_value(json_object_get(e, "pointer")), "/x\xc3\xa9");
+  assert_string_equal(json_string_value(json_object_get(e, "message")), "bad ? key \xe2\x82\xac");
+  assert_string_equal(json_string_value(json_object_get(out.body, "detail")),
+                      "/x\xc3\xa9: bad ? key \xe2\x82\xac");
+  ng_api_response_clear(&out);
+}
+
 static void test_dec_object_rejects_unknown_members_listing_allowed(void **state) {
   (void)state;
   json_t *o = parse("{\"a\": 1, \"b/c\": 2}");
@@ -264,6 +281,7 @@ int main(void) {
       cmocka_unit_test(test_errors_capped_at_32_but_counted),
       cmocka_unit_test(test_core_errors_map_to_status_and_slug),
       cmocka_unit_test(test_empty_problem_responds_500),
+      cmocka_unit_test(test_invalid_utf8_is_repaired_not_lost),
       cmocka_unit_test(test_dec_object_rejects_unknown_members_listing_allowed),
       cmocka_unit_test(test_dec_number_defaults_ranges_and_types),
       cmocka_unit_test(test_dec_int_requires_integral_values),
