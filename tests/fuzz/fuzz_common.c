@@ -15,17 +15,17 @@ void ng_fuzz_config_init(ng_api_config *cfg) {
   cfg->max_sweep_values = 4;
 }
 
-typedef struct endpoint {
+typedef struct endpoint_entry {
   const char *name;
   ng_api_handler handler; /* NULL for "examples", which takes a name, not a body */
-} endpoint;
+} endpoint_entry;
 
-static const endpoint endpoints[] = {
+static const endpoint_entry endpoints[] = {
     {"solve", ng_api_solve},       {"matrix", ng_api_matrix_solve}, {"assemble", ng_api_assemble},
     {"simulate", ng_api_simulate}, {"sweeps", ng_api_sweeps},       {"examples", NULL},
 };
 
-static const endpoint *find(const char *name) {
+static const endpoint_entry *find(const char *name) {
   for (size_t i = 0; name && i < sizeof endpoints / sizeof endpoints[0]; i++)
     if (strcmp(endpoints[i].name, name) == 0)
       return &endpoints[i];
@@ -41,7 +41,7 @@ bool ng_fuzz_call(const char *endpoint, const uint8_t *data, size_t size, const 
   out->status = 0;
   out->problem = false;
   out->body = NULL;
-  const struct endpoint *e = find(endpoint);
+  const endpoint_entry *e = find(endpoint);
   if (!e)
     return false;
   if (e->handler) {

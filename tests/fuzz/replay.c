@@ -90,16 +90,19 @@ static void replay_input(void **state) {
   if (!ran)
     fail_msg("%s: endpoint \"%s\" not run", in->path, in->endpoint);
   char why[256];
+  char report[3400] = "";
   bool ok = ng_fuzz_check(&resp, why, sizeof why);
   if (!ok) {
     char *text = resp.body ? json_dumps(resp.body, JSON_COMPACT) : NULL;
-    print_error("%s: %s\nbody: %.2000s\n", in->path, why, text ? text : "(none)");
+    snprintf(report, sizeof report, "%.1024s: %.255s; body: %.2000s", in->path, why,
+             text ? text : "(none)");
     free(text);
   }
   if (elapsed_s > 1.0)
     print_message("note: %s took %.2f s\n", in->name, elapsed_s);
   ng_api_response_clear(&resp);
-  assert_true(ok);
+  if (!ok)
+    fail_msg("%s", report);
 }
 
 static bool add_input(input_list *l, const char *endpoint, const char *dir, const char *file) {
