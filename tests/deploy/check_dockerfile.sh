@@ -112,7 +112,9 @@ done
 # USER must come after the last RUN, so nothing after it runs as root.
 last_run=$(grep -n '^RUN ' <<<"$last_stage" | tail -n1 | cut -d: -f1)
 user_line=$(grep -n '^USER ' <<<"$last_stage" | tail -n1 | cut -d: -f1)
-[ -n "$user_line" ] && [ "$user_line" -gt "${last_run:-0}" ] || fail "runtime stage: USER must follow the last RUN"
+if [ -z "$user_line" ] || [ "$user_line" -le "${last_run:-0}" ]; then
+  fail "runtime stage: USER must follow the last RUN"
+fi
 # tini must come from runtime.txt, since the ENTRYPOINT needs it.
 grep -qx 'tini' <(sed -e 's/#.*//' -e 's/[[:space:]]//g' "$(dirname "$df")/../scripts/packages/runtime.txt") ||
   fail "tini is the ENTRYPOINT but scripts/packages/runtime.txt does not list it"

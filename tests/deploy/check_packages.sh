@@ -69,7 +69,7 @@ check_dockerfile() {
       problems=$((problems + 1))
     fi
     if [ "$count" -ne 1 ] || [[ "$installs" != "apt-get install "* ]]; then
-      echo "Dockerfile stage $stage: expected exactly one apt-get install, found $count:" $installs
+      echo "Dockerfile stage $stage: expected exactly one apt-get install, found $count: ${installs//$'\n'/; }"
       problems=$((problems + 1))
       continue
     fi
@@ -166,8 +166,11 @@ check_libraries() {
   local runtime base allowed
   runtime=$(list_packages "$dir/runtime.txt")
   # debian:*-slim is the Essential packages plus apt, with their dependencies.
-  base=$(closure $(dpkg-query -W -f='${Package} ${Essential}\n' | awk '$2 == "yes" {print $1}') apt | sort -u)
-  allowed=$( (closure $runtime; echo "$base") | sort -u)
+  local -a seeds runtime_list
+  mapfile -t seeds < <(dpkg-query -W -f='${Package} ${Essential}\n' | awk '$2 == "yes" {print $1}')
+  mapfile -t runtime_list <<<"$runtime"
+  base=$(closure "${seeds[@]}" apt | sort -u)
+  allowed=$( (closure "${runtime_list[@]}"; echo "$base") | sort -u)
   local bin
   for bin in "$@"; do
     if [ ! -x "$bin" ]; then

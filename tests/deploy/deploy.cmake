@@ -27,6 +27,14 @@ add_test(NAME deploy_dockerfile_meets_contract
          COMMAND bash ${NG_DEPLOY_SRC}/check_dockerfile.sh ${NG_DOCKER_DIR}/Dockerfile)
 add_test(NAME deploy_dockerfile_checks_catch_bad_variants
          COMMAND bash ${NG_DEPLOY_SRC}/check_dockerfile.sh --self-test ${NG_DOCKER_DIR}/Dockerfile)
+# The lint scripts themselves, with shellcheck when it is installed.
+add_test(NAME deploy_scripts_pass_shellcheck
+         COMMAND bash -c "command -v shellcheck >/dev/null || { echo 'SKIP: shellcheck not installed'; exit 77; }; shellcheck -S warning \"$@\"" shellcheck
+                 ${NG_DEPLOY_SRC}/npm_install.sh ${NG_DEPLOY_SRC}/lint_dockerfile.sh
+                 ${NG_DEPLOY_SRC}/lint_yaml.sh ${NG_DEPLOY_SRC}/run_node.sh
+                 ${NG_DEPLOY_SRC}/check_dockerfile.sh ${NG_DEPLOY_SRC}/check_packages.sh
+                 ${NG_DEPLOY_SRC}/check_image_commands.sh)
+set_tests_properties(deploy_scripts_pass_shellcheck PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
 set_tests_properties(deploy_yamllint_clean deploy_dockerfile_meets_contract
                      deploy_dockerfile_checks_catch_bad_variants PROPERTIES TIMEOUT 60)
 
