@@ -9,7 +9,7 @@ import { NASHGRID, get, parseMetrics, post, randomMatrix, startDaemon } from './
 
 const MATRIX = '/v1/matrix-games/solve';
 // Large enough that one solve takes a good fraction of a second on this machine.
-const LONG = { payoffs: randomMatrix(450, 450, 7) };
+const LONG = { payoffs: randomMatrix(380, 380, 7) };
 const BIG_BODIES = ['--max-body', String(8 << 20)];
 
 // The probabilities of a strategy, whether encoded as numbers or as {probability} objects.
@@ -115,7 +115,7 @@ test('more solves than workers plus queue answer 503 with Retry-After', async ()
   const d = await startDaemon(['--workers', '1', '--queue', '1', ...BIG_BODIES]);
   try {
     const answers = await Promise.all(
-      [1, 2, 3, 4, 5].map((s) => post(d.base, MATRIX, { payoffs: randomMatrix(350, 350, s) })),
+      [1, 2, 3, 4, 5].map((s) => post(d.base, MATRIX, { payoffs: randomMatrix(250, 250, s) })),
     );
     const statuses = answers.map((a) => a.status).sort();
     const busy = answers.filter((a) => a.status === 503);
