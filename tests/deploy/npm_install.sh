@@ -9,7 +9,8 @@ if ! command -v npm >/dev/null 2>&1 || ! command -v node >/dev/null 2>&1; then
   exit 77
 fi
 mkdir -p "$dest"
-if [ -d "$dest/node_modules" ] && cmp -s "$src/package-lock.json" "$dest/package-lock.json"; then
+# The stamp is written only after a complete install, so an interrupted one is redone.
+if [ -d "$dest/node_modules" ] && cmp -s "$src/package-lock.json" "$dest/installed-lock.json"; then
   echo "npm_install: linters already installed in $dest"
   exit 0
 fi
@@ -17,4 +18,5 @@ cp "$src/package.json" "$src/package-lock.json" "$src/.npmrc" "$dest/"
 cd "$dest"
 # npm ci installs exactly the lock; no audit or funding calls.
 npm ci --no-audit --no-fund --loglevel=error
+cp package-lock.json installed-lock.json
 echo "npm_install: installed $(node -p 'Object.keys(require("./package.json").dependencies).join(", ")')"
