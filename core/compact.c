@@ -1,5 +1,6 @@
 /* compact.c: exact separable and signed equilibria by column generation over allocations. */
 #include "compact.h"
+#include "gap.h"
 
 #include <glpk.h>
 #include <limits.h>
@@ -32,12 +33,6 @@ static double now_s(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-/* (hi - lo) / max(|hi|, |lo|, 1e-300), as in ng_solution. */
-static double rel_gap(double lo, double hi) {
-  double d = fmax(fabs(hi), fabs(lo));
-  return (hi - lo) / fmax(d, 1e-300);
 }
 
 /* ---- attacker decomposition ---------------------------------------------------------------- */
@@ -487,7 +482,7 @@ int ng_compact_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s
       rc = ng_error_set(err, NG_ENOMEM, "", "out of memory in the defender oracle");
       break;
     }
-    gap = rel_gap(lower, upper);
+    gap = ng_gap_relative(lower, upper, mp.scale * (double)g->K);
     /* Near a value of 0 the relative gap is rounding noise: also stop at an absolute gap of a
      * few ulps of the payoff scale. */
     if (gap <= CG_TARGET_GAP || upper - lower <= CG_ABS_GAP * mp.scale * (double)g->K)

@@ -1,5 +1,6 @@
 /* fictplay.c: fictitious play on the implicit security game and on listed strategies. */
 #include "fictplay.h"
+#include "gap.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -10,13 +11,9 @@
 
 void ng_fictplay_params_init(ng_fictplay_params *p) {
   p->tolerance = NG_EXACT_GAP;
+  p->payoff_scale = 0.0;
   p->max_iterations = 100000;
   p->time_limit_s = 10.0;
-}
-
-static double rel_gap(double lo, double up) {
-  double scale = fmax(fmax(fabs(up), fabs(lo)), 1e-300);
-  return (up - lo) / scale;
 }
 
 /* Distinct pure strategies with play counts: keys of `width` u64 words, stored densely in first
@@ -136,7 +133,7 @@ static bool stats_round(ng_fictplay_stats *st, const ng_fictplay_params *p, doub
   st->iterations++;
   st->lower = lo;
   st->upper = up;
-  st->gap = rel_gap(lo, up);
+  st->gap = ng_gap_relative(lo, up, p->payoff_scale);
   st->best_lower = fmax(st->best_lower, lo);
   st->best_upper = fmin(st->best_upper, up);
   if (st->gap <= p->tolerance) {

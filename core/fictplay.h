@@ -13,6 +13,7 @@
 /* Options; fill with ng_fictplay_params_init(). */
 typedef struct ng_fictplay_params {
   double tolerance;    /* stop when the current mixtures' relative gap is <= this (1e-9) */
+  double payoff_scale; /* max |payoff| (0 = unknown): floors the gap (core/gap.h) */
   long max_iterations; /* at most this many best-response rounds (100000) */
   double time_limit_s; /* wall clock (10 s); <= 0: no limit */
 } ng_fictplay_params;

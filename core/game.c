@@ -327,6 +327,15 @@ void ng_game_count_allocations(const ng_game *g, ng_count *c) {
 }
 
 /* Level (0-based) of m connections, or SIZE_MAX when m is not a valid multiple of q. */
+double ng_game_payoff_scale(const ng_game *g) {
+  if (!g->damage)
+    return 0.0;
+  double m = 0.0;
+  for (size_t k = 0; k < g->n_targets * g->n_levels; k++)
+    m = fmax(m, fabs(g->damage[k]));
+  return (double)g->K * m;
+}
+
 static size_t level_of(const ng_game *g, long m) {
   if (m < g->q || m % g->q != 0)
     return SIZE_MAX;

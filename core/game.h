@@ -67,6 +67,10 @@ void ng_game_count_allocations(const ng_game *g, ng_count *c);
 
 /* Payoff of one pure profile: attack set (target indices, size k <= K) against an allocation (m_i
  * connections per subsystem). Separable/signed from the table; joint by ng_damage_joint. */
+/* The largest absolute payoff a pure profile can have, bounded above: K max |D| for separable
+ * and signed impacts; 0 (unknown) for joint. Used to floor the relative gap (core/gap.h). */
+double ng_game_payoff_scale(const ng_game *g);
+
 int ng_game_payoff(const ng_game *g, const size_t *set, size_t k, const long *alloc, double *out,
                    ng_error *err);
 

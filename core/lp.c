@@ -1,5 +1,6 @@
 /* lp.c: the matrix-game LP solved with GLPK's simplex, with dominance reduction and certificate. */
 #include "lp.h"
+#include "gap.h"
 
 #include <float.h>
 #include <limits.h>
@@ -75,12 +76,12 @@ void ng_lp_certify(const double *payoff, ng_matrix_solution *s) {
     if (sum > upper)
       upper = sum;
   }
+  if (s->payoff_scale == 0.0)
+    for (size_t k = 0; k < m * n; k++)
+      s->payoff_scale = fmax(s->payoff_scale, fabs(payoff[k]));
   s->lower = lower;
   s->upper = upper;
-  double scale = fmax(fmax(fabs(upper), fabs(lower)), 1e-300);
-  s->gap = (upper - lower) / scale;
-  if (s->gap < 0.0) /* mixtures better than optimal cannot exist: rounding only */
-    s->gap = 0.0;
+  s->gap = ng_gap_relative(lower, upper, s->payoff_scale);
   s->exact = s->gap <= NG_EXACT_GAP;
 }
 

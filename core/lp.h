@@ -23,6 +23,7 @@ typedef struct ng_matrix_solution {
   double *col;              /* cols: column player's mixture */
   double lower, upper, gap; /* min_j (row^T P)_j, max_i (P col)_i, relative gap */
   bool exact;               /* gap <= 1e-9 */
+  double payoff_scale;      /* max |payoff|: floors the gap (core/gap.h); 0 = not yet known */
   long iterations;          /* simplex iterations */
 } ng_matrix_solution;
 
@@ -33,7 +34,7 @@ typedef struct ng_matrix_solution {
 int ng_lp_matrix_game(const double *payoff, size_t rows, size_t cols, const ng_lp_params *p,
                       ng_matrix_solution *s, ng_error *err);
 
-/* Recomputes lower, upper, gap and exact of s from the matrix. */
+/* Recomputes lower, upper, gap (core/gap.h) and exact of s from the matrix. */
 void ng_lp_certify(const double *payoff, ng_matrix_solution *s);
 
 void ng_matrix_solution_free(ng_matrix_solution *s);

@@ -1,6 +1,8 @@
 /* solve.c: method dispatch, fallback to fictitious play, and the certificate of every answer. */
 #include "solve.h"
 
+#include "gap.h"
+
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -98,13 +100,20 @@ static void fill_summary(ng_solution *s) {
       s->expected_connections[i] += s->alloc_prob[b] * (double)s->alloc[b * s->n_subsystems + i];
 }
 
-/* lower, upper, gap and exact from the two best-response payoffs. The gap is clamped at 0: a
- * lower above the upper can only be rounding (both are payoffs of exact best responses). */
-static void set_bounds(ng_solution *s, double lower, double upper) {
+/* Largest |x_k| of n values. */
+static double max_abs(const double *x, size_t n) {
+  double m = 0.0;
+  for (size_t k = 0; k < n; k++)
+    m = fmax(m, fabs(x[k]));
+  return m;
+}
+
+/* lower, upper, gap (core/gap.h, floored at the payoff scale) and exact from the two
+ * best-response payoffs. */
+static void set_bounds(ng_solution *s, double lower, double upper, double payoff_scale) {
   s->lower = lower;
   s->upper = upper;
-  double scale = fmax(fmax(fabs(upper), fabs(lower)), 1e-300);
-  s->gap = fmax(0.0, (upper - lower) / scale);
+  s->gap = ng_gap_relative(lower, upper, payoff_scale);
   s->exact = s->gap <= NG_EXACT_GAP;
 }
 
@@ -174,7 +183,7 @@ static int certify_listed(const ng_game *g, const ng_payoff_matrix *pm, ng_solut
     lower = fmin(lower, v);
   }
   if (rc == NG_OK)
-    set_bounds(s, lower, upper);
+    set_bounds(s, lower, upper, pm->P ? max_abs(pm->P, R * C) : ng_game_payoff_scale(g));
 done:
   free(ri);
   free(ci);
@@ -199,7 +208,7 @@ int ng_solution_certify(const ng_game *g, ng_solution *s, ng_error *err) {
     ng_oracle_expected_damage(g, s->alloc, s->alloc_prob, s->n_allocs, e);
     double upper = ng_oracle_attacker(g, e, set, &k);
     double lower = ng_oracle_defender(g, s->marginal, alloc);
-    set_bounds(s, lower, upper);
+    set_bounds(s, lower, upper, ng_game_payoff_scale(g));
     free(e);
     free(set);
     free(alloc);
@@ -290,6 +299,9 @@ static int run_fictplay(const ng_game *g, const ng_solver_params *p, const ng_pa
   fp.tolerance = p->tolerance;
   fp.max_iterations = p->max_iterations;
   fp.time_limit_s = remaining(deadline);
+  fp.payoff_scale = g->impact != NG_IMPACT_JOINT ? ng_game_payoff_scale(g)
+                    : pm && pm->P                ? max_abs(pm->P, pm->rows.n * pm->cols.n)
+                                                 : 0.0;
   if (fp.time_limit_s <= 0.0)
     return ng_error_set(err, NG_ETIMEOUT, "/solver/time_limit_s",
                         "the time limit passed before fictitious play could start");
