@@ -408,7 +408,7 @@ components:
       properties:
         power:
           type: object
-          required: [buses, generators, lines]
+          required: [buses, generators]
           additionalProperties: false
           properties:
             buses:
@@ -748,7 +748,13 @@ components:
         row_labels: { type: array, items: { type: string } }
         column_labels: { type: array, items: { type: string } }
         certificate: { $ref: '#/components/schemas/Certificate' }
-        solver: { $ref: '#/components/schemas/SolverReport' }
+        solver:
+          type: object
+          required: [method, iterations, elapsed_ms]
+          properties:
+            method: { type: string, const: matrix-lp }
+            iterations: { type: integer, minimum: 0, description: Simplex iterations. }
+            elapsed_ms: { type: number, minimum: 0 }
     AssembleRequest:
       type: object
       required: [network]

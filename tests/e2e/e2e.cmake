@@ -6,12 +6,14 @@ if(NG_NODE)
     add_test(NAME ${name} COMMAND ${NG_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/e2e/${file})
     set_tests_properties(
       ${name} PROPERTIES ENVIRONMENT
-      "NASHGRIDD=$<TARGET_FILE:nashgridd>;NASHGRID=$<TARGET_FILE:nashgrid>" TIMEOUT 120)
+      "NASHGRIDD=$<TARGET_FILE:nashgridd>;NASHGRID=$<TARGET_FILE:nashgrid>;NG_OPENAPI_NPM=${NG_NPM_OPENAPI_DIR};NG_OPENAPI_SPEC=${PROJECT_SOURCE_DIR}/openapi/openapi.yaml"
+      TIMEOUT 120 FIXTURES_REQUIRED npm_openapi)
   endfunction()
   ng_add_e2e_test(e2e_daemon daemon.test.mjs)
   ng_add_e2e_test(e2e_solve solve.test.mjs)
   ng_add_e2e_test(e2e_endpoints endpoints.test.mjs)
   ng_add_e2e_test(e2e_config config.test.mjs)
+  ng_add_e2e_test(e2e_openapi_schema schema.test.mjs)
 else()
   message(STATUS "node not found: end-to-end tests skipped")
 endif()

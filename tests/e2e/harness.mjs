@@ -4,6 +4,8 @@ import { spawn } from 'node:child_process';
 import { once } from 'node:events';
 import { createInterface } from 'node:readline';
 
+import { assertConforms } from './schema.mjs';
+
 export const NASHGRIDD = process.env.NASHGRIDD;
 export const NASHGRID = process.env.NASHGRID;
 
@@ -69,18 +71,17 @@ export async function post(base, path, body, headers = {}) {
     headers: { 'Content-Type': 'application/json', ...headers },
     body: typeof body === 'string' ? body : JSON.stringify(body),
   });
-  const text = await r.text();
-  let json = null;
-  try {
-    json = JSON.parse(text);
-  } catch {
-    json = null;
-  }
-  return { status: r.status, headers: r.headers, body: json, text };
+  return answer('POST', path, r);
 }
 
 export async function get(base, path, headers = {}) {
   const r = await fetch(base + path, { headers });
+  return answer('GET', path, r);
+}
+
+// Reads a fetch response into {status, headers, body, text}, after checking it against the
+// OpenAPI document (schema.mjs): every answer the tests see must conform to the contract.
+async function answer(method, path, r) {
   const text = await r.text();
   let json = null;
   try {
@@ -88,6 +89,11 @@ export async function get(base, path, headers = {}) {
   } catch {
     json = null;
   }
+  const ct = r.headers.get('content-type') || '';
+  if (ct.startsWith('application/json') || ct.startsWith('application/problem+json')) {
+    if (json === null) throw new Error(`${method} ${path}: ${ct} body is not JSON: ${text}`);
+  }
+  assertConforms(method, path, r.status, ct, json);
   return { status: r.status, headers: r.headers, body: json, text };
 }
 
