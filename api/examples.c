@@ -36,36 +36,6 @@ static const example examples[] = {
      ng_embed_assemble_city},
 };
 
-/* Copies at most 64 bytes of s into buf (size >= 68) for a message, cut at a UTF-8 character
- * boundary and with "..." when shortened, so that problem bodies stay valid UTF-8. Bytes that are
- * not valid UTF-8 (possible in a raw path segment) become '?'. */
-static const char *quote_name(char *buf, size_t size, const char *s) {
-  size_t o = 0;
-  const unsigned char *u = (const unsigned char *)(s ? s : "");
-  while (*u && o + 5 < size && o < 64) {
-    size_t len = *u < 0x80 ? 1 : (*u >> 5) == 6 ? 2 : (*u >> 4) == 14 ? 3 : (*u >> 3) == 30 ? 4 : 0;
-    bool ok = len > 0 && o + len < 64;
-    for (size_t k = 1; ok && k < len; k++)
-      ok = (u[k] >> 6) == 2;
-    if (!ok && len > 0 && o + len >= 64)
-      break;
-    if (!ok) {
-      buf[o++] = '?';
-      u++;
-      continue;
-    }
-    memcpy(buf + o, u, len);
-    o += len;
-    u += len;
-  }
-  if (*u && o + 4 <= size) {
-    memcpy(buf + o, "...", 3);
-    o += 3;
-  }
-  buf[o] = '\0';
-  return buf;
-}
-
 #define N_EXAMPLES (sizeof examples / sizeof examples[0])
 
 static const example *find(const char *name) {
@@ -116,7 +86,7 @@ void ng_api_example_get(const char *name, ng_api_response *out) {
   if (!e) {
     char q[72];
     ng_problem_add(&p, 404, "", "no example named \"%s\" (GET /v1/examples lists them)",
-                   quote_name(q, sizeof q, name));
+                   ng_quote_name(q, sizeof q, name));
     ng_problem_respond(&p, out);
     return;
   }

@@ -89,4 +89,9 @@ bool ng_dec_enum(ng_problem *p, json_t *obj, const char *ptr, const char *key, b
 bool ng_dec_array(ng_problem *p, json_t *obj, const char *ptr, const char *key, bool required,
                   size_t min_len, size_t max_len, json_t **out);
 
+/* Copies at most 64 bytes of s (NULL: empty) into buf (size >= 68) for quoting a user-given name
+ * in a message: cut at a UTF-8 character boundary, "..." when shortened, invalid bytes as '?'.
+ * Returns buf. */
+const char *ng_quote_name(char *buf, size_t size, const char *s);
+
 #endif

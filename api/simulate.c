@@ -18,36 +18,6 @@
 /* Times evaluated per ng_response_sample call (bounds the work buffer to CHUNK * n doubles). */
 #define NG_SIMULATE_CHUNK 1024
 
-/* Copies at most 64 bytes of s into buf (size >= 68) for a message, cut at a UTF-8 character
- * boundary and with "..." when shortened, so that problem bodies stay valid UTF-8. Bytes that are
- * not valid UTF-8 (possible in a raw path segment) become '?'. */
-static const char *quote_name(char *buf, size_t size, const char *s) {
-  size_t o = 0;
-  const unsigned char *u = (const unsigned char *)(s ? s : "");
-  while (*u && o + 5 < size && o < 64) {
-    size_t len = *u < 0x80 ? 1 : (*u >> 5) == 6 ? 2 : (*u >> 4) == 14 ? 3 : (*u >> 3) == 30 ? 4 : 0;
-    bool ok = len > 0 && o + len < 64;
-    for (size_t k = 1; ok && k < len; k++)
-      ok = (u[k] >> 6) == 2;
-    if (!ok && len > 0 && o + len >= 64)
-      break;
-    if (!ok) {
-      buf[o++] = '?';
-      u++;
-      continue;
-    }
-    memcpy(buf + o, u, len);
-    o += len;
-    u += len;
-  }
-  if (*u && o + 4 <= size) {
-    memcpy(buf + o, "...", 3);
-    o += 3;
-  }
-  buf[o] = '\0';
-  return buf;
-}
-
 /* Decodes an array of state names at obj[key] into idx (length *count, allocated); unknown or
  * repeated names are 422 problems at their entry. required arrays need at least one entry. */
 static bool dec_state_list(ng_problem *p, json_t *obj, const char *ptr, const char *key,
@@ -80,7 +50,7 @@ static bool dec_state_list(ng_problem *p, json_t *obj, const char *ptr, const ch
     if (k < 0) {
       char q[72];
       ng_problem_add(p, 422, ip, "unknown state \"%s\" (POST /v1/models/assemble lists them)",
-                     quote_name(q, sizeof q, json_string_value(v)));
+                     ng_quote_name(q, sizeof q, json_string_value(v)));
       ok = false;
       continue;
     }
@@ -88,7 +58,7 @@ static bool dec_state_list(ng_problem *p, json_t *obj, const char *ptr, const ch
       if ((*idx)[j] == k) {
         char q[72];
         ng_problem_add(p, 422, ip, "state \"%s\" is listed twice",
-                       quote_name(q, sizeof q, json_string_value(v)));
+                       ng_quote_name(q, sizeof q, json_string_value(v)));
         ok = false;
       }
     (*idx)[i] = k;
