@@ -1,0 +1,56 @@
+// cases.test.mjs: every refused request of the data-driven API cases (tests/api/cases/, at least
+// 30 of them) sent over the wire to a real daemon: each is answered with its 4xx status as
+// application/problem+json naming the case's pointer, and the daemon stays healthy throughout.
+import assert from 'node:assert/strict';
+import { readFileSync, readdirSync } from 'node:fs';
+import path from 'node:path';
+import { after, before, test } from 'node:test';
+import { fileURLToPath } from 'node:url';
+
+import { get, post, startDaemon } from './harness.mjs';
+
+const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
+const routeOf = {
+  solve: '/v1/solve',
+  matrix: '/v1/matrix-games/solve',
+  assemble: '/v1/models/assemble',
+  simulate: '/v1/simulate',
+  sweeps: '/v1/sweeps',
+};
+const dir = path.join(root, 'tests', 'api', 'cases');
+const refused = readdirSync(dir)
+  .sort()
+  .map((name) => ({ name, ...JSON.parse(readFileSync(path.join(dir, name), 'utf8')) }))
+  .filter((c) => c.status >= 400 && c.status < 500 && c.endpoint in routeOf);
+
+let d;
+before(async () => {
+  d = await startDaemon(['--workers', '2']);
+});
+after(async () => {
+  assert.equal(await d.stop(), 0);
+});
+
+test('the battery holds at least 30 refused requests', () => {
+  assert.ok(refused.length >= 30, `only ${refused.length} refused cases`);
+});
+
+test('each refused request is a 4xx problem+json with its pointer; the daemon stays healthy', async () => {
+  for (const c of refused) {
+    const body = c.request_text !== undefined ? c.request_text : c.request;
+    const r = await post(d.base, routeOf[c.endpoint], body);
+    assert.equal(r.status, c.status, `${c.name}: ${r.text}`);
+    assert.match(r.headers.get('content-type'), /^application\/problem\+json/, c.name);
+    assert.equal(r.body.status, c.status, c.name);
+    assert.equal(typeof r.body.title, 'string', c.name);
+    if (c.pointer !== undefined) {
+      const pointers = (r.body.errors || []).map((e) => e.pointer);
+      assert.ok(pointers.includes(c.pointer), `${c.name}: ${c.pointer} not in ${pointers}`);
+    }
+    const h = await get(d.base, '/healthz');
+    assert.equal(h.status, 200, `${c.name}: daemon unhealthy after it`);
+  }
+  const ok = await post(d.base, '/v1/matrix-games/solve', { payoffs: [[2, 0], [0, 1]] });
+  assert.equal(ok.status, 200);
+  assert.ok(Math.abs(ok.body.value - 2 / 3) < 1e-12);
+});

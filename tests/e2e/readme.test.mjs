@@ -1,0 +1,53 @@
+// readme.test.mjs: the curl lines of README.md work as written, run from the repository root
+// against a real daemon (the port 8080 of the README replaced by the daemon's ephemeral one).
+import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
+import { readFileSync } from 'node:fs';
+import path from 'node:path';
+import { after, before, test } from 'node:test';
+import { fileURLToPath } from 'node:url';
+
+import { startDaemon } from './harness.mjs';
+import { checkAnswer } from './schema.mjs';
+
+const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
+const lines = readFileSync(path.join(root, 'README.md'), 'utf8')
+  .split('\n')
+  .filter((l) => l.startsWith('curl -s localhost:8080/'));
+
+let d;
+before(async () => {
+  d = await startDaemon(['--workers', '2']);
+});
+after(async () => {
+  assert.equal(await d.stop(), 0);
+});
+
+test('README has curl lines for the main endpoints', () => {
+  for (const route of ['/v1/solve', '/v1/matrix-games/solve', '/v1/simulate', '/v1/sweeps'])
+    assert.ok(lines.some((l) => l.includes(`localhost:8080${route} `)), route);
+});
+
+test('every README curl line answers as documented', () => {
+  for (const line of lines) {
+    const cmd = line.replace('localhost:8080', `127.0.0.1:${d.port}`) + ' -w "\\n%{http_code} %{content_type}"';
+    const r = spawnSync('bash', ['-c', cmd], { cwd: root, encoding: 'utf8', timeout: 60000 });
+    assert.equal(r.status, 0, `${line}: curl failed: ${r.stderr}`);
+    const out = r.stdout;
+    const tail = out.slice(out.lastIndexOf('\n') + 1);
+    const [code, contentType] = tail.split(' ');
+    const body = out.slice(0, out.lastIndexOf('\n'));
+    const status = Number(code);
+    const url = line.split(' ')[2].replace('localhost:8080', '');
+    const method = line.includes(' -d ') ? 'POST' : 'GET';
+    const json = contentType.includes('json') ? JSON.parse(body) : null;
+    assert.deepEqual(checkAnswer(method, url, status, contentType, json), [], line);
+    if (json && json.status >= 400) {
+      // the README's error example: a problem with a pointer
+      assert.equal(status, 422, line);
+      assert.ok(json.errors.some((e) => e.pointer.startsWith('/game/')), line);
+    } else {
+      assert.equal(status, 200, `${line}: ${body.slice(0, 300)}`);
+    }
+  }
+});
