@@ -384,8 +384,8 @@ static void polish_fractions(const double *payoff, ng_matrix_solution *s) {
  * matrix, polish value-0 games. Accuracy: the mixtures are GLPK's final basic solution in double
  * precision; gaps seen are 1e-16..1e-13 (random 200 x 150 and 500 x 400 games, paper-sized
  * security games), and the certificate, not the LP, decides `exact`. p may be NULL (defaults).
- * Thread-safe: GLPK 5.0 keeps one environment per thread (threads should call glp_free_env()
- * before exiting, or that environment leaks). */
+ * Thread-safe: GLPK 5.0 keeps one environment per thread (threads should call
+ * ng_lp_thread_release() before exiting, or that environment leaks). */
 int ng_lp_matrix_game(const double *payoff, size_t rows, size_t cols, const ng_lp_params *p,
                       ng_matrix_solution *s, ng_error *err) {
   if (!s)
@@ -438,4 +438,8 @@ int ng_lp_matrix_game(const double *payoff, size_t rows, size_t cols, const ng_l
   if (s->value > s->upper)
     s->value = s->upper;
   return NG_OK;
+}
+
+void ng_lp_thread_release(void) {
+  glp_free_env();
 }

@@ -39,4 +39,9 @@ void ng_lp_certify(const double *payoff, ng_matrix_solution *s);
 
 void ng_matrix_solution_free(ng_matrix_solution *s);
 
+/* Frees the calling thread's GLPK environment (GLPK keeps one per thread, allocated on first use;
+ * only that thread can free it). Safe when the thread never solved; a later solve on the same
+ * thread allocates a new one. Worker threads call it as they end, or the environment leaks. */
+void ng_lp_thread_release(void);
+
 #endif

@@ -1,9 +1,9 @@
-/* threads.c: per-thread library cleanup for worker threads. GLPK keeps one environment per
- * thread, allocated on first use and only freed by glp_free_env() in that same thread. */
+/* threads.c: per-thread library cleanup for worker threads: the solver's thread-local state is
+ * released through core/ (GLPK's environment, ng_lp_thread_release), not by naming GLPK here. */
 #include "threads.h"
 
-#include <glpk.h>
+#include "lp.h"
 
 void ng_threads_release(void) {
-  glp_free_env();
+  ng_lp_thread_release();
 }
