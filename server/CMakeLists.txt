@@ -1,11 +1,13 @@
 # nashgridd: the HTTP daemon. ng_wire (endpoint table and serialisation) is shared with the CLI.
 
-# ng_api is linked whole so that every endpoint it holds is found through wire.c's weak
-# references, including endpoints nothing else in the program names.
+# wire.c names every api/ handler, so an endpoint missing from ng_api is a link error.
 add_library(ng_wire STATIC wire.c)
 target_include_directories(ng_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ng_wire PUBLIC "$<LINK_LIBRARY:WHOLE_ARCHIVE,ng_api>" ng_core
-                                     PkgConfig::JANSSON)
+target_link_libraries(ng_wire PUBLIC ng_api ng_core PkgConfig::JANSSON)
+
+# GnuTLS checks the HTTPS certificate and key at start-up and speaks TLS for --healthcheck
+# (libmicrohttpd itself serves TLS through it).
+pkg_check_modules(GNUTLS REQUIRED IMPORTED_TARGET gnutls)
 ng_target_defaults(ng_wire)
 
 # The OpenAPI contract, converted to JSON and embedded. The openapi/ folder is a configure
@@ -25,8 +27,20 @@ add_custom_command(
   COMMENT "Embedding openapi/openapi.yaml as JSON"
   VERBATIM)
 
-add_executable(nashgridd main.c config.c http.c pool.c metrics.c log.c signals.c healthcheck.c threads.c
-                         ${NG_OPENAPI_C})
-target_link_libraries(nashgridd PRIVATE ng_wire ng_glpk PkgConfig::MHD Threads::Threads)
+add_executable(
+  nashgridd
+  main.c
+  config.c
+  auth.c
+  tls.c
+  http.c
+  pool.c
+  metrics.c
+  log.c
+  signals.c
+  healthcheck.c
+  threads.c
+  ${NG_OPENAPI_C})
+target_link_libraries(nashgridd PRIVATE ng_wire PkgConfig::MHD PkgConfig::GNUTLS Threads::Threads)
 target_compile_definitions(nashgridd PRIVATE NG_VERSION="${PROJECT_VERSION}")
 ng_target_defaults(nashgridd)

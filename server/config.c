@@ -21,10 +21,19 @@ void ng_server_config_init(ng_server_config *cfg) {
   cfg->log_level = NG_LOG_INFO;
   ng_api_config_init(&cfg->api);
   cfg->healthcheck = false;
+  cfg->metrics_public = false;
 }
 
 /* One setting: its flag, its environment variable and how its value is stored. */
-typedef enum { OPT_UINT, OPT_SIZE, OPT_SECONDS, OPT_STRING, OPT_LEVEL } opt_kind;
+typedef enum {
+  OPT_UINT,
+  OPT_SIZE,
+  OPT_SECONDS,
+  OPT_STRING,
+  OPT_LEVEL,
+  OPT_PATH,
+  OPT_BOOL
+} opt_kind;
 typedef struct {
   const char *flag;
   const char *env;
@@ -55,6 +64,14 @@ static const opt_spec specs[] = {
      "seconds SIGTERM waits for in-flight requests (30)"},
     {"--log-level", "NASHGRID_LOG_LEVEL", OPT_LEVEL, 0, 0,
      "debug, info, warn, error or off (info)"},
+    {"--token-file", "NASHGRID_TOKEN_FILE", OPT_PATH, 0, 0,
+     "require 'Authorization: Bearer <token>' (the file's first line) on every route but "
+     "/healthz and /readyz; wins over NASHGRID_TOKEN"},
+    {"--metrics-public", "NASHGRID_METRICS_PUBLIC", OPT_BOOL, 0, 0,
+     "serve /metrics without the token (off: protected when a token is set)"},
+    {"--tls-cert", "NASHGRID_TLS_CERT", OPT_PATH, 0, 0,
+     "PEM certificate (chain): serve HTTPS; needs --tls-key"},
+    {"--tls-key", "NASHGRID_TLS_KEY", OPT_PATH, 0, 0, "PEM private key of --tls-cert"},
 };
 #define SPEC_COUNT (sizeof specs / sizeof specs[0])
 
@@ -96,6 +113,31 @@ static bool apply(ng_server_config *cfg, size_t i, const char *value, const char
       return false;
     }
     break;
+  }
+  case OPT_PATH: {
+    char *dst = strcmp(s->flag, "--token-file") == 0 ? cfg->token_file
+                : strcmp(s->flag, "--tls-cert") == 0 ? cfg->tls_cert
+                                                     : cfg->tls_key;
+    if (!*value || strlen(value) >= NG_CONFIG_PATH_MAX) {
+      snprintf(err, errsize, "%s: expected a file path of 1 to %d bytes", source,
+               NG_CONFIG_PATH_MAX - 1);
+      return false;
+    }
+    snprintf(dst, NG_CONFIG_PATH_MAX, "%s", value);
+    return true;
+  }
+  case OPT_BOOL: {
+    static const char *const yes[] = {"1", "true", "yes", "on"};
+    static const char *const no[] = {"0", "false", "no", "off"};
+    for (size_t k = 0; k < 4; k++) {
+      if (strcmp(value, yes[k]) == 0 || strcmp(value, no[k]) == 0) {
+        cfg->metrics_public = strcmp(value, yes[k]) == 0;
+        return true;
+      }
+    }
+    snprintf(err, errsize, "%s: expected true or false (1/0, yes/no, on/off), got '%s'", source,
+             value);
+    return false;
   }
   case OPT_STRING:
     if (strlen(value) >= sizeof cfg->bind || !*value) {
@@ -169,6 +211,8 @@ ng_config_action ng_server_config_parse(ng_server_config *cfg, int argc, char **
       return NG_CONFIG_ERROR;
     }
     const char *value = eq ? eq + 1 : NULL;
+    if (!value && specs[i].kind == OPT_BOOL)
+      value = "true"; /* a bare switch */
     if (!value) {
       if (a + 1 >= argc) {
         snprintf(err, errsize, "%s needs a value", specs[i].flag);
@@ -181,11 +225,17 @@ ng_config_action ng_server_config_parse(ng_server_config *cfg, int argc, char **
   }
   if (cfg->api.default_time_limit_s > cfg->api.max_time_limit_s)
     cfg->api.default_time_limit_s = cfg->api.max_time_limit_s;
+  if (!cfg->tls_cert[0] != !cfg->tls_key[0]) {
+    snprintf(err, errsize, "%s is given without %s: HTTPS needs both the certificate and its key",
+             cfg->tls_cert[0] ? "--tls-cert" : "--tls-key",
+             cfg->tls_cert[0] ? "--tls-key" : "--tls-cert");
+    return NG_CONFIG_ERROR;
+  }
   return NG_CONFIG_RUN;
 }
 
 const char *ng_server_config_usage(void) {
-  static char text[2048];
+  static char text[4096];
   if (!text[0]) {
     size_t n = (size_t)snprintf(text, sizeof text,
                                 "usage: nashgridd [options]\n"
@@ -197,7 +247,11 @@ const char *ng_server_config_usage(void) {
                             specs[i].env, specs[i].help);
     if (n < sizeof text)
       snprintf(text + n, sizeof text - n,
-               "  --healthcheck          probe http://127.0.0.1:PORT/healthz, exit 0 if healthy\n"
+               "  NASHGRID_TOKEN         the bearer token itself (environment only, so it "
+               "stays out of ps; --token-file wins)\n"
+               "  --healthcheck          GET /healthz on 127.0.0.1:PORT, exit 0 when it answers "
+               "200; with --tls-cert it speaks TLS and does not verify the certificate "
+               "(a liveness probe of the local process)\n"
                "  --help, --version\n");
   }
   return text;

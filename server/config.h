@@ -8,6 +8,9 @@
 #include "api.h"
 #include "log.h"
 
+/* Longest file path a setting may name, terminating NUL included. */
+#define NG_CONFIG_PATH_MAX 1024
+
 typedef struct ng_server_config {
   unsigned port;                 /* 0 picks a free port */
   char bind[64];                 /* IPv4 or IPv6 literal */
@@ -18,19 +21,25 @@ typedef struct ng_server_config {
   unsigned connection_limit;     /* simultaneous connections */
   double shutdown_grace_s;       /* how long SIGTERM waits for in-flight requests */
   ng_log_level log_level;
-  ng_api_config api; /* matrix limit and time limits passed to every handler */
-  bool healthcheck;  /* --healthcheck: probe 127.0.0.1:port/healthz and exit */
+  ng_api_config api;                   /* matrix limit and time limits passed to every handler */
+  bool healthcheck;                    /* --healthcheck: probe 127.0.0.1:port/healthz and exit */
+  char token_file[NG_CONFIG_PATH_MAX]; /* bearer token file ("" none; wins over NASHGRID_TOKEN) */
+  bool metrics_public;                 /* /metrics open even when a token is required */
+  char tls_cert[NG_CONFIG_PATH_MAX];   /* PEM certificate (chain) file; "" serves plain HTTP */
+  char tls_key[NG_CONFIG_PATH_MAX];    /* PEM private key file; given together with tls_cert */
 } ng_server_config;
 
 /* Defaults: port 8080 on 0.0.0.0, 2 workers, queue 64, 1 MiB bodies, 30 s connection timeout,
- * 1024 connections, 30 s shutdown grace, log level info, ng_api_config_init() limits. */
+ * 1024 connections, 30 s shutdown grace, log level info, ng_api_config_init() limits, no token,
+ * no TLS, /metrics protected when a token is set. */
 void ng_server_config_init(ng_server_config *cfg);
 
 /* What ng_server_config_parse asks its caller to do. */
 typedef enum { NG_CONFIG_RUN, NG_CONFIG_HELP, NG_CONFIG_VERSION, NG_CONFIG_ERROR } ng_config_action;
 
-/* Applies NASHGRID_* environment variables, then argv flags (flags win). On a bad value or an
- * unknown flag returns NG_CONFIG_ERROR with a one-line reason in err (size errsize). */
+/* Applies NASHGRID_* environment variables, then argv flags (flags win). On a bad value, an
+ * unknown flag, or only one of --tls-cert and --tls-key, returns NG_CONFIG_ERROR with a one-line
+ * reason in err (size errsize). Files named are not read here (see auth.h and tls.h). */
 ng_config_action ng_server_config_parse(ng_server_config *cfg, int argc, char **argv, char *err,
                                         size_t errsize);
 

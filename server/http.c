@@ -1,5 +1,6 @@
-/* http.c: routing, chunked bodies with a size limit, CORS, request ids, and solves handed to the
- * worker pool on suspended connections so the polling thread never computes. */
+/* http.c: routing, bearer-token checks, optional TLS, chunked bodies with a size limit, CORS,
+ * request ids, and solves handed to the worker pool on suspended connections so the polling
+ * thread never computes. */
 #include "http.h"
 
 #include <arpa/inet.h>
@@ -21,6 +22,7 @@
 
 #include "log.h"
 #include "metrics.h"
+#include "tls.h"
 #include "wire.h"
 
 #ifndef NG_VERSION
@@ -71,6 +73,8 @@ static const char *const route_labels[R_COUNT] = {"/v1/solve",
 
 struct ng_http {
   ng_server_config cfg;
+  ng_auth auth;
+  ng_tls_pem tls; /* empty when serving plain HTTP */
   ng_pool *pool;
   struct MHD_Daemon *daemon;
   unsigned port;
@@ -200,11 +204,10 @@ static enum MHD_Result respond_api(request *req, ng_api_response *resp, const ch
   return respond(req, status, type, buf, len, extra_name, extra_value);
 }
 
-static enum MHD_Result respond_problem(request *req, int status, const char *title,
-                                       const char *detail, const char *extra_name,
-                                       const char *extra_value) {
+static enum MHD_Result respond_problem(request *req, int status, const char *detail,
+                                       const char *extra_name, const char *extra_value) {
   ng_api_response resp;
-  ng_wire_problem(status, title, detail, &resp);
+  ng_wire_problem(status, detail, &resp);
   return respond_api(req, &resp, extra_name, extra_value);
 }
 
@@ -282,7 +285,7 @@ static enum MHD_Result answer_get(request *req, const char *url) {
     return respond_api(req, &resp, NULL, NULL);
   }
   default:
-    return respond_problem(req, 500, "Internal Server Error", "unroutable GET", NULL, NULL);
+    return respond_problem(req, 500, "unroutable GET", NULL, NULL);
   }
 }
 
@@ -295,7 +298,7 @@ static enum MHD_Result answer_now(request *req, const char *url, const char *met
     char shown[121], detail[160];
     ascii_copy(shown, sizeof shown, url);
     snprintf(detail, sizeof detail, "no route %s; see /openapi.json", shown);
-    return respond_problem(req, 404, "Not Found", detail, NULL, NULL);
+    return respond_problem(req, 404, detail, NULL, NULL);
   }
   const char *allow = is_post ? ALLOW_POST : ALLOW_GET;
   if (is_options) {
@@ -325,20 +328,50 @@ static enum MHD_Result answer_now(request *req, const char *url, const char *met
     char detail[160];
     snprintf(detail, sizeof detail, "%s does not accept %s; use %s", route_labels[req->route],
              req->method, is_post ? "POST" : "GET");
-    return respond_problem(req, 405, "Method Not Allowed", detail, MHD_HTTP_HEADER_ALLOW, allow);
+    return respond_problem(req, 405, detail, MHD_HTTP_HEADER_ALLOW, allow);
   }
   if (!is_post)
     return answer_get(req, url);
-  return respond_problem(req, 500, "Internal Server Error", "unroutable POST", NULL, NULL);
+  return respond_problem(req, 500, "unroutable POST", NULL, NULL);
 }
 
-/* First callback of a request: headers only. For a POST to an endpoint, refuses a non-JSON
+/* Whether a request must carry the bearer token: when one is configured, every request except
+ * the probes (/healthz, /readyz), CORS preflights (browsers send them without credentials) and,
+ * with --metrics-public, /metrics. Unknown routes need it too, so that they reveal nothing. */
+static bool needs_token(const ng_http *http, size_t route, const char *method) {
+  if (!ng_auth_enabled(&http->auth) || strcmp(method, MHD_HTTP_METHOD_OPTIONS) == 0)
+    return false;
+  if (route == R_HEALTHZ || route == R_READYZ)
+    return false;
+  return !(route == R_METRICS && http->cfg.metrics_public);
+}
+
+/* 401 with the RFC 6750 challenge: error="invalid_token" when a wrong token was given. */
+static enum MHD_Result respond_unauthorized(request *req, ng_auth_result why) {
+  bool wrong = why == NG_AUTH_INVALID;
+  return respond_problem(req, 401,
+                         wrong ? "the bearer token is not the one this server accepts"
+                               : "this server requires 'Authorization: Bearer <token>'",
+                         MHD_HTTP_HEADER_WWW_AUTHENTICATE,
+                         wrong ? "Bearer realm=\"nashgrid\", error=\"invalid_token\""
+                               : "Bearer realm=\"nashgrid\"");
+}
+
+/* First callback of a request: headers only. Checks the token first (401 before any body is
+ * read), then for a POST to an endpoint, refuses a non-JSON
  * Content-Type or a declared Content-Length over the limit before reading any of the body, and
  * prepares to read it; every other request is answered by answer_now once received. */
 static enum MHD_Result begin(request *req, const char *url, const char *method) {
   ng_http *http = req->http;
   bool is_post = false;
   req->route = route_of(url, &is_post);
+  if (needs_token(http, req->route, method)) {
+    const char *given =
+        MHD_lookup_connection_value(req->conn, MHD_HEADER_KIND, MHD_HTTP_HEADER_AUTHORIZATION);
+    ng_auth_result a = ng_auth_check(&http->auth, given);
+    if (a != NG_AUTH_OK)
+      return respond_unauthorized(req, a);
+  }
   if (!is_post || strcmp(method, MHD_HTTP_METHOD_POST) != 0) {
     req->state = ST_NEW;
     return MHD_YES;
@@ -352,7 +385,7 @@ static enum MHD_Result begin(request *req, const char *url, const char *method) 
     ascii_copy(shown, sizeof shown, ct);
     snprintf(detail, sizeof detail,
              "the body must be JSON (Content-Type: application/json), not %s", shown);
-    return respond_problem(req, 415, "Unsupported Media Type", detail, NULL, NULL);
+    return respond_problem(req, 415, detail, NULL, NULL);
   }
   const char *cl =
       MHD_lookup_connection_value(req->conn, MHD_HEADER_KIND, MHD_HTTP_HEADER_CONTENT_LENGTH);
@@ -363,7 +396,7 @@ static enum MHD_Result begin(request *req, const char *url, const char *method) 
       char detail[160];
       snprintf(detail, sizeof detail, "the body has %llu bytes; this server accepts at most %zu", n,
                http->cfg.max_body_bytes);
-      return respond_problem(req, 413, "Content Too Large", detail, NULL, NULL);
+      return respond_problem(req, 413, detail, NULL, NULL);
     }
   }
   req->state = ST_READING;
@@ -430,7 +463,7 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const 
       char detail[160];
       snprintf(detail, sizeof detail, "the body exceeds the limit of %zu bytes",
                http->cfg.max_body_bytes);
-      return respond_problem(req, 413, "Content Too Large", detail, NULL, NULL);
+      return respond_problem(req, 413, detail, NULL, NULL);
     }
     /* Suspend before handing over, so the worker's resume always finds a suspended
      * connection. */
@@ -449,7 +482,7 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const 
     return respond(req, req->result_status, req->result_type, buf, req->result_len, NULL, NULL);
   }
   case ST_REJECTED:
-    return respond_problem(req, 503, "Service Unavailable",
+    return respond_problem(req, 503,
                            "every solver worker is busy and the queue is full; retry later",
                            MHD_HTTP_HEADER_RETRY_AFTER, RETRY_AFTER_S);
   case ST_NEW:
@@ -512,7 +545,8 @@ static uint32_t random_prefix(void) {
   return (uint32_t)t.tv_nsec ^ (uint32_t)getpid() << 16;
 }
 
-ng_http *ng_http_start(const ng_server_config *cfg, ng_pool *pool, char *err, size_t errsize) {
+ng_http *ng_http_start(const ng_server_config *cfg, const ng_auth *auth, ng_pool *pool, char *err,
+                       size_t errsize) {
   struct sockaddr_in in4 = {0};
   struct sockaddr_in6 in6 = {0};
   struct sockaddr *addr;
@@ -537,21 +571,44 @@ ng_http *ng_http_start(const ng_server_config *cfg, ng_pool *pool, char *err, si
     return NULL;
   }
   http->cfg = *cfg;
+  http->auth = *auth;
   http->pool = pool;
   http->id_prefix = random_prefix();
   atomic_init(&http->stopping, false);
   atomic_init(&http->active, 0);
   atomic_init(&http->id_counter, 0u);
   ng_metrics_init(route_labels, R_COUNT);
-  http->daemon =
-      MHD_start_daemon(flags, (uint16_t)cfg->port, NULL, NULL, on_request, http,
-                       MHD_OPTION_EXTERNAL_LOGGER, on_mhd_log, http, MHD_OPTION_SOCK_ADDR, addr,
-                       MHD_OPTION_CONNECTION_TIMEOUT, (unsigned)cfg->connection_timeout_s,
-                       MHD_OPTION_CONNECTION_LIMIT, (unsigned)cfg->connection_limit,
-                       MHD_OPTION_NOTIFY_COMPLETED, on_completed, http, MHD_OPTION_END);
+  struct MHD_OptionItem options[8] = {
+      {MHD_OPTION_EXTERNAL_LOGGER, (intptr_t)on_mhd_log, http},
+      {MHD_OPTION_SOCK_ADDR, 0, addr},
+      {MHD_OPTION_CONNECTION_TIMEOUT, (intptr_t)cfg->connection_timeout_s, NULL},
+      {MHD_OPTION_CONNECTION_LIMIT, (intptr_t)cfg->connection_limit, NULL},
+      {MHD_OPTION_NOTIFY_COMPLETED, (intptr_t)on_completed, http},
+      {MHD_OPTION_END, 0, NULL},
+      {MHD_OPTION_END, 0, NULL},
+      {MHD_OPTION_END, 0, NULL},
+  };
+  if (cfg->tls_cert[0]) {
+    if (MHD_is_feature_supported(MHD_FEATURE_TLS) != MHD_YES) {
+      snprintf(err, errsize, "--tls-cert: this libmicrohttpd was built without TLS support");
+      free(http);
+      return NULL;
+    }
+    if (!ng_tls_load(cfg->tls_cert, cfg->tls_key, &http->tls, err, errsize)) {
+      free(http);
+      return NULL;
+    }
+    flags |= MHD_USE_TLS;
+    options[5] = (struct MHD_OptionItem){MHD_OPTION_HTTPS_MEM_CERT, 0, http->tls.cert};
+    options[6] = (struct MHD_OptionItem){MHD_OPTION_HTTPS_MEM_KEY, 0, http->tls.key};
+  }
+  http->daemon = MHD_start_daemon(flags, (uint16_t)cfg->port, NULL, NULL, on_request, http,
+                                  MHD_OPTION_ARRAY, options, MHD_OPTION_END);
   if (!http->daemon) {
-    snprintf(err, errsize, "cannot listen on %s port %u (in use, or not permitted)", cfg->bind,
-             cfg->port);
+    snprintf(err, errsize, "cannot listen on %s port %u (in use, or not permitted)%s", cfg->bind,
+             cfg->port, cfg->tls_cert[0] ? ", or TLS could not start" : "");
+    ng_tls_pem_free(&http->tls);
+    ng_auth_clear(&http->auth);
     free(http);
     return NULL;
   }
@@ -593,5 +650,7 @@ void ng_http_stop(ng_http *http) {
     return;
   }
   MHD_stop_daemon(http->daemon);
+  ng_tls_pem_free(&http->tls);
+  ng_auth_clear(&http->auth);
   free(http);
 }

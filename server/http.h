@@ -5,15 +5,19 @@
 #include <stdbool.h>
 #include <stddef.h>
 
+#include "auth.h"
 #include "config.h"
 #include "pool.h"
 
 typedef struct ng_http ng_http;
 
 /* Starts listening on cfg->bind:cfg->port and serving from an internal polling thread; POST
- * bodies are solved on pool (borrowed, must outlive the server). cfg is copied. Returns NULL with
- * a one-line reason in err when the address is invalid or the port cannot be bound. */
-ng_http *ng_http_start(const ng_server_config *cfg, ng_pool *pool, char *err, size_t errsize);
+ * bodies are solved on pool (borrowed, must outlive the server). cfg and auth (the token every
+ * route but the probes needs, when enabled) are copied. With cfg->tls_cert and cfg->tls_key it
+ * serves HTTPS only, from those PEM files. Returns NULL with a one-line reason in err when the
+ * address is invalid, the port cannot be bound, or the TLS files do not load. */
+ng_http *ng_http_start(const ng_server_config *cfg, const ng_auth *auth, ng_pool *pool, char *err,
+                       size_t errsize);
 
 /* The port actually bound (the chosen one when cfg->port was 0). */
 unsigned ng_http_port(const ng_http *http);

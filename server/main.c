@@ -1,7 +1,10 @@
 /* main.c: nashgridd: parse the configuration, start the pool and the HTTP front, serve until
  * SIGTERM/SIGINT, then drain and exit 0. */
+#include <stdbool.h>
 #include <stdio.h>
+#include <stdlib.h>
 
+#include "auth.h"
 #include "config.h"
 #include "healthcheck.h"
 #include "http.h"
@@ -17,7 +20,7 @@
 int main(int argc, char **argv) {
   ng_server_config cfg;
   ng_server_config_init(&cfg);
-  char err[256] = "";
+  char err[3072] = "";
   switch (ng_server_config_parse(&cfg, argc, argv, err, sizeof err)) {
   case NG_CONFIG_HELP:
     fputs(ng_server_config_usage(), stdout);
@@ -32,7 +35,12 @@ int main(int argc, char **argv) {
     break;
   }
   if (cfg.healthcheck)
-    return ng_healthcheck_probe(cfg.port, 3.0);
+    return ng_healthcheck_probe(cfg.port, cfg.tls_cert[0] != '\0', 3.0);
+  ng_auth auth;
+  if (!ng_auth_load(&auth, cfg.token_file, getenv("NASHGRID_TOKEN"), err, sizeof err)) {
+    fprintf(stderr, "nashgridd: %s\n", err);
+    return 2;
+  }
 
   ng_log_set_level(cfg.log_level);
   if (!ng_signals_install()) {
@@ -44,15 +52,22 @@ int main(int argc, char **argv) {
     ng_log_event(NG_LOG_ERROR, "startup_failed", json_pack("{s:s}", "reason", "worker threads"));
     return 1;
   }
-  ng_http *http = ng_http_start(&cfg, pool, err, sizeof err);
+  const char *auth_source = auth.source;
+  bool auth_enabled = ng_auth_enabled(&auth);
+  ng_http *http = ng_http_start(&cfg, &auth, pool, err, sizeof err);
+  ng_auth_clear(&auth);
   if (!http) {
     ng_log_event(NG_LOG_ERROR, "startup_failed", json_pack("{s:s}", "reason", err));
+    fprintf(stderr, "nashgridd: %s\n", err);
     ng_pool_destroy(pool);
     return 1;
   }
   /* Always written, whatever the level: scripts and tests read the port from it. */
-  fprintf(stderr, "{\"event\":\"listening\",\"port\":%u,\"bind\":\"%s\",\"workers\":%u}\n",
-          ng_http_port(http), cfg.bind, cfg.workers);
+  fprintf(stderr,
+          "{\"event\":\"listening\",\"port\":%u,\"bind\":\"%s\",\"workers\":%u,"
+          "\"scheme\":\"%s\",\"token\":\"%s\",\"metrics_public\":%s}\n",
+          ng_http_port(http), cfg.bind, cfg.workers, cfg.tls_cert[0] ? "https" : "http",
+          auth_source, !auth_enabled || cfg.metrics_public ? "true" : "false");
 
   int sig = ng_signals_wait();
   ng_log_event(NG_LOG_INFO, "shutdown", json_pack("{s:i}", "signal", sig));

@@ -8,8 +8,7 @@
 
 #include "api.h"
 
-/* A POST endpoint: its CLI command, its HTTP path and its api/ handler. handler is NULL when the
- * running build holds no implementation of that endpoint yet (answered 501). */
+/* A POST endpoint: its CLI command, its HTTP path and its api/ handler (never NULL). */
 typedef struct ng_wire_endpoint {
   const char *command; /* "matrix" */
   const char *path;    /* "/v1/matrix-games/solve" */
@@ -25,11 +24,11 @@ const ng_wire_endpoint *ng_wire_find_command(const char *command);
 /* The endpoint whose HTTP path is path, or NULL. */
 const ng_wire_endpoint *ng_wire_find_path(const char *path);
 
-/* GET /v1/examples (name NULL) or GET /v1/examples/{name}; 501 problem+json when this build
- * holds no examples. */
+/* GET /v1/examples (name NULL) or GET /v1/examples/{name} (404 problem+json for an unknown
+ * name). */
 void ng_wire_examples(const char *name, ng_api_response *out);
 
-/* Runs endpoint e on a request body; an endpoint without a handler answers 501 problem+json. */
+/* Runs endpoint e on a request body (strict parsing, then its handler); out always gets a body. */
 void ng_wire_handle(const ng_wire_endpoint *e, const char *body, size_t len,
                     const ng_api_config *cfg, ng_api_response *out);
 
@@ -41,8 +40,11 @@ char *ng_wire_dump(const json_t *body, size_t *len);
 /* The Content-Type of a response: application/problem+json or application/json. */
 const char *ng_wire_content_type(const ng_api_response *r);
 
-/* Fills out with an RFC 9457 problem {type, title, status, detail, errors: []} built here (for
- * answers the server gives without an api/ handler: 404, 405, 413, 503, ...). */
-void ng_wire_problem(int status, const char *title, const char *detail, ng_api_response *out);
+/* Fills out with an RFC 9457 problem built by api/problem.h, so that it has the shape of every
+ * api/ problem: {type: "tag:nashgrid,2026:problem/<slug>", title, status, detail, errors:
+ * [{pointer: "", message: detail}]}. For answers the server gives without an api/ handler (401,
+ * 404, 405, 413, 415, 503, ...); the slug and title follow the status. detail need not be valid
+ * UTF-8 (it is repaired). On allocation failure out->body is NULL with the status set. */
+void ng_wire_problem(int status, const char *detail, ng_api_response *out);
 
 #endif

@@ -27,21 +27,6 @@
 
 #include "api.h"
 
-/* Handlers are referenced weakly (the runner links ng_api whole), so a case whose endpoint has not
- * landed yet is reported as skipped instead of breaking the link. */
-#if defined(__GNUC__)
-#define NG_WEAK __attribute__((weak))
-#else
-#define NG_WEAK
-#endif
-void ng_api_matrix_solve(json_t *, const ng_api_config *, ng_api_response *) NG_WEAK;
-void ng_api_assemble(json_t *, const ng_api_config *, ng_api_response *) NG_WEAK;
-void ng_api_simulate(json_t *, const ng_api_config *, ng_api_response *) NG_WEAK;
-void ng_api_sweeps(json_t *, const ng_api_config *, ng_api_response *) NG_WEAK;
-void ng_api_solve(json_t *, const ng_api_config *, ng_api_response *) NG_WEAK;
-void ng_api_examples_list(ng_api_response *) NG_WEAK;
-void ng_api_example_get(const char *, ng_api_response *) NG_WEAK;
-
 /* GET /v1/examples[/{name}] as a request handler: {"name": n} or nothing. */
 static void examples_handler(json_t *request, const ng_api_config *cfg, ng_api_response *out) {
   (void)cfg;
@@ -64,7 +49,7 @@ static ng_api_handler handler_of(const char *endpoint) {
   if (strcmp(endpoint, "simulate") == 0)
     return ng_api_simulate;
   if (strcmp(endpoint, "examples") == 0)
-    return ng_api_examples_list && ng_api_example_get ? examples_handler : NULL;
+    return examples_handler;
   return NULL;
 }
 
@@ -256,9 +241,11 @@ static void run_case(void **state) {
     fail_msg("%s: the case has no endpoint", tc->name);
   ng_api_handler handler = handler_of(endpoint);
   if (!handler) {
-    printf("skip %s: no handler for endpoint \"%s\" is linked yet\n", tc->name, endpoint);
+    char shown[64];
+    snprintf(shown, sizeof shown, "%s", endpoint);
     json_decref(c);
-    skip();
+    fail_msg("%s: unknown endpoint \"%s\" (solve, matrix, assemble, simulate, sweeps, examples)",
+             tc->name, shown);
   }
   ng_api_config cfg;
   ng_api_config_init(&cfg);
