@@ -4,6 +4,7 @@
 #include <complex.h>
 #include <lapacke.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -33,30 +34,31 @@
  * sign-constant piece is integrated exactly (difference of the exact int y at its ends); a root
  * located to within delta changes the integral by about |y'| delta^2, far below 1e-9 relative. */
 
-#define EIG_RCOND_MIN 1e-7 /* eps / rcond <= 2e-9 * eps-scale: about 1e-11 relative error */
 #define DIP_DEPTH 5
 #define MAX_STEPS 2000000 /* grid steps per segment before NG_ETOOBIG */
 
 typedef double complex cplx;
 
-/* What a call computes once: weighted outputs and the spectral decomposition of F. */
+/* What a call reads: the model's weighted outputs and modal form (computed once in
+ * ng_model_init; own holds them for a model that has none yet). */
 typedef struct spec {
   const ng_model *m;
   size_t n, nd, nw;
-  size_t *wout;  /* nw weighted states */
-  double *csign; /* nw: sign of c_i, since c_i |x_i| = sign(c_i) |c_i x_i| */
-  double *Cy;    /* nw x nd */
-  double *Dy;    /* nw x n */
+  const size_t *wout;  /* nw weighted states */
+  const double *csign; /* nw: sign of c_i, since c_i |x_i| = sign(c_i) |c_i x_i| */
+  const double *Cy;    /* nw x nd */
+  const double *Dy;    /* nw x n */
   double rho, omega;
-  int eigen;   /* the spectral evaluator is usable */
-  size_t nm;   /* modes kept (one of each conjugate pair) */
-  cplx *lam;   /* nm */
-  double *wt;  /* nm: 1 for a real mode, 2 for a pair */
-  size_t *col; /* nm: column of V */
-  cplx *V;     /* nd x nd */
-  cplx *LU;    /* nd x nd, LU of V */
-  lapack_int *ipiv;
-  cplx *W; /* nw x nd: Cy V */
+  int eigen;         /* the spectral evaluator is usable */
+  size_t nm;         /* modes kept (one of each conjugate pair) */
+  const cplx *lam;   /* nm */
+  const double *wt;  /* nm: 1 for a real mode, 2 for a pair */
+  const size_t *col; /* nm: column of V */
+  const cplx *V;     /* nd x nd */
+  const cplx *LU;    /* nd x nd, LU of V */
+  const lapack_int *ipiv;
+  const cplx *W; /* nw x nd: Cy V */
+  ng_model_modes own;
 } spec;
 
 /* One segment of constant input: an evaluator for y, y', int y from its start. */
@@ -65,8 +67,10 @@ typedef struct seg {
   double *e; /* nw */
   double *g; /* nd */
   /* spectral */
-  cplx *a, *b;        /* nd: V^-1 x0, V^-1 g */
-  cplx *Wa, *Wb, *Wd; /* nw x nm: W a, W b, W (a lam + b) per mode */
+  cplx *a, *b;            /* nd: V^-1 x0, V^-1 g */
+  cplx *Wa, *Wb, *Wd;     /* nw x nm: W a, W b, W (a lam + b) per mode */
+  cplx *fac;              /* 3 nm: e^{lam t}, t phi1(lam t), t^2 phi2(lam t) at one time */
+  double *yo, *ypo, *iyo; /* nw: outputs of a one-output evaluation (Van Loan) */
   /* Van Loan */
   size_t N;       /* nd + 1 + nw */
   double *M;      /* N x N */
@@ -80,132 +84,54 @@ typedef struct seg {
   double *fx;     /* nd scratch */
 } seg;
 
+/* The mode factors (e^{lam t}, t phi1, t^2 phi2, 3 nm each) at the grid times of a table, shared
+ * by all its single-state segments: they all start at rest and step on the same grid. */
+typedef struct gcache {
+  size_t n;  /* grid times */
+  double *t; /* n */
+  cplx *fac; /* n x 3 nm */
+} gcache;
+
 static void spec_free(spec *sp) {
-  free(sp->wout);
-  free(sp->csign);
-  free(sp->Cy);
-  free(sp->Dy);
-  free(sp->lam);
-  free(sp->wt);
-  free(sp->col);
-  free(sp->V);
-  free(sp->LU);
-  free(sp->ipiv);
-  free(sp->W);
+  ng_model_modes_free(&sp->own);
   memset(sp, 0, sizeof *sp);
 }
 
-/* Prepares outputs and spectrum of m. NG_ENOMEM on allocation failure; a failed or badly
- * conditioned eigendecomposition only selects the Van Loan evaluator. */
+/* Views the outputs and spectrum of m, computing them only for a model without them. NG_ENOMEM
+ * on allocation failure; a failed or badly conditioned eigendecomposition only selects the Van
+ * Loan evaluator. */
 static int spec_init(spec *sp, const ng_model *m, ng_error *err) {
   memset(sp, 0, sizeof *sp);
   sp->m = m;
-  size_t n = m->n, nd = m->nd;
-  sp->n = n;
-  sp->nd = nd;
-  const ng_descriptor *d = m->d;
-  size_t nw = 0;
-  for (size_t i = 0; i < n; i++)
-    if (d->states[i].cost_weight != 0.0)
-      nw++;
-  sp->nw = nw;
-  sp->wout = ng_linalg_calloc(nw, 1, 1, sizeof(size_t));
-  sp->csign = ng_linalg_calloc(nw, 1, 1, sizeof(double));
-  sp->Cy = ng_linalg_calloc(nw, nd, 1, sizeof(double));
-  sp->Dy = ng_linalg_calloc(nw, n, 1, sizeof(double));
-  sp->lam = ng_linalg_calloc(nd, 1, 1, sizeof(cplx));
-  sp->wt = ng_linalg_calloc(nd, 1, 1, sizeof(double));
-  sp->col = ng_linalg_calloc(nd, 1, 1, sizeof(size_t));
-  sp->V = ng_linalg_calloc(nd, nd, 1, sizeof(cplx));
-  sp->LU = ng_linalg_calloc(nd, nd, 1, sizeof(cplx));
-  sp->ipiv = ng_linalg_calloc(nd, 1, 1, sizeof(lapack_int));
-  sp->W = ng_linalg_calloc(nw, nd, 1, sizeof(cplx));
-  double *work = ng_linalg_calloc(nd, 2 * nd + 2, 1, sizeof(double));
-  if (!sp->wout || !sp->csign || !sp->Cy || !sp->Dy || !sp->lam || !sp->wt || !sp->col || !sp->V ||
-      !sp->LU || !sp->ipiv || !sp->W || !work) {
-    free(work);
-    spec_free(sp);
-    return ng_error_set(err, NG_ENOMEM, "", "out of memory for the damage of %zu states", n);
+  sp->n = m->n;
+  sp->nd = m->nd;
+  const ng_model_modes *mm = &m->modes;
+  bool fresh = mm->ready;
+  /* the descriptor is borrowed: a cost weight changed since ng_model_init is honoured */
+  for (size_t i = 0; fresh && i < m->n; i++)
+    fresh = mm->cost_weight[i] == m->d->states[i].cost_weight;
+  if (!fresh) {
+    int rc = ng_model_modes_init(&sp->own, m, err);
+    if (rc != NG_OK)
+      return rc;
+    mm = &sp->own;
   }
-  nw = 0;
-  for (size_t i = 0; i < n; i++) {
-    double c = d->states[i].cost_weight;
-    if (c == 0.0)
-      continue;
-    sp->wout[nw] = i;
-    sp->csign[nw] = c > 0.0 ? 1.0 : -1.0;
-    for (size_t k = 0; k < nd; k++)
-      sp->Cy[nw * nd + k] = c * m->H[i * nd + k];
-    for (size_t j = 0; j < n; j++)
-      sp->Dy[nw * n + j] = c * m->J[i * n + j];
-    nw++;
-  }
-  if (nd == 0) {
-    sp->eigen = 1;
-    free(work);
-    return NG_OK;
-  }
-  double *a = work, *vr = work + nd * nd, *wr = vr + nd * nd, *wi = wr + nd;
-  memcpy(a, m->F, nd * nd * sizeof *a);
-  lapack_int info = LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'V', (lapack_int)nd, a, (lapack_int)nd, wr,
-                                  wi, NULL, 1, vr, (lapack_int)nd);
-  if (info != 0) {
-    double f = ng_linalg_norm1(nd, nd, m->F);
-    sp->rho = sp->omega = f;
-    free(work);
-    return NG_OK;
-  }
-  size_t nm = 0;
-  for (size_t j = 0; j < nd; j++) {
-    double r = hypot(wr[j], wi[j]);
-    if (r > sp->rho)
-      sp->rho = r;
-    if (fabs(wi[j]) > sp->omega)
-      sp->omega = fabs(wi[j]);
-    if (wi[j] == 0.0) {
-      for (size_t i = 0; i < nd; i++)
-        sp->V[i * nd + j] = vr[i * nd + j];
-      sp->lam[nm] = wr[j];
-      sp->wt[nm] = 1.0;
-      sp->col[nm++] = j;
-    } else if (j + 1 < nd) {
-      for (size_t i = 0; i < nd; i++) {
-        cplx v = vr[i * nd + j] + I * vr[i * nd + j + 1];
-        sp->V[i * nd + j] = v;
-        sp->V[i * nd + j + 1] = conj(v);
-      }
-      sp->lam[nm] = wr[j] + I * wi[j];
-      sp->wt[nm] = 2.0;
-      sp->col[nm++] = j;
-      j++;
-    }
-  }
-  sp->nm = nm;
-  free(work);
-  memcpy(sp->LU, sp->V, nd * nd * sizeof *sp->LU);
-  double anorm = 0.0;
-  for (size_t j = 0; j < nd; j++) {
-    double s = 0.0;
-    for (size_t i = 0; i < nd; i++)
-      s += cabs(sp->V[i * nd + j]);
-    if (s > anorm)
-      anorm = s;
-  }
-  double rcond = 0.0;
-  if (LAPACKE_zgetrf(LAPACK_ROW_MAJOR, (lapack_int)nd, (lapack_int)nd, sp->LU, (lapack_int)nd,
-                     sp->ipiv) == 0 &&
-      LAPACKE_zgecon(LAPACK_ROW_MAJOR, '1', (lapack_int)nd, sp->LU, (lapack_int)nd, anorm,
-                     &rcond) == 0 &&
-      rcond >= EIG_RCOND_MIN) {
-    sp->eigen = 1;
-    for (size_t i = 0; i < sp->nw; i++)
-      for (size_t k = 0; k < nd; k++) {
-        cplx s = 0.0;
-        for (size_t l = 0; l < nd; l++)
-          s += sp->Cy[i * nd + l] * sp->V[l * nd + k];
-        sp->W[i * nd + k] = s;
-      }
-  }
+  sp->nw = mm->nw;
+  sp->wout = mm->wout;
+  sp->csign = mm->csign;
+  sp->Cy = mm->Cy;
+  sp->Dy = mm->Dy;
+  sp->rho = mm->rho;
+  sp->omega = mm->omega;
+  sp->eigen = mm->usable;
+  sp->nm = mm->nm;
+  sp->lam = mm->lam;
+  sp->wt = mm->wt;
+  sp->col = mm->col;
+  sp->V = mm->V;
+  sp->LU = mm->LU;
+  sp->ipiv = (const lapack_int *)mm->ipiv;
+  sp->W = mm->W;
   return NG_OK;
 }
 
@@ -239,6 +165,10 @@ static void seg_free(seg *s) {
   free(s->Wa);
   free(s->Wb);
   free(s->Wd);
+  free(s->fac);
+  free(s->yo);
+  free(s->ypo);
+  free(s->iyo);
   free(s->M);
   free(s->Z);
   free(s->Zn);
@@ -258,14 +188,18 @@ static int seg_alloc(seg *s, const spec *sp, ng_error *err) {
   s->e = ng_linalg_calloc(nw, 1, 1, sizeof(double));
   s->g = ng_linalg_calloc(nd, 1, 1, sizeof(double));
   s->fx = ng_linalg_calloc(nd, 1, 1, sizeof(double));
-  int ok = s->e && s->g && s->fx;
+  s->yo = ng_linalg_calloc(nw, 1, 1, sizeof(double));
+  s->ypo = ng_linalg_calloc(nw, 1, 1, sizeof(double));
+  s->iyo = ng_linalg_calloc(nw, 1, 1, sizeof(double));
+  int ok = s->e && s->g && s->fx && s->yo && s->ypo && s->iyo;
   if (sp->eigen) {
     s->a = ng_linalg_calloc(nd, 1, 1, sizeof(cplx));
     s->b = ng_linalg_calloc(nd, 1, 1, sizeof(cplx));
     s->Wa = ng_linalg_calloc(nw, sp->nm, 1, sizeof(cplx));
     s->Wb = ng_linalg_calloc(nw, sp->nm, 1, sizeof(cplx));
     s->Wd = ng_linalg_calloc(nw, sp->nm, 1, sizeof(cplx));
-    ok = ok && s->a && s->b && s->Wa && s->Wb && s->Wd;
+    s->fac = ng_linalg_calloc(sp->nm, 3, 1, sizeof(cplx));
+    ok = ok && s->a && s->b && s->Wa && s->Wb && s->Wd && s->fac;
   } else {
     s->N = nd + 1 + nw;
     s->M = ng_linalg_calloc(s->N, s->N, 1, sizeof(double));
@@ -356,42 +290,63 @@ static int vl_exp(seg *s, double h, double *out, ng_error *err) {
   return ng_expm(s->Mh, s->N, out, err);
 }
 
+/* Re(a b + c d), computed as the real part of the complex expression is (no NaN recovery needed:
+ * all factors are finite). */
+static inline double re2(cplx a, cplx b, cplx c, cplx d) {
+  return (creal(a) * creal(b) - cimag(a) * cimag(b)) + (creal(c) * creal(d) - cimag(c) * cimag(d));
+}
+
+static inline double re1(cplx a, cplx b) {
+  return creal(a) * creal(b) - cimag(a) * cimag(b);
+}
+
+/* The mode factors at time t into fac (3 nm): E = e^{lam t}, P1 = t phi1(lam t),
+ * P2 = t^2 phi2(lam t). */
+static void mode_factors(const spec *sp, double t, cplx *fac) {
+  size_t nm = sp->nm;
+  cplx *E = fac, *P1 = fac + nm, *P2 = fac + 2 * nm;
+  for (size_t k = 0; k < nm; k++) {
+    cplx p1, p2;
+    phis(sp->lam[k] * t, &E[k], &p1, &p2);
+    P1[k] = p1 * t;
+    P2[k] = p2 * t * t;
+  }
+}
+
+/* y, y', int y of output i at time t from the mode factors at t (spectral evaluator). */
+static inline void mix_one(const seg *s, size_t i, const cplx *fac, double t, double *y, double *yp,
+                           double *iy) {
+  size_t nm = s->sp->nm;
+  const cplx *E = fac, *P1 = fac + nm, *P2 = fac + 2 * nm;
+  const cplx *wa = s->Wa + i * nm, *wb = s->Wb + i * nm, *wd = s->Wd + i * nm;
+  double v = s->e[i], dv = 0.0, iv = s->e[i] * t;
+  for (size_t k = 0; k < nm; k++) {
+    v += re2(wa[k], E[k], wb[k], P1[k]);
+    dv += re1(wd[k], E[k]);
+    iv += re2(wa[k], P1[k], wb[k], P2[k]);
+  }
+  *y = v;
+  *yp = dv;
+  *iy = iv;
+}
+
+/* All outputs at time t from the mode factors at t. */
+static void mix_all(const seg *s, const cplx *fac, double t, double *y, double *yp, double *iy) {
+  for (size_t i = 0; i < s->sp->nw; i++)
+    mix_one(s, i, fac, t, &y[i], &yp[i], &iy[i]);
+}
+
 /* y, y', int_0^t y at time t of the segment; base is the grid time whose augmented state is in
  * s->Z (Van Loan only). With x_end (nd) not NULL also writes x_d(t). */
 static int seg_eval(seg *s, double base, double t, double *y, double *yp, double *iy, double *x_end,
                     ng_error *err) {
   const spec *sp = s->sp;
-  size_t nd = sp->nd, nw = sp->nw, nm = sp->nm;
+  size_t nd = sp->nd, nm = sp->nm;
   if (sp->eigen) {
-    cplx Ebuf[64], P1buf[64], P2buf[64];
-    cplx *E = Ebuf, *P1 = P1buf, *P2 = P2buf, *heap = NULL;
-    if (nm > 64) {
-      heap = ng_linalg_calloc(nm, 3, 1, sizeof(cplx));
-      if (!heap)
-        return ng_error_set(err, NG_ENOMEM, "", "out of memory for the damage evaluator");
-      E = heap;
-      P1 = heap + nm;
-      P2 = heap + 2 * nm;
-    }
-    for (size_t k = 0; k < nm; k++) {
-      cplx p1, p2;
-      phis(sp->lam[k] * t, &E[k], &p1, &p2);
-      P1[k] = p1 * t;
-      P2[k] = p2 * t * t;
-    }
-    for (size_t i = 0; i < nw; i++) {
-      const cplx *wa = s->Wa + i * nm, *wb = s->Wb + i * nm, *wd = s->Wd + i * nm;
-      double v = s->e[i], dv = 0.0, iv = s->e[i] * t;
-      for (size_t k = 0; k < nm; k++) {
-        v += creal(wa[k] * E[k] + wb[k] * P1[k]);
-        dv += creal(wd[k] * E[k]);
-        iv += creal(wa[k] * P1[k] + wb[k] * P2[k]);
-      }
-      y[i] = v;
-      yp[i] = dv;
-      iy[i] = iv;
-    }
+    mode_factors(sp, t, s->fac);
+    mix_all(s, s->fac, t, y, yp, iy);
     if (x_end) {
+      const cplx *E = s->fac, *P1 = s->fac + nm;
       for (size_t r = 0; r < nd; r++) {
         double v = 0.0;
         for (size_t k = 0; k < nm; k++) {
@@ -401,7 +356,6 @@ static int seg_eval(seg *s, double base, double t, double *y, double *yp, double
         x_end[r] = v;
       }
     }
-    free(heap);
     return NG_OK;
   }
   int rc = vl_exp(s, t - base, s->Xt, err);
@@ -414,11 +368,26 @@ static int seg_eval(seg *s, double base, double t, double *y, double *yp, double
   return NG_OK;
 }
 
+/* Output i alone at time t (root refinement and dip bisection): the same values seg_eval gives
+ * for it, without mixing the other outputs. */
+static int seg_eval1(seg *s, size_t i, double base, double t, double *y, double *yp, double *iy,
+                     ng_error *err) {
+  if (s->sp->eigen) {
+    mode_factors(s->sp, t, s->fac);
+    mix_one(s, i, s->fac, t, y, yp, iy);
+    return NG_OK;
+  }
+  int rc = seg_eval(s, base, t, s->yo, s->ypo, s->iyo, NULL, err);
+  *y = s->yo[i];
+  *yp = s->ypo[i];
+  *iy = s->iyo[i];
+  return rc;
+}
+
 /* Scratch per segment run: end values and the per-output accumulators. */
 typedef struct run {
   double *ya, *da, *ia; /* at the step start */
   double *yb, *db, *ib; /* at the step end */
-  double *ym, *dm, *im; /* at a probe */
   double *prev_i, *cum; /* per output: int y at the last split, |.| integral up to it */
   const double *csign;  /* per output: sign of its cost weight */
   double *buf;          /* owns all of the above arrays (they are swapped around) */
@@ -441,6 +410,12 @@ static int dip_possible(double ya, double yb, double da, double db, double h) {
   /* a predicted undershoot below half the smaller end value, unless it is negligible against the
    * larger end value (a function rising from near zero, like t^3 after a switch) */
   double floor_v = 0.5 * (ma < mb ? ma : mb), big = ma > mb ? ma : mb;
+  /* Quick exclusion: the cubic lies above its smallest Bernstein coefficient (ma, ma + sa/3,
+   * mb - sb/3, mb), so when that is above the threshold by more than the rounding of the sampled
+   * values below, none of the samples can pass the test (the answer is the same as sampling). */
+  double b1 = ma + sa / 3.0, b2 = mb - sb / 3.0, lo = b1 < b2 ? b1 : b2;
+  if (lo - floor_v >= -1e-9 * big + 1e-14 * (ma + mb + fabs(sa) + fabs(sb)))
+    return 0;
   for (int j = 1; j < 16; j++) {
     double u = j / 16.0, u2 = u * u, u3 = u2 * u;
     double p = (2 * u3 - 3 * u2 + 1) * ma + (u3 - 2 * u2 + u) * sa + (-2 * u3 + 3 * u2) * mb +
@@ -453,17 +428,17 @@ static int dip_possible(double ya, double yb, double da, double db, double h) {
 
 /* Refines the root of output i in (l, r) where it changes sign, by Newton steps safeguarded with
  * bisection on the exact evaluator; returns int y at the root in *iroot. */
-static int refine_root(seg *s, run *w, size_t i, double base, double l, double r, double yl,
-                       double yr, double *iroot, ng_error *err) {
+static int refine_root(seg *s, size_t i, double base, double l, double r, double yl, double yr,
+                       double *iroot, ng_error *err) {
   double len = r - l, x = l - yl * (r - l) / (yr - yl); /* secant start */
   if (!(x > l && x < r))
     x = 0.5 * (l + r);
   int rc = NG_OK;
+  double fx = 0.0, dfx = 0.0, ifx = 0.0;
   for (int it = 0; it < 60; it++) {
-    rc = seg_eval(s, base, x, w->ym, w->dm, w->im, NULL, err);
+    rc = seg_eval1(s, i, base, x, &fx, &dfx, &ifx, err);
     if (rc != NG_OK)
       return rc;
-    double fx = w->ym[i], dfx = w->dm[i];
     if (fx == 0.0)
       break;
     if ((fx > 0) == (yl > 0))
@@ -479,7 +454,7 @@ static int refine_root(seg *s, run *w, size_t i, double base, double l, double r
       break;
     x = xn;
   }
-  *iroot = w->im[i];
+  *iroot = ifx;
   return rc;
 }
 
@@ -495,7 +470,7 @@ static int roots_in(seg *s, run *w, size_t i, double base, double a, double b, d
                     double da, double db, int depth, ng_error *err) {
   if ((ya > 0 && yb < 0) || (ya < 0 && yb > 0)) {
     double ir;
-    int rc = refine_root(s, w, i, base, a, b, ya, yb, &ir, err);
+    int rc = refine_root(s, i, base, a, b, ya, yb, &ir, err);
     if (rc == NG_OK)
       split_at(w, i, ir);
     return rc;
@@ -503,10 +478,10 @@ static int roots_in(seg *s, run *w, size_t i, double base, double a, double b, d
   if (depth >= DIP_DEPTH || !dip_possible(ya, yb, da, db, b - a))
     return NG_OK;
   double mid = 0.5 * (a + b);
-  int rc = seg_eval(s, base, mid, w->ym, w->dm, w->im, NULL, err);
+  double ym, dm, im;
+  int rc = seg_eval1(s, i, base, mid, &ym, &dm, &im, err);
   if (rc != NG_OK)
     return rc;
-  double ym = w->ym[i], dm = w->dm[i], im = w->im[i];
   rc = roots_in(s, w, i, base, a, mid, ya, ym, da, dm, depth + 1, err);
   if (rc != NG_OK)
     return rc;
@@ -515,13 +490,67 @@ static int roots_in(seg *s, run *w, size_t i, double base, double a, double b, d
   return roots_in(s, w, i, base, mid, b, ym, yb, dm, db, depth + 1, err);
 }
 
+/* The time grid of a segment of length L with sorted queries q: a ramp from a tiny first step
+ * doubling up to h_max, every query a grid point (see Method). It depends on the model and the
+ * queries only, so all single-state segments of a table step on the same grid. */
+typedef struct grid {
+  double L, hmax, hlev, t;
+  const double *q;
+  size_t nq, p, steps;
+} grid;
+
+static void grid_start(grid *gr, const spec *sp, double L, const double *q, size_t nq) {
+  double hmax = L / 16.0;
+  if (sp->omega > 0.0 && 1.0 / sp->omega < hmax)
+    hmax = 1.0 / sp->omega;
+  double hlev = sp->rho > 0.0 ? 0.25 / sp->rho : hmax;
+  if (hlev > hmax)
+    hlev = hmax;
+  hlev /= 1024.0; /* the ramp starts tiny and doubles, so every step spans at most a factor 2 in
+                     time since the switch: responses growing like t^k stay cubic-like */
+  gr->L = L;
+  gr->hmax = hmax;
+  gr->hlev = hlev;
+  gr->t = 0.0;
+  gr->q = q;
+  gr->nq = nq;
+  gr->p = 0;
+  gr->steps = 0;
+  while (gr->p < nq && q[gr->p] <= 0.0)
+    gr->p++;
+}
+
+/* The next grid time into *next: 1, or 0 when L is reached, or -1 after MAX_STEPS steps. */
+static int grid_next(grid *gr, double *next) {
+  if (!(gr->t < gr->L))
+    return 0;
+  if (++gr->steps > MAX_STEPS)
+    return -1;
+  double h = gr->hlev, nx = gr->t + h;
+  if (nx >= gr->L || gr->L - nx < 1e-6 * h)
+    nx = gr->L;
+  if (gr->p < gr->nq && gr->q[gr->p] < nx)
+    nx = gr->q[gr->p];
+  gr->t = nx;
+  if (gr->hlev < gr->hmax)
+    gr->hlev = 2.0 * gr->hlev < gr->hmax ? 2.0 * gr->hlev : gr->hmax;
+  while (gr->p < gr->nq && gr->q[gr->p] <= nx)
+    gr->p++;
+  *next = nx;
+  return 1;
+}
+
 /* Runs one segment of length L from the state set by seg_start: for each sorted query time q[p]
  * in [0, L] adds sum_i int_0^q |y_i| to abs_out[p] (when abs_out) and sum_i int_0^q y_i to
- * signed_out[p] (when signed_out); writes x_d(L) into x_end when not NULL. */
+ * signed_out[p] (when signed_out); writes x_d(L) into x_end when not NULL. gc (spectral
+ * evaluator only, or NULL) holds the mode factors at the grid times (abs_out) or at the queries
+ * (signed); a time it does not hold is evaluated afresh, with the same result. */
 static int seg_run(seg *s, run *w, double L, const double *q, size_t nq, double *abs_out,
-                   double *signed_out, double *x_end, ng_error *err) {
+                   double *signed_out, double *x_end, const gcache *gc, ng_error *err) {
   const spec *sp = s->sp;
-  size_t nw = sp->nw, nd = sp->nd;
+  size_t nw = sp->nw, nd = sp->nd, nm3 = 3 * sp->nm;
+  if (!sp->eigen)
+    gc = NULL;
   int rc = NG_OK;
   size_t p = 0;
   while (p < nq && q[p] <= 0.0)
@@ -530,7 +559,10 @@ static int seg_run(seg *s, run *w, double L, const double *q, size_t nq, double 
     /* Signed: the exact integral at each query, stepping from query to query. */
     double base = 0.0;
     for (; p < nq; p++) {
-      rc = seg_eval(s, base, q[p], w->yb, w->db, w->ib, NULL, err);
+      if (gc && p < gc->n && gc->t[p] == q[p])
+        mix_all(s, gc->fac + p * nm3, q[p], w->yb, w->db, w->ib);
+      else
+        rc = seg_eval(s, base, q[p], w->yb, w->db, w->ib, NULL, err);
       if (rc != NG_OK)
         return rc;
       double sum = 0.0;
@@ -546,14 +578,8 @@ static int seg_run(seg *s, run *w, double L, const double *q, size_t nq, double 
       rc = seg_eval(s, base, L, w->yb, w->db, w->ib, x_end, err);
     return rc;
   }
-  double hmax = L / 16.0;
-  if (sp->omega > 0.0 && 1.0 / sp->omega < hmax)
-    hmax = 1.0 / sp->omega;
-  double hlev = sp->rho > 0.0 ? 0.25 / sp->rho : hmax;
-  if (hlev > hmax)
-    hlev = hmax;
-  hlev /= 1024.0; /* the ramp starts tiny and doubles, so every step spans at most a factor 2 in
-                     time since the switch: responses growing like t^k stay cubic-like */
+  grid gr;
+  grid_start(&gr, sp, L, q, nq);
   rc = seg_eval(s, 0.0, 0.0, w->ya, w->da, w->ia, NULL, err);
   if (rc != NG_OK)
     return rc;
@@ -562,22 +588,13 @@ static int seg_run(seg *s, run *w, double L, const double *q, size_t nq, double 
     w->cum[i] = 0.0;
     w->ia[i] = 0.0;
   }
-  double t = 0.0;
-  int first = 1;
-  size_t steps = 0;
-  while (t < L) {
-    if (++steps > MAX_STEPS)
-      return ng_error_set(err, NG_ETOOBIG, "",
-                          "the response oscillates too fast (%g rad/s) for exact damage over "
-                          "%g s",
-                          sp->omega, L);
-    double h = hlev;
-    double next = t + h;
-    if (next >= L || L - next < 1e-6 * h)
-      next = L;
-    if (p < nq && q[p] < next)
-      next = q[p];
-    if (sp->eigen) {
+  double t = 0.0, next;
+  int first = 1, more;
+  size_t k = 0; /* index of the grid time next */
+  while ((more = grid_next(&gr, &next)) == 1) {
+    if (gc && k < gc->n && gc->t[k] == next) {
+      mix_all(s, gc->fac + k * nm3, next, w->yb, w->db, w->ib);
+    } else if (sp->eigen) {
       rc = seg_eval(s, 0.0, next, w->yb, w->db, w->ib, NULL, err);
     } else {
       double hs = next - t;
@@ -590,6 +607,7 @@ static int seg_run(seg *s, run *w, double L, const double *q, size_t nq, double 
         vl_outputs(s, s->Zn, w->yb, w->db, w->ib);
       }
     }
+    k++;
     if (rc != NG_OK)
       return rc;
     for (size_t i = 0; i < nw; i++) {
@@ -602,8 +620,6 @@ static int seg_run(seg *s, run *w, double L, const double *q, size_t nq, double 
         split_at(w, i, w->ib[i]);
     }
     t = next;
-    if (hlev < hmax)
-      hlev = 2.0 * hlev < hmax ? 2.0 * hlev : hmax;
     first = 0;
     for (; p < nq && q[p] <= t; p++) {
       double sa = 0.0, ss = 0.0;
@@ -623,6 +639,11 @@ static int seg_run(seg *s, run *w, double L, const double *q, size_t nq, double 
       tmp = s->Z, s->Z = s->Zn, s->Zn = tmp;
     }
   }
+  if (more < 0)
+    return ng_error_set(err, NG_ETOOBIG, "",
+                        "the response oscillates too fast (%g rad/s) for exact damage over "
+                        "%g s",
+                        sp->omega, L);
   if (x_end) {
     if (sp->eigen)
       rc = seg_eval(s, 0.0, L, w->yb, w->db, w->ib, x_end, err);
@@ -630,6 +651,55 @@ static int seg_run(seg *s, run *w, double L, const double *q, size_t nq, double 
       memcpy(x_end, s->Z, nd * sizeof *x_end);
   }
   return rc;
+}
+
+static void gcache_free(gcache *gc) {
+  free(gc->t);
+  free(gc->fac);
+  memset(gc, 0, sizeof *gc);
+}
+
+/* Largest mode-factor cache of a table; a longer grid is evaluated point by point instead. */
+#define GCACHE_MAX_BYTES ((size_t)4 << 20)
+
+/* Fills gc with the mode factors at the grid times of a separable table over [0, L] with sorted
+ * queries q (abs != 0), or at the queries themselves (signed). Leaves gc empty, which is not an
+ * error, for the Van Loan evaluator, a grid too long for GCACHE_MAX_BYTES or an allocation
+ * failure: seg_run then evaluates every time afresh. */
+static void gcache_build(gcache *gc, const spec *sp, double L, const double *q, size_t nq,
+                         int abs) {
+  memset(gc, 0, sizeof *gc);
+  if (!sp->eigen || sp->nm == 0)
+    return;
+  size_t n = 0, per = 3 * sp->nm * sizeof(cplx);
+  grid gr;
+  double next;
+  int more = 1;
+  if (abs) {
+    grid_start(&gr, sp, L, q, nq);
+    while ((more = grid_next(&gr, &next)) == 1 && n <= GCACHE_MAX_BYTES / per)
+      n++;
+  } else {
+    n = nq;
+  }
+  if (more < 0 || n == 0 || n > GCACHE_MAX_BYTES / per)
+    return;
+  gc->t = ng_linalg_calloc(n, 1, 1, sizeof(double));
+  gc->fac = ng_linalg_calloc(n, 3 * sp->nm, 1, sizeof(cplx));
+  if (!gc->t || !gc->fac) {
+    gcache_free(gc);
+    return;
+  }
+  if (abs) {
+    grid_start(&gr, sp, L, q, nq);
+    for (size_t k = 0; k < n && grid_next(&gr, &next) == 1; k++)
+      gc->t[k] = next;
+  } else {
+    memcpy(gc->t, q, n * sizeof *gc->t);
+  }
+  gc->n = n;
+  for (size_t k = 0; k < n; k++)
+    mode_factors(sp, gc->t[k], gc->fac + k * 3 * sp->nm);
 }
 
 static void run_free(run *w) {
@@ -641,13 +711,12 @@ static int run_alloc(run *w, const spec *sp, ng_error *err) {
   size_t nw = sp->nw;
   memset(w, 0, sizeof *w);
   w->csign = sp->csign;
-  double *buf = ng_linalg_calloc(nw, 11, 1, sizeof(double));
+  double *buf = ng_linalg_calloc(nw ? nw : 1, 8, 1, sizeof(double));
   if (!buf)
     return ng_error_set(err, NG_ENOMEM, "", "out of memory for the damage evaluator");
   w->buf = buf;
-  double **v[11] = {&w->ya, &w->da, &w->ia, &w->yb,     &w->db, &w->ib,
-                    &w->ym, &w->dm, &w->im, &w->prev_i, &w->cum};
-  for (size_t k = 0; k < 11; k++)
+  double **v[8] = {&w->ya, &w->da, &w->ia, &w->yb, &w->db, &w->ib, &w->prev_i, &w->cum};
+  for (size_t k = 0; k < 8; k++)
     *v[k] = buf + k * (nw ? nw : 1);
   return NG_OK;
 }
@@ -701,6 +770,8 @@ int ng_damage_table(const ng_model *m, ng_impact impact, const size_t *states,
   spec sp;
   seg s;
   run w;
+  gcache gc;
+  memset(&gc, 0, sizeof gc);
   rc = spec_init(&sp, m, err);
   if (rc != NG_OK)
     return rc;
@@ -725,6 +796,7 @@ int ng_damage_table(const ng_model *m, ng_impact impact, const size_t *states,
     for (size_t k = 0; k < n_taus; k++)
       q[k] = order[k].v;
     double L = q[n_taus - 1];
+    gcache_build(&gc, &sp, L, q, n_taus, impact != NG_IMPACT_SIGNED);
     for (size_t r = 0; r < n_states && rc == NG_OK; r++) {
       memset(u, 0, m->n * sizeof *u);
       memset(x0, 0, m->n * sizeof *x0);
@@ -732,9 +804,9 @@ int ng_damage_table(const ng_model *m, ng_impact impact, const size_t *states,
       memset(acc_abs, 0, 2 * n_taus * sizeof *acc_abs);
       seg_start(&s, x0, u);
       if (impact == NG_IMPACT_SIGNED)
-        rc = seg_run(&s, &w, L, q, n_taus, NULL, acc_signed, NULL, err);
+        rc = seg_run(&s, &w, L, q, n_taus, NULL, acc_signed, NULL, &gc, err);
       else
-        rc = seg_run(&s, &w, L, q, n_taus, acc_abs, NULL, NULL, err);
+        rc = seg_run(&s, &w, L, q, n_taus, acc_abs, NULL, NULL, &gc, err);
       for (size_t k = 0; k < n_taus && rc == NG_OK; k++)
         out[r * n_taus + order[k].k] = impact == NG_IMPACT_SIGNED ? acc_signed[k] : acc_abs[k];
     }
@@ -742,6 +814,7 @@ int ng_damage_table(const ng_model *m, ng_impact impact, const size_t *states,
   free(order);
   free(q);
   free(u);
+  gcache_free(&gc);
   run_free(&w);
   seg_free(&s);
   spec_free(&sp);
@@ -807,7 +880,7 @@ int ng_damage_joint(const ng_model *m, const size_t *states, const double *magni
       }
       seg_start(&s, x, u);
       double L = t1 - t0, acc = 0.0;
-      rc = seg_run(&s, &w, L, &L, 1, &acc, NULL, xn, err);
+      rc = seg_run(&s, &w, L, &L, 1, &acc, NULL, xn, NULL, err);
       total += acc;
       memcpy(x, xn, m->nd * sizeof *x);
       t0 = t1;

@@ -1,6 +1,7 @@
 /* model.c: validation of a descriptor model and its index-1 reduction to x_d' = F x_d + G u. */
 #include "model.h"
 
+#include <complex.h>
 #include <lapacke.h>
 #include <math.h>
 #include <stdint.h>
@@ -81,9 +82,141 @@ int ng_descriptor_validate(const ng_descriptor *d, ng_error *err) {
   return NG_OK;
 }
 
+_Static_assert(sizeof(lapack_int) == sizeof(int32_t), "ng_model_modes.ipiv holds LP64 pivots");
+
+void ng_model_modes_free(ng_model_modes *mm) {
+  if (!mm)
+    return;
+  free(mm->cost_weight);
+  free(mm->wout);
+  free(mm->csign);
+  free(mm->Cy);
+  free(mm->Dy);
+  free(mm->lam);
+  free(mm->wt);
+  free(mm->col);
+  free(mm->V);
+  free(mm->LU);
+  free(mm->ipiv);
+  free(mm->W);
+  memset(mm, 0, sizeof *mm);
+}
+
+int ng_model_modes_init(ng_model_modes *mm, const ng_model *m, ng_error *err) {
+  memset(mm, 0, sizeof *mm);
+  size_t n = m->n, nd = m->nd;
+  const ng_descriptor *d = m->d;
+  size_t nw = 0;
+  for (size_t i = 0; i < n; i++)
+    if (d->states[i].cost_weight != 0.0)
+      nw++;
+  mm->nw = nw;
+  mm->cost_weight = ng_linalg_calloc(n, 1, 1, sizeof(double));
+  mm->wout = ng_linalg_calloc(nw, 1, 1, sizeof(size_t));
+  mm->csign = ng_linalg_calloc(nw, 1, 1, sizeof(double));
+  mm->Cy = ng_linalg_calloc(nw, nd, 1, sizeof(double));
+  mm->Dy = ng_linalg_calloc(nw, n, 1, sizeof(double));
+  mm->lam = ng_linalg_calloc(nd, 1, 1, sizeof(double complex));
+  mm->wt = ng_linalg_calloc(nd, 1, 1, sizeof(double));
+  mm->col = ng_linalg_calloc(nd, 1, 1, sizeof(size_t));
+  mm->V = ng_linalg_calloc(nd, nd, 1, sizeof(double complex));
+  mm->LU = ng_linalg_calloc(nd, nd, 1, sizeof(double complex));
+  mm->ipiv = ng_linalg_calloc(nd, 1, 1, sizeof(int32_t));
+  mm->W = ng_linalg_calloc(nw, nd, 1, sizeof(double complex));
+  double *work = ng_linalg_calloc(nd, 2 * nd + 2, 1, sizeof(double));
+  if (!mm->cost_weight || !mm->wout || !mm->csign || !mm->Cy || !mm->Dy || !mm->lam || !mm->wt ||
+      !mm->col || !mm->V || !mm->LU || !mm->ipiv || !mm->W || !work) {
+    free(work);
+    ng_model_modes_free(mm);
+    return ng_error_set(err, NG_ENOMEM, "", "out of memory for the modes of %zu states", n);
+  }
+  mm->ready = true;
+  nw = 0;
+  for (size_t i = 0; i < n; i++) {
+    double c = d->states[i].cost_weight;
+    mm->cost_weight[i] = c;
+    if (c == 0.0)
+      continue;
+    mm->wout[nw] = i;
+    mm->csign[nw] = c > 0.0 ? 1.0 : -1.0;
+    for (size_t k = 0; k < nd; k++)
+      mm->Cy[nw * nd + k] = c * m->H[i * nd + k];
+    for (size_t j = 0; j < n; j++)
+      mm->Dy[nw * n + j] = c * m->J[i * n + j];
+    nw++;
+  }
+  if (nd == 0) {
+    mm->usable = true;
+    free(work);
+    return NG_OK;
+  }
+  double *a = work, *vr = work + nd * nd, *wr = vr + nd * nd, *wi = wr + nd;
+  memcpy(a, m->F, nd * nd * sizeof *a);
+  lapack_int info = LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'V', (lapack_int)nd, a, (lapack_int)nd, wr,
+                                  wi, NULL, 1, vr, (lapack_int)nd);
+  if (info != 0) {
+    mm->rho = mm->omega = ng_linalg_norm1(nd, nd, m->F);
+    free(work);
+    return NG_OK;
+  }
+  size_t nm = 0;
+  for (size_t j = 0; j < nd; j++) {
+    double r = hypot(wr[j], wi[j]);
+    if (r > mm->rho)
+      mm->rho = r;
+    if (fabs(wi[j]) > mm->omega)
+      mm->omega = fabs(wi[j]);
+    if (wi[j] == 0.0) {
+      for (size_t i = 0; i < nd; i++)
+        mm->V[i * nd + j] = vr[i * nd + j];
+      mm->lam[nm] = wr[j];
+      mm->wt[nm] = 1.0;
+      mm->col[nm++] = j;
+    } else if (j + 1 < nd) {
+      for (size_t i = 0; i < nd; i++) {
+        double complex v = vr[i * nd + j] + I * vr[i * nd + j + 1];
+        mm->V[i * nd + j] = v;
+        mm->V[i * nd + j + 1] = conj(v);
+      }
+      mm->lam[nm] = wr[j] + I * wi[j];
+      mm->wt[nm] = 2.0;
+      mm->col[nm++] = j;
+      j++;
+    }
+  }
+  mm->nm = nm;
+  free(work);
+  memcpy(mm->LU, mm->V, nd * nd * sizeof *mm->LU);
+  double anorm = 0.0;
+  for (size_t j = 0; j < nd; j++) {
+    double s = 0.0;
+    for (size_t i = 0; i < nd; i++)
+      s += cabs(mm->V[i * nd + j]);
+    if (s > anorm)
+      anorm = s;
+  }
+  double rcond = 0.0;
+  if (LAPACKE_zgetrf(LAPACK_ROW_MAJOR, (lapack_int)nd, (lapack_int)nd, mm->LU, (lapack_int)nd,
+                     (lapack_int *)mm->ipiv) == 0 &&
+      LAPACKE_zgecon(LAPACK_ROW_MAJOR, '1', (lapack_int)nd, mm->LU, (lapack_int)nd, anorm,
+                     &rcond) == 0 &&
+      rcond >= NG_MODEL_EIG_RCOND_MIN) {
+    mm->usable = true;
+    for (size_t i = 0; i < mm->nw; i++)
+      for (size_t k = 0; k < nd; k++) {
+        double complex s = 0.0;
+        for (size_t l = 0; l < nd; l++)
+          s += mm->Cy[i * nd + l] * mm->V[l * nd + k];
+        mm->W[i * nd + k] = s;
+      }
+  }
+  return NG_OK;
+}
+
 void ng_model_free(ng_model *m) {
   if (!m)
     return;
+  ng_model_modes_free(&m->modes);
   free(m->diff);
   free(m->alg);
   free(m->slot);
@@ -237,6 +370,7 @@ int ng_model_init(ng_model *m, const ng_descriptor *d, ng_error *err) {
   if (rc != NG_OK)
     goto done;
   m->stable = m->spectral_abscissa < 0.0;
+  rc = ng_model_modes_init(&m->modes, m, err);
 done:
   free(Aaa);
   free(X);
