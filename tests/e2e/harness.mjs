@@ -1,7 +1,10 @@
 // harness.mjs: starts a real nashgridd on an ephemeral loopback port, reads the port from its
-// first log line, waits for /healthz, and stops it with SIGTERM (checking exit code 0).
+// first log line, waits for /healthz, and stops it with SIGTERM (checking exit code 0, and that
+// no sanitizer report, leaks included, appeared on its stderr).
 import { spawn } from 'node:child_process';
 import { once } from 'node:events';
+import http from 'node:http';
+import https from 'node:https';
 import { createInterface } from 'node:readline';
 
 import { assertConforms } from './schema.mjs';
@@ -11,14 +14,30 @@ export const NASHGRID = process.env.NASHGRID;
 
 if (!NASHGRIDD) throw new Error('set NASHGRIDD to the nashgridd binary (CTest does)');
 
-// Starts the daemon with extra flags; resolves to {base, port, child, logs, stop()}.
-export async function startDaemon(args = [], env = {}) {
+// Daemons still running when the test process exits (a test that failed before stop()).
+const running = new Set();
+process.on('exit', () => {
+  for (const child of running) child.kill('SIGKILL');
+});
+
+// Lines of an ASan, LSan or UBSan report: any of them fails stop().
+const SANITIZER_REPORT = /(ERROR|WARNING): (Address|Leak|Thread|Memory)Sanitizer|runtime error: |SUMMARY: \w+Sanitizer/;
+
+// Starts the daemon with extra flags; resolves to {base, port, child, logs, stop()}. options.ca
+// (a PEM string) is the CA to trust when the daemon serves HTTPS (--tls-cert): base is then
+// https://127.0.0.1:PORT and the readiness wait goes through request() with that CA.
+export async function startDaemon(args = [], env = {}, options = {}) {
   const child = spawn(NASHGRIDD, ['--port', '0', '--bind', '127.0.0.1', ...args], {
     stdio: ['ignore', 'ignore', 'pipe'],
     env: { ...process.env, ...env },
   });
+  running.add(child);
   const logs = [];
-  const exited = once(child, 'exit');
+  // 'close' comes after stderr has been read to its end, so an exit-time report is in logs.
+  const exited = once(child, 'close').then((r) => {
+    running.delete(child);
+    return r;
+  });
   const rl = createInterface({ input: child.stderr });
   const port = await new Promise((resolve, reject) => {
     const timer = setTimeout(() => reject(new Error('no listening line within 10 s')), 10000);
@@ -37,10 +56,14 @@ export async function startDaemon(args = [], env = {}) {
     });
     child.on('exit', (code) => reject(new Error(`nashgridd exited early with ${code}`)));
   });
-  const base = `http://127.0.0.1:${port}`;
+  const scheme = logs.find((l) => l.event === 'listening').scheme === 'https' ? 'https' : 'http';
+  const base = `${scheme}://127.0.0.1:${port}`;
   for (let i = 0; ; i++) {
     try {
-      const r = await fetch(`${base}/healthz`);
+      const r =
+        scheme === 'https'
+          ? await request(base, 'GET', '/healthz', { ca: options.ca })
+          : await fetch(`${base}/healthz`);
       if (r.status === 200) break;
     } catch (e) {
       if (i > 100) throw e;
@@ -53,11 +76,17 @@ export async function startDaemon(args = [], env = {}) {
     port,
     child,
     logs,
-    // Sends SIGTERM and resolves to the exit code (null when killed by a signal).
+    // Sends SIGTERM and resolves to the exit code (null when killed by a signal); rejects with
+    // the report when a sanitizer wrote one (a leak found at exit, say), whatever the code.
     stop() {
       if (!stopped) {
         child.kill('SIGTERM');
-        stopped = exited.then(([code]) => code);
+        stopped = exited.then(([code, signal]) => {
+          const report = sanitizerReport(logs);
+          if (report)
+            throw new Error(`nashgridd (exit ${code ?? signal}) wrote a sanitizer report:\n${report}`);
+          return code;
+        });
       }
       return stopped;
     },
@@ -95,6 +124,54 @@ async function answer(method, path, r) {
   }
   assertConforms(method, path, r.status, ct, json);
   return { status: r.status, headers: r.headers, body: json, text };
+}
+
+// The stderr lines of a sanitizer report among a daemon's logs (with the 40 lines after the
+// first), or '' when there is none.
+export function sanitizerReport(logs) {
+  const lines = logs.map((l) => (l.unparsed !== undefined ? l.unparsed : JSON.stringify(l)));
+  const first = lines.findIndex((l) => SANITIZER_REPORT.test(l));
+  return first < 0 ? '' : lines.slice(first, first + 40).join('\n');
+}
+
+// One request with node:http or node:https (for what fetch cannot do: a private CA, a body
+// written by the test). opts: {headers, body (string or Buffer), ca (PEM), timeoutMs}. Resolves
+// to {status, headers: {get(name)}, body (parsed JSON or null), text}, checked against the
+// OpenAPI document like post() and get().
+export function request(base, method, path, opts = {}) {
+  const url = new URL(path, base);
+  const lib = url.protocol === 'https:' ? https : http;
+  return new Promise((resolve, reject) => {
+    const req = lib.request(
+      url,
+      { method, headers: opts.headers || {}, ca: opts.ca, agent: false },
+      (res) => {
+        const chunks = [];
+        res.on('data', (c) => chunks.push(c));
+        res.on('error', reject);
+        res.on('end', () => {
+          const text = Buffer.concat(chunks).toString('utf8');
+          const headers = { get: (name) => res.headers[name.toLowerCase()] ?? null };
+          let json = null;
+          try {
+            json = JSON.parse(text);
+          } catch {
+            json = null;
+          }
+          try {
+            assertConforms(method, path, res.statusCode, headers.get('content-type') || '', json);
+          } catch (e) {
+            reject(e);
+            return;
+          }
+          resolve({ status: res.statusCode, headers, body: json, text });
+        });
+      },
+    );
+    req.on('error', reject);
+    if (opts.timeoutMs) req.setTimeout(opts.timeoutMs, () => req.destroy(new Error('timeout')));
+    req.end(opts.body);
+  });
 }
 
 // Parses Prometheus text into {"name{labels}": value}.
