@@ -23,7 +23,8 @@ static int joint_equal(const ng_game *g, const size_t *set, size_t k, double tau
   return ng_damage_joint(g->model, states, mag, taus, k, g->window_s, out, err);
 }
 
-/* Separable/signed: one damage table at tau = T N / B; the best response is the top-K positive
+/* Separable/signed: the damages at tau = T N / B (the game's equal_damage, evaluated with its
+ * table; a game without it gets one table evaluation); the best response is the top-K positive
  * damages. Joint: ng_damage_joint for the mixture's sets and for every attack set (the best
  * response is found by enumeration, so large joint games are refused with NG_ETOOBIG). */
 int ng_baseline_equal(const ng_game *g, const ng_solution *s, ng_equal_baseline *b, ng_error *err) {
@@ -39,11 +40,14 @@ int ng_baseline_equal(const ng_game *g, const ng_solution *s, ng_equal_baseline 
   size_t n = g->n_targets, K = g->K;
   int rc = NG_OK;
   if (g->impact != NG_IMPACT_JOINT) {
-    double *d = calloc(n, sizeof *d);
+    double *d = calloc(n ? n : 1, sizeof *d);
     double *taus = &tau;
     if (!d)
       return ng_error_set(err, NG_ENOMEM, "", "out of memory for the baseline");
-    rc = ng_damage_table(g->model, g->impact, g->target_state, g->magnitude, n, taus, 1, d, err);
+    if (g->equal_damage)
+      memcpy(d, g->equal_damage, n * sizeof *d);
+    else
+      rc = ng_damage_table(g->model, g->impact, g->target_state, g->magnitude, n, taus, 1, d, err);
     if (rc == NG_OK) {
       double v = 0.0;
       for (size_t a = 0; a < s->n_attacks; a++) {
@@ -148,5 +152,56 @@ int ng_baseline_restricted(const ng_model *m, const ng_game_params *gp, ng_restr
   ng_game_free(&g);
   free(attackable);
   free(defended);
+  return rc;
+}
+
+int ng_baseline_restricted_game(const ng_game *g, ng_restriction r, const ng_solver_params *sp,
+                                double *value, bool *exact, ng_error *err) {
+  *value = 0.0;
+  *exact = false;
+  if (!g || !g->model || !g->model->d)
+    return ng_error_set(err, NG_EINVAL, "", "the restricted game needs a game with its model");
+  const ng_descriptor *d = g->model->d;
+  bool *flags = NULL;
+  int rc = NG_OK;
+  ng_game sub;
+  memset(&sub, 0, sizeof sub);
+  if (r == NG_RESTRICT_DEFEND_POWER_ONLY) {
+    flags = calloc(d->n_subsystems ? d->n_subsystems : 1, sizeof *flags);
+    if (!flags)
+      return ng_error_set(err, NG_ENOMEM, "", "out of memory for the restricted game");
+    for (size_t i = 0; i < d->n_subsystems; i++)
+      flags[i] = d->subsystems[i].infra == NG_INFRA_POWER;
+    rc = ng_game_init_restricted(&sub, g, NULL, flags, err);
+  } else if (r == NG_RESTRICT_ATTACK_POWER_ONLY) {
+    flags = calloc(d->n ? d->n : 1, sizeof *flags);
+    if (!flags)
+      return ng_error_set(err, NG_ENOMEM, "", "out of memory for the restricted game");
+    size_t any = 0;
+    for (size_t t = 0; t < g->n_targets; t++) {
+      size_t i = g->target_state[t];
+      flags[i] = d->states[i].infra == NG_INFRA_POWER;
+      any += flags[i];
+    }
+    if (!any) {
+      free(flags);
+      return ng_error_set(err, NG_EINVAL, "/attackable_states",
+                          "no power state is attackable: the attack-power-only game is empty");
+    }
+    rc = ng_game_init_restricted(&sub, g, flags, NULL, err);
+  } else {
+    return ng_error_set(err, NG_EINVAL, "", "unknown restriction %d", (int)r);
+  }
+  ng_solution s;
+  memset(&s, 0, sizeof s);
+  if (rc == NG_OK)
+    rc = ng_solve(&sub, sp, &s, err);
+  if (rc == NG_OK) {
+    *value = s.value;
+    *exact = s.exact;
+  }
+  ng_solution_free(&s);
+  ng_game_free(&sub);
+  free(flags);
   return rc;
 }

@@ -29,4 +29,11 @@ typedef enum ng_restriction {
 int ng_baseline_restricted(const ng_model *m, const ng_game_params *gp, ng_restriction r,
                            const ng_solver_params *sp, double *value, bool *exact, ng_error *err);
 
+/* The same value from the full game g built from those model and params, without evaluating any
+ * damage: the restricted game takes g's targets and table rows (ng_game_init_restricted). Errors
+ * as ng_baseline_restricted (NG_EINVAL "/attackable_states" when no target is a power state) and
+ * those of ng_solve. Prefer it whenever the full game is at hand. */
+int ng_baseline_restricted_game(const ng_game *g, ng_restriction r, const ng_solver_params *sp,
+                                double *value, bool *exact, ng_error *err);
+
 #endif

@@ -28,6 +28,7 @@ void ng_game_free(ng_game *g) {
   free(g->magnitude);
   free(g->defended);
   free(g->damage);
+  free(g->equal_damage);
   memset(g, 0, sizeof *g);
 }
 
@@ -115,16 +116,22 @@ int ng_game_init(ng_game *g, const ng_model *m, const ng_game_params *p, ng_erro
 
   if (g->impact == NG_IMPACT_JOINT)
     return NG_OK;
-  if (n_targets > SIZE_MAX / sizeof(double) / g->n_levels) {
+  /* One table evaluation serves the levels and the equal allocation's tau = T N / B (an extra
+   * column: the time grid is shared by all columns). */
+  size_t nt = g->n_levels + 1;
+  if (g->n_levels == SIZE_MAX || n_targets > SIZE_MAX / sizeof(double) / nt) {
     ng_game_free(g);
     return ng_error_set(err, NG_ENOMEM, "/connections",
                         "the damage table of %zu targets x %zu levels is too large", n_targets,
                         g->n_levels);
   }
-  double *taus = calloc_checked(g->n_levels, sizeof *taus);
+  double *taus = calloc_checked(nt, sizeof *taus);
+  double *all = calloc_checked(n_targets * nt, sizeof *all);
   g->damage = calloc_checked(n_targets * g->n_levels, sizeof *g->damage);
-  if (!taus || !g->damage) {
+  g->equal_damage = calloc_checked(n_targets, sizeof *g->equal_damage);
+  if (!taus || !all || !g->damage || !g->equal_damage) {
     free(taus);
+    free(all);
     ng_game_free(g);
     return ng_error_set(err, NG_ENOMEM, "/connections",
                         "out of memory for the damage table of %zu targets x %zu levels", n_targets,
@@ -132,13 +139,73 @@ int ng_game_init(ng_game *g, const ng_model *m, const ng_game_params *p, ng_erro
   }
   for (size_t l = 0; l < g->n_levels; l++)
     taus[l] = g->window_s / ((double)(l + 1) * (double)g->q);
-  int rc = ng_damage_table(m, g->impact, g->target_state, g->magnitude, n_targets, taus,
-                           g->n_levels, g->damage, err);
+  taus[g->n_levels] = g->window_s * (double)N / (double)g->B;
+  int rc =
+      ng_damage_table(m, g->impact, g->target_state, g->magnitude, n_targets, taus, nt, all, err);
   free(taus);
+  if (rc == NG_OK)
+    for (size_t j = 0; j < n_targets; j++) {
+      memcpy(g->damage + j * g->n_levels, all + j * nt, g->n_levels * sizeof *all);
+      g->equal_damage[j] = all[j * nt + g->n_levels];
+    }
+  free(all);
   if (rc != NG_OK) {
     ng_game_free(g);
     return rc;
   }
+  return NG_OK;
+}
+
+int ng_game_init_restricted(ng_game *g, const ng_game *parent, const bool *attackable,
+                            const bool *defended, ng_error *err) {
+  memset(g, 0, sizeof *g);
+  if (!parent || parent->n_targets == 0 || !parent->defended)
+    return ng_error_set(err, NG_EINVAL, "", "the restricted game needs a built parent game");
+  size_t n = 0, N = parent->n_subsystems;
+  for (size_t t = 0; t < parent->n_targets; t++)
+    n += !attackable || attackable[parent->target_state[t]];
+  if (n == 0)
+    return ng_error_set(err, NG_EINVAL, "/attackable_states",
+                        "no target of the game is left attackable: the restricted game is empty");
+  *g = *parent;
+  g->target_state = g->target_subsystem = NULL;
+  g->magnitude = g->damage = g->equal_damage = NULL;
+  g->defended = NULL;
+  g->n_targets = n;
+  g->K = parent->K < n ? parent->K : n;
+  g->target_state = calloc_checked(n, sizeof *g->target_state);
+  g->target_subsystem = calloc_checked(n, sizeof *g->target_subsystem);
+  g->magnitude = calloc_checked(n, sizeof *g->magnitude);
+  g->defended = calloc_checked(N, sizeof *g->defended);
+  bool table = parent->damage != NULL, equal = parent->equal_damage != NULL;
+  if (table && g->n_levels > SIZE_MAX / sizeof(double) / n) {
+    ng_game_free(g);
+    return ng_error_set(err, NG_ENOMEM, "", "the restricted damage table is too large");
+  }
+  if (table)
+    g->damage = calloc_checked(n * g->n_levels, sizeof *g->damage);
+  if (equal)
+    g->equal_damage = calloc_checked(n, sizeof *g->equal_damage);
+  if (!g->target_state || !g->target_subsystem || !g->magnitude || !g->defended ||
+      (table && !g->damage) || (equal && !g->equal_damage)) {
+    ng_game_free(g);
+    return ng_error_set(err, NG_ENOMEM, "", "out of memory for the restricted game");
+  }
+  for (size_t t = 0, r = 0; t < parent->n_targets; t++) {
+    if (attackable && !attackable[parent->target_state[t]])
+      continue;
+    g->target_state[r] = parent->target_state[t];
+    g->target_subsystem[r] = parent->target_subsystem[t];
+    g->magnitude[r] = parent->magnitude[t];
+    if (table)
+      memcpy(g->damage + r * g->n_levels, parent->damage + t * g->n_levels,
+             g->n_levels * sizeof *g->damage);
+    if (equal)
+      g->equal_damage[r] = parent->equal_damage[t];
+    r++;
+  }
+  for (size_t i = 0; i < N; i++)
+    g->defended[i] = parent->defended[i] && (!defended || defended[i]);
   return NG_OK;
 }
 

@@ -42,6 +42,9 @@ typedef struct ng_game {
   ng_impact impact;
   size_t n_levels;
   double *damage; /* separable/signed: n_targets x n_levels, D_j(T / ((l + 1) q)); NULL for joint */
+  /* separable/signed: n_targets, D_j(T N / B), the equal allocation's detection time (not rounded
+   * to q), from the same table evaluation; NULL for joint and for games built by hand */
+  double *equal_damage;
 } ng_game;
 
 /* Builds g from an analysed model and params: picks targets, checks the budget (B >= N q, else
@@ -50,6 +53,17 @@ typedef struct ng_game {
  */
 int ng_game_init(ng_game *g, const ng_model *m, const ng_game_params *p, ng_error *err);
 void ng_game_free(ng_game *g);
+
+/* Builds g as a restriction of parent without evaluating any damage: the targets are the
+ * parent's targets whose model state has attackable[state] (NULL: all of them), a subsystem is
+ * defended when it is in the parent and defended[subsystem] (NULL: as in the parent), and the
+ * damage rows are copied from the parent's table. K = min(parent K, targets), so g equals the game
+ * ng_game_init builds from the parent's params with these attackable/defended flags ANDed in.
+ * NG_EINVAL ("/attackable_states") when no target remains, NG_ENOMEM; on error g is empty and safe
+ * to free. g borrows the parent's model (which may be NULL, as in a game built by hand), not the
+ * parent itself. */
+int ng_game_init_restricted(ng_game *g, const ng_game *parent, const bool *attackable,
+                            const bool *defended, ng_error *err);
 
 /* The size of a strategy space: exact in u64 when it fits, always exact as a decimal
  * string, and as a double (inf beyond DBL_MAX). */

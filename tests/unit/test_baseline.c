@@ -11,6 +11,7 @@
 #include <cmocka.h>
 
 #include "baseline.h"
+#include "damage.h"
 #include "descriptor.h"
 #include "enumerate.h"
 #include "game.h"
@@ -187,6 +188,78 @@ static void test_restricted_games_bound_the_full_value(void **state) {
   fixture_free(&f);
 }
 
+/* The restricted game taken from the full game's table has exactly the value of the restricted
+ * game rebuilt from the model (separable and signed impacts, both restrictions). */
+static void test_restricted_game_from_full_game_equals_rebuilt_restricted_game(void **state) {
+  (void)state;
+  fixture f;
+  random_model(&f, 11);
+  for (int impact = NG_IMPACT_SEPARABLE; impact <= NG_IMPACT_SIGNED; impact++) {
+    ng_game_params gp;
+    ng_game_params_init(&gp);
+    gp.impact = (ng_impact)impact;
+    ng_game g;
+    ng_error err;
+    ng_error_init(&err);
+    assert_int_equal(ng_game_init(&g, &f.m, &gp, &err), NG_OK);
+    ng_solver_params sp;
+    ng_solver_params_init(&sp);
+    for (int r = NG_RESTRICT_DEFEND_POWER_ONLY; r <= NG_RESTRICT_ATTACK_POWER_ONLY; r++) {
+      double v_old, v_new;
+      bool ex_old, ex_new;
+      assert_int_equal(
+          ng_baseline_restricted(&f.m, &gp, (ng_restriction)r, &sp, &v_old, &ex_old, &err), NG_OK);
+      assert_int_equal(
+          ng_baseline_restricted_game(&g, (ng_restriction)r, &sp, &v_new, &ex_new, &err), NG_OK);
+      assert_true(ex_old && ex_new);
+      assert_true(fabs(v_new - v_old) <= 1e-12 * fabs(v_old));
+      assert_true(v_old > 0.0);
+    }
+    ng_game_free(&g);
+  }
+  fixture_free(&f);
+}
+
+/* The game's table holds the equal allocation's damages (tau = T N / B, here between two levels:
+ * B = 15 over 6 subsystems); they equal a separate table at that tau to 1e-12, and so do the
+ * baseline's values. */
+static void test_equal_allocation_damages_from_game_table_equal_separate_table(void **state) {
+  (void)state;
+  fixture f;
+  random_model(&f, 13);
+  ng_game_params gp;
+  ng_game_params_init(&gp);
+  gp.connections = 15;
+  ng_game g;
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_game_init(&g, &f.m, &gp, &err), NG_OK);
+  assert_non_null(g.equal_damage);
+  double tau = 5.0 * 6.0 / 15.0, sep[12];
+  assert_int_equal(g.n_targets, 12);
+  assert_int_equal(ng_damage_table(&f.m, NG_IMPACT_SEPARABLE, g.target_state, g.magnitude, 12, &tau,
+                                   1, sep, &err),
+                   NG_OK);
+  for (size_t j = 0; j < 12; j++)
+    assert_true(fabs(g.equal_damage[j] - sep[j]) <= 1e-12 * fabs(sep[j]));
+  ng_solution s;
+  solve_exact(&g, &s);
+  ng_equal_baseline from_table, separate;
+  assert_int_equal(ng_baseline_equal(&g, &s, &from_table, &err), NG_OK);
+  double *kept = g.equal_damage;
+  g.equal_damage = NULL; /* as in a game built by hand: the baseline evaluates its own table */
+  assert_int_equal(ng_baseline_equal(&g, &s, &separate, &err), NG_OK);
+  g.equal_damage = kept;
+  assert_true(fabs(from_table.vs_equilibrium - separate.vs_equilibrium) <=
+              1e-12 * separate.vs_equilibrium);
+  assert_true(fabs(from_table.vs_best_response - separate.vs_best_response) <=
+              1e-12 * separate.vs_best_response);
+  assert_int_equal(from_table.best_response_size, separate.best_response_size);
+  ng_solution_free(&s);
+  ng_game_free(&g);
+  fixture_free(&f);
+}
+
 static void test_joint_equal_allocation_best_response_is_the_enumerated_maximum(void **state) {
   (void)state;
   fixture f;
@@ -237,6 +310,8 @@ int main(void) {
       cmocka_unit_test(test_equal_allocation_best_response_beats_equilibrium_mixture),
       cmocka_unit_test(test_unrounded_equal_allocation_lies_between_neighbouring_levels),
       cmocka_unit_test(test_restricted_games_bound_the_full_value),
+      cmocka_unit_test(test_restricted_game_from_full_game_equals_rebuilt_restricted_game),
+      cmocka_unit_test(test_equal_allocation_damages_from_game_table_equal_separate_table),
       cmocka_unit_test(test_joint_equal_allocation_best_response_is_the_enumerated_maximum),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

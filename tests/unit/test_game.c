@@ -2,6 +2,7 @@
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -268,9 +269,48 @@ static void test_matrix_over_limit_is_refused_naming_compact_lp(void **state) {
   ng_game_free(&g);
 }
 
+/* Restricting a game copies the rows of the remaining targets, keeps their subsystems and the
+ * budget, caps K at the remaining targets and ANDs the defended flags in. */
+static void test_restricted_game_copies_rows_of_remaining_targets(void **state) {
+  (void)state;
+  ng_game g, r;
+  synthetic_game(&g, 12, 6, 5, 12, 1, 3);
+  bool att[12], def[6] = {true, false, true, true, false, true};
+  for (size_t j = 0; j < 12; j++)
+    att[j] = j % 3 == 0; /* states 0, 3, 6, 9 */
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_game_init_restricted(&r, &g, att, def, &err), NG_OK);
+  assert_int_equal(r.n_targets, 4);
+  assert_int_equal(r.K, 4);
+  assert_int_equal(r.n_levels, g.n_levels);
+  assert_int_equal(r.B, g.B);
+  for (size_t t = 0; t < 4; t++) {
+    assert_int_equal(r.target_state[t], 3 * t);
+    assert_int_equal(r.target_subsystem[t], (3 * t) % 6);
+    for (size_t l = 0; l < g.n_levels; l++)
+      assert_true(r.damage[t * r.n_levels + l] == g.damage[3 * t * g.n_levels + l]);
+  }
+  for (size_t i = 0; i < 6; i++)
+    assert_true(r.defended[i] == def[i]);
+  assert_null(r.equal_damage); /* the parent had none */
+  ng_count c;
+  ng_game_count_allocations(&r, &c);
+  assert_int_equal(c.u64, 210); /* 4 defended subsystems, slack S = 6: C(6 + 4, 4) */
+  ng_game_free(&r);
+  /* nothing left to attack */
+  memset(att, 0, sizeof att);
+  ng_error_init(&err);
+  assert_int_equal(ng_game_init_restricted(&r, &g, att, NULL, &err), NG_EINVAL);
+  assert_string_equal(err.pointer, "/attackable_states");
+  ng_game_free(&r);
+  ng_game_free(&g);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_counts_match_closed_forms_on_paper_size),
+      cmocka_unit_test(test_restricted_game_copies_rows_of_remaining_targets),
       cmocka_unit_test(test_counts_of_large_instance_are_exact_decimals),
       cmocka_unit_test(test_counts_beyond_u64_and_beyond_the_report),
       cmocka_unit_test(test_undefended_subsystems_do_not_count),
