@@ -102,6 +102,49 @@ static void test_oscillator_response_matches_closed_form(void **state) {
   ng_descriptor_free(&d);
 }
 
+/* A uniform grid of 2001 samples across the attack's start and end (the stepped path, one
+ * exponential per step length) equals the closed form of the oscillator to 1e-13 of the
+ * amplitude, and equals sample-by-sample evaluation (one exponential per sample) to 1e-13. */
+static void test_uniform_grid_steps_match_closed_form_and_single_samples(void **state) {
+  (void)state;
+  double w0 = 5.0, s = 0.3, wd = sqrt(w0 * w0 - s * s), v = 0.8;
+  double E[2] = {1, 1}, A[4] = {0, 1, -w0 * w0, -2 * s};
+  ng_descriptor d;
+  ng_model m;
+  make(&d, 2, E, A);
+  assert_int_equal(ng_model_init(&m, &d, NULL), NG_OK);
+  enum { NT = 2001 };
+  static double t[NT], x[2 * NT];
+  double on = 0.5, off = 6.25, u[2] = {0, v}, amp = v / wd;
+  for (size_t k = 0; k < NT; k++)
+    t[k] = 0.005 * (double)k; /* 0 .. 10 s */
+  assert_int_equal(ng_response_sample(&m, u, on, off, t, NT, x, NULL), NG_OK);
+  double worst_ref = 0.0, worst_single = 0.0;
+  for (size_t k = 0; k < NT; k++) {
+    double one[2];
+    assert_int_equal(ng_response_sample(&m, u, on, off, &t[k], 1, one, NULL), NG_OK);
+    worst_single = fmax(worst_single, fabs(one[1] - x[2 * k + 1]) + fabs(one[0] - x[2 * k]));
+    if (t[k] < off) {
+      double tt = t[k] - on;
+      double ref = t[k] < on ? 0.0 : amp * exp(-s * tt) * sin(wd * tt);
+      worst_ref = fmax(worst_ref, fabs(x[2 * k + 1] - ref));
+    }
+  }
+  assert_true(worst_ref <= 1e-13 * amp);
+  assert_true(worst_single <= 1e-13 * amp);
+  /* a non-uniform grid (no two equal steps) is evaluated sample by sample, as before */
+  for (size_t k = 0; k < 50; k++)
+    t[k] = 0.01 * (double)(k * k);
+  assert_int_equal(ng_response_sample(&m, u, on, off, t, 50, x, NULL), NG_OK);
+  for (size_t k = 0; k < 50; k++) {
+    double one[2];
+    assert_int_equal(ng_response_sample(&m, u, on, off, &t[k], 1, one, NULL), NG_OK);
+    assert_true(one[0] == x[2 * k] && one[1] == x[2 * k + 1]);
+  }
+  ng_model_free(&m);
+  ng_descriptor_free(&d);
+}
+
 static void test_unstable_model_is_reported_not_refused(void **state) {
   (void)state;
   double E[1] = {2.0}, A[1] = {0.6};
@@ -185,6 +228,7 @@ int main(void) {
       cmocka_unit_test(test_index1_reduction_gives_documented_matrices),
       cmocka_unit_test(test_algebraic_state_jumps_when_attack_starts_and_stops),
       cmocka_unit_test(test_oscillator_response_matches_closed_form),
+      cmocka_unit_test(test_uniform_grid_steps_match_closed_form_and_single_samples),
       cmocka_unit_test(test_unstable_model_is_reported_not_refused),
       cmocka_unit_test(test_singular_algebraic_block_is_refused_with_pointer),
       cmocka_unit_test(test_validation_names_the_offending_field),
