@@ -82,9 +82,6 @@ static const char *server_slug(int status, const char **title) {
   case 415:
     *title = "Unsupported media type";
     return "unsupported-media-type";
-  case 501:
-    *title = "Not implemented";
-    return "not-implemented";
   default:
     *title = NULL;
     return NULL;

@@ -56,10 +56,30 @@ test('unknown route answers 404 problem+json', async () => {
 test('invalid UTF-8 in the URL or headers still answers a valid problem', async () => {
   assertProblem(await get(d.base, '/%FF%FE/x'), 404);
   const ex = await get(d.base, '/v1/examples/%FF%C3');
-  assert.ok(ex.status === 404 || ex.status === 501, `status ${ex.status}`);
+  assert.equal(ex.status, 404);
   assert.equal(ex.body.status, ex.status);
   const ct = await post(d.base, '/v1/solve', '{}', { 'Content-Type': 'image/png\u00ff' });
   assertProblem(ct, 415);
+});
+
+test('server-made problems have the shape of api/ problems (type tag, one error)', async () => {
+  const answers = {
+    'not-found': await get(d.base, '/v2/nothing'),
+    'method-not-allowed': await get(d.base, '/v1/solve'),
+    'payload-too-large': await post(d.base, '/v1/solve', ' '.repeat(LIMIT + 1)),
+    'unsupported-media-type': await post(d.base, '/v1/solve', '<a/>', { 'Content-Type': 'text/xml' }),
+  };
+  const fromApi = await post(d.base, '/v1/solve', '{"a": 1, "a": 2}');
+  for (const [slug, r] of [...Object.entries(answers), ['malformed-request', fromApi]]) {
+    assert.equal(r.body.type, `tag:nashgrid,2026:problem/${slug}`, r.text);
+    assert.deepEqual(Object.keys(r.body), ['type', 'title', 'status', 'detail', 'errors'], slug);
+    assert.ok(r.body.errors.length >= 1, slug);
+    assert.equal(typeof r.body.errors[0].pointer, 'string', slug);
+    assert.equal(typeof r.body.errors[0].message, 'string', slug);
+  }
+  for (const r of Object.values(answers)) {
+    assert.deepEqual(r.body.errors, [{ pointer: '', message: r.body.detail }]);
+  }
 });
 
 test('wrong method answers 405 with Allow', async () => {
