@@ -2,14 +2,15 @@
 # tests/api/cases/*.json (run in script mode):
 #   cmake -DNG_SOURCE_DIR=<repo> -DNG_CORPUS_OUT=<dir> -P tests/fuzz/corpus.cmake
 # writes <dir>/<endpoint>/seed-<name>.json (one request body per case or example; for "examples"
-# the example name) and <dir>/api.dict (JSON syntax, the API's member names and short string
-# values, .nfg keywords) for libFuzzer's -dict. Inputs libFuzzer adds to <dir>/<endpoint>/ are kept.
+# the example name; for "nfg" the .nfg text of a matrix case) and <dir>/api.dict (JSON syntax, the
+# API's member names and short string values, .nfg keywords) for libFuzzer's -dict. Inputs
+# libFuzzer adds to <dir>/<endpoint>/ are kept.
 cmake_minimum_required(VERSION 3.20)
 if(NOT NG_SOURCE_DIR OR NOT NG_CORPUS_OUT)
   message(FATAL_ERROR "usage: cmake -DNG_SOURCE_DIR=<repo> -DNG_CORPUS_OUT=<dir> -P corpus.cmake")
 endif()
 
-set(endpoints solve matrix assemble simulate sweeps examples)
+set(endpoints solve matrix assemble simulate sweeps examples nfg)
 foreach(endpoint IN LISTS endpoints)
   file(MAKE_DIRECTORY "${NG_CORPUS_OUT}/${endpoint}")
   set(count_${endpoint} 0)
@@ -78,6 +79,12 @@ foreach(f IN LISTS case_files)
     endif()
   endif()
   ng_seed(${endpoint} "${name}" "${body}")
+  if(endpoint STREQUAL "matrix")
+    string(JSON nfg ERROR_VARIABLE err GET "${text}" request nfg)
+    if(NOT err)
+      ng_seed(nfg "${name}" "${nfg}")
+    endif()
+  endif()
 endforeach()
 
 # The examples: <endpoint>-<name>.json is a request for that endpoint; any other is a network,

@@ -1,5 +1,6 @@
 /* fuzz_api.c: the libFuzzer entry point for one endpoint, chosen at build time by NG_FUZZ_ENDPOINT
- * ("solve", "matrix", "assemble", "simulate", "sweeps" or "examples"). */
+ * ("solve", "matrix", "assemble", "simulate", "sweeps", "examples" or "nfg", the .nfg text of a
+ * matrix-game request). */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -32,7 +33,7 @@ int LLVMFuzzerInitialize(int *argc, char ***argv) {
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   ng_api_response resp;
   if (!ng_fuzz_call(NG_FUZZ_ENDPOINT, data, size, &config, &resp))
-    return 0; /* out of memory copying the input: nothing was run */
+    return 0; /* not run: an nfg input that is not UTF-8, or out of memory copying the input */
   char why[256];
   if (!ng_fuzz_check(&resp, why, sizeof why)) {
     char *text = resp.body ? json_dumps(resp.body, JSON_COMPACT) : NULL;

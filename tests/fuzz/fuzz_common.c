@@ -17,13 +17,33 @@ void ng_fuzz_config_init(ng_api_config *cfg) {
 
 typedef struct endpoint_entry {
   const char *name;
-  ng_api_handler handler; /* NULL for "examples", which takes a name, not a body */
+  ng_api_handler handler; /* NULL for "examples" and "nfg", which take other than a body */
 } endpoint_entry;
 
 static const endpoint_entry endpoints[] = {
-    {"solve", ng_api_solve},       {"matrix", ng_api_matrix_solve}, {"assemble", ng_api_assemble},
-    {"simulate", ng_api_simulate}, {"sweeps", ng_api_sweeps},       {"examples", NULL},
+    {"solve", ng_api_solve},
+    {"matrix", ng_api_matrix_solve},
+    {"assemble", ng_api_assemble},
+    {"simulate", ng_api_simulate},
+    {"sweeps", ng_api_sweeps},
+    {"examples", NULL},
+    {"nfg", NULL},
 };
+
+/* POST /v1/matrix-games/solve with {"nfg": text}: the .nfg reader on raw text. Text that is not
+ * UTF-8 cannot be a JSON string and is not run (false); false also when memory runs out. */
+static bool call_nfg(const uint8_t *data, size_t size, const ng_api_config *cfg,
+                     ng_api_response *out) {
+  json_t *text = json_stringn((const char *)data, size);
+  if (!text)
+    return false;
+  json_t *request = json_pack("{s:o}", "nfg", text);
+  if (!request)
+    return false;
+  ng_api_matrix_solve(request, cfg, out);
+  json_decref(request);
+  return true;
+}
 
 static const endpoint_entry *find(const char *name) {
   for (size_t i = 0; name && i < sizeof endpoints / sizeof endpoints[0]; i++)
@@ -48,6 +68,8 @@ bool ng_fuzz_call(const char *endpoint, const uint8_t *data, size_t size, const 
     ng_api_handle_body(e->handler, (const char *)data, size, cfg, out);
     return true;
   }
+  if (strcmp(e->name, "nfg") == 0)
+    return call_nfg(data, size, cfg, out);
   if (size == 0) {
     ng_api_examples_list(out);
     return true;

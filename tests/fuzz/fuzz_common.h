@@ -12,13 +12,16 @@
 /* Limits that keep every input cheap: 1 MiB matrices, 0.05 s solver time limits, 4 sweep values. */
 void ng_fuzz_config_init(ng_api_config *cfg);
 
-/* True when endpoint is one of "solve", "matrix", "assemble", "simulate", "sweeps", "examples". */
+/* True when endpoint is one of "solve", "matrix", "assemble", "simulate", "sweeps", "examples",
+ * "nfg". */
 bool ng_fuzz_endpoint_known(const char *endpoint);
 
 /* Feeds data (size bytes) to endpoint as the daemon would: the POST endpoints through
  * ng_api_handle_body; "examples" takes the bytes up to the first NUL as the name of
- * GET /v1/examples/{name}, and the empty input as GET /v1/examples. Fills out (the caller clears
- * it). Returns false, leaving out empty, when the endpoint is unknown or a copy cannot be made. */
+ * GET /v1/examples/{name}, and the empty input as GET /v1/examples; "nfg" sends the bytes as the
+ * .nfg text of {"nfg": text} to the matrix endpoint. Fills out (the caller clears it). Returns
+ * false, leaving out empty, when the endpoint is unknown, an nfg input is not UTF-8, or memory for
+ * a copy runs out. */
 bool ng_fuzz_call(const char *endpoint, const uint8_t *data, size_t size, const ng_api_config *cfg,
                   ng_api_response *out);
 

@@ -28,8 +28,8 @@ typedef struct input_list {
   size_t n, cap;
 } input_list;
 
-static const char *const endpoints[] = {"solve",    "matrix", "assemble",
-                                        "simulate", "sweeps", "examples"};
+static const char *const endpoints[] = {"solve",  "matrix",   "assemble", "simulate",
+                                        "sweeps", "examples", "nfg"};
 #define N_ENDPOINTS (sizeof endpoints / sizeof endpoints[0])
 
 /* Reads a whole file into a new buffer (*len bytes); NULL when it cannot be read or allocated. */
@@ -87,6 +87,8 @@ static void replay_input(void **state) {
   bool ran = ng_fuzz_call(in->endpoint, data, len, &cfg, &resp);
   double elapsed_s = now_s() - t0;
   free(data);
+  if (!ran && strcmp(in->endpoint, "nfg") == 0)
+    skip(); /* not UTF-8: cannot be the text of a JSON string */
   if (!ran)
     fail_msg("%s: endpoint \"%s\" not run", in->path, in->endpoint);
   char why[256];
