@@ -8,6 +8,7 @@
 
 #include "damage.h"
 #include "model.h"
+#include "response.h"
 
 #define NGEN 4
 #define NBUS 6
@@ -202,6 +203,38 @@ int main(void) {
   ng_damage_joint(&m, states, mag, &T, 1, T, &joint, NULL);
   printf("joint(one attack, tau = T) vs separable D(T): relative difference %.2e\n",
          fabs(joint - sep) / sep);
+  /* responses: 100000 uniform samples over 10 s, attack on [1, 4) s (one exponential per step
+   * length) against the same times sampled one call each (one exponential per sample) */
+  enum { NS = 100000 };
+  double *ts = malloc(NS * sizeof *ts), *xs = malloc((size_t)NS * m.n * sizeof *xs);
+  double *u = calloc(m.n, sizeof *u), *x1 = malloc(m.n * sizeof *x1);
+  if (!ts || !xs || !u || !x1)
+    return 1;
+  for (size_t k = 0; k < NS; k++)
+    ts[k] = 10.0 * (double)k / (NS - 1);
+  u[m.diff[0]] = 1.0;
+  t0 = now_s();
+  if (ng_response_sample(&m, u, 1.0, 4.0, ts, NS, xs, &err) != NG_OK) {
+    fprintf(stderr, "response: %s\n", err.message);
+    return 1;
+  }
+  double t_resp = now_s() - t0, worst = 0.0, scale = 0.0;
+  t0 = now_s();
+  for (size_t k = 0; k < NS; k += 100) {
+    ng_response_sample(&m, u, 1.0, 4.0, &ts[k], 1, x1, NULL);
+    for (size_t i = 0; i < m.n; i++) {
+      worst = fmax(worst, fabs(x1[i] - xs[k * m.n + i]));
+      scale = fmax(scale, fabs(x1[i]));
+    }
+  }
+  double t_single = (now_s() - t0) * 100.0;
+  printf("response, %d uniform samples: %.1f ms (sample by sample: about %.0f ms); max difference "
+         "%.1e of the response\n",
+         NS, 1e3 * t_resp, 1e3 * t_single, worst / scale);
+  free(ts);
+  free(xs);
+  free(u);
+  free(x1);
   ng_model_free(&m);
   ng_descriptor_free(&d);
   return 0;

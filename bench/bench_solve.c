@@ -7,6 +7,7 @@
 #include <sys/resource.h>
 #include <time.h>
 
+#include "baseline.h"
 #include "compact.h"
 #include "descriptor.h"
 #include "enumerate.h"
@@ -95,6 +96,49 @@ static double whole_solve_ms(const ng_model *m, const ng_game_params *gp, int re
   return best;
 }
 
+/* Best of `reps` runs of the whole solve with the paper's baselines (equal allocation, both
+ * restricted games), the restricted games rebuilt from the model (rebuild != 0) or taken from the
+ * full game's table. Prints the values once so the two ways can be compared. */
+static double baselines_solve_ms(const ng_model *m, const ng_game_params *gp, int reps,
+                                 int rebuild) {
+  double best = INFINITY, vals[4] = {0};
+  for (int r = 0; r < reps; r++) {
+    ng_error err;
+    ng_error_init(&err);
+    double t0 = ng_clock_s();
+    ng_game g;
+    ng_solution s;
+    ng_solver_params sp;
+    ng_solver_params_init(&sp);
+    ng_equal_baseline eq;
+    bool ex;
+    int rc = ng_game_init(&g, m, gp, &err);
+    if (rc == NG_OK)
+      rc = ng_solve(&g, &sp, &s, &err);
+    if (rc == NG_OK)
+      rc = ng_baseline_equal(&g, &s, &eq, &err);
+    for (int k = 0; k < 2 && rc == NG_OK; k++) {
+      ng_restriction res = k == 0 ? NG_RESTRICT_DEFEND_POWER_ONLY : NG_RESTRICT_ATTACK_POWER_ONLY;
+      rc = rebuild ? ng_baseline_restricted(m, gp, res, &sp, &vals[2 + k], &ex, &err)
+                   : ng_baseline_restricted_game(&g, res, &sp, &vals[2 + k], &ex, &err);
+    }
+    if (rc != NG_OK) {
+      fprintf(stderr, "baselines: %s (%s)\n", err.message, err.pointer);
+      exit(1);
+    }
+    best = fmin(best, 1e3 * (ng_clock_s() - t0));
+    vals[0] = s.value;
+    vals[1] = eq.vs_equilibrium;
+    ng_solution_free(&s);
+    ng_game_free(&g);
+  }
+  printf("  solve + baselines, restricted games %s: %.3f ms (best of %d); value %.12g, equal "
+         "%.12g, defend-power %.12g, attack-power %.12g\n",
+         rebuild ? "rebuilt from the model  " : "from the full game's table", best, reps, vals[0],
+         vals[1], vals[2], vals[3]);
+  return best;
+}
+
 static void paper_sized(void) {
   ng_descriptor d;
   ng_model m;
@@ -160,6 +204,8 @@ static void paper_sized(void) {
   printf("  whole exact solve incl. damage tables (auto): %.3f ms (best of 20), gap %.2e, %s\n",
          whole, s.gap, ng_method_name(s.method));
   ng_solution_free(&s);
+  baselines_solve_ms(&m, &gp, 20, 1);
+  baselines_solve_ms(&m, &gp, 20, 0);
 
   for (long it = 1000; it <= 100000; it *= 10) {
     ng_fictplay_params fp;

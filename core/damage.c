@@ -32,7 +32,13 @@
  * at both ends is bisected (to depth DIP_DEPTH) when the exact end values and derivatives allow a
  * dip to zero (the Hermite cubic comes within half of the smaller end value of zero). Each
  * sign-constant piece is integrated exactly (difference of the exact int y at its ends); a root
- * located to within delta changes the integral by about |y'| delta^2, far below 1e-9 relative. */
+ * located to within delta changes the integral by about |y'| delta^2, far below 1e-9 relative.
+ * Work saved without changing a result (tables are bitwise those of evaluating every point
+ * afresh): the eigendecomposition and weighted outputs come from the model (ng_model_modes, made
+ * once in ng_model_init); the grid depends on the model and the detection times only, so a
+ * table computes the mode factors e^{lam t}, t phi1, t^2 phi2 at its grid times once for all its
+ * states; roots and dips evaluate only the output concerned; segments from rest skip the zero
+ * W a terms; a Bernstein bound rules out most dips before the sampled test. */
 
 #define DIP_DEPTH 5
 #define MAX_STEPS 2000000 /* grid steps per segment before NG_ETOOBIG */
@@ -70,6 +76,7 @@ typedef struct seg {
   cplx *a, *b;            /* nd: V^-1 x0, V^-1 g */
   cplx *Wa, *Wb, *Wd;     /* nw x nm: W a, W b, W (a lam + b) per mode */
   cplx *fac;              /* 3 nm: e^{lam t}, t phi1(lam t), t^2 phi2(lam t) at one time */
+  int rest;               /* the segment starts at rest (x0 = 0, so a = 0) */
   double *yo, *ypo, *iyo; /* nw: outputs of a one-output evaluation (Van Loan) */
   /* Van Loan */
   size_t N;       /* nd + 1 + nw */
@@ -225,6 +232,9 @@ static void seg_start(seg *s, const double *x0, const double *u) {
   size_t nd = sp->nd, nw = sp->nw, n = sp->n, nm = sp->nm;
   ng_linalg_matvec(nw, n, sp->Dy, u, s->e);
   ng_linalg_matvec(nd, n, m->G, u, s->g);
+  s->rest = 1;
+  for (size_t k = 0; k < nd; k++)
+    s->rest = s->rest && x0[k] == 0.0;
   if (sp->eigen) {
     if (nd == 0)
       return;
@@ -320,10 +330,19 @@ static inline void mix_one(const seg *s, size_t i, const cplx *fac, double t, do
   const cplx *E = fac, *P1 = fac + nm, *P2 = fac + 2 * nm;
   const cplx *wa = s->Wa + i * nm, *wb = s->Wb + i * nm, *wd = s->Wd + i * nm;
   double v = s->e[i], dv = 0.0, iv = s->e[i] * t;
-  for (size_t k = 0; k < nm; k++) {
-    v += re2(wa[k], E[k], wb[k], P1[k]);
-    dv += re1(wd[k], E[k]);
-    iv += re2(wa[k], P1[k], wb[k], P2[k]);
+  if (s->rest) {
+    /* a = 0: the W a terms are zeros and change no sum (up to the sign of a zero) */
+    for (size_t k = 0; k < nm; k++) {
+      v += re1(wb[k], P1[k]);
+      dv += re1(wd[k], E[k]);
+      iv += re1(wb[k], P2[k]);
+    }
+  } else {
+    for (size_t k = 0; k < nm; k++) {
+      v += re2(wa[k], E[k], wb[k], P1[k]);
+      dv += re1(wd[k], E[k]);
+      iv += re2(wa[k], P1[k], wb[k], P2[k]);
+    }
   }
   *y = v;
   *yp = dv;
