@@ -315,7 +315,7 @@ static json_t *encode_baselines(ng_problem *p, solve_ctx *c) {
     ng_error_init(&err);
     ng_restriction r =
         k == BASE_DEFEND_POWER ? NG_RESTRICT_DEFEND_POWER_ONLY : NG_RESTRICT_ATTACK_POWER_ONLY;
-    if (ng_baseline_restricted(&c->m, &c->gp, r, &c->sp, &value, &exact, &err) != NG_OK) {
+    if (ng_baseline_restricted_game(&c->g, r, &c->sp, &value, &exact, &err) != NG_OK) {
       /* A default report leaves out a restricted game that does not exist (no power states). */
       if (!c->explicit_baselines)
         continue;
