@@ -1,8 +1,7 @@
-// faults.test.mjs: nashgridd under client faults and limits: disconnects mid-upload and
+// faults.test.mjs: nashgridd under client faults and deadlines: disconnects mid-upload and
 // mid-solve (the worker is freed, nothing leaks), a client that never finishes its headers (closed
-// by --connection-timeout), deadlines (inexact fictitious-play bounds, or 504), more solves than
-// workers (503 with Retry-After, every request answered), SIGTERM with several solves in flight,
-// and the fallback from a matrix LP that runs out of time to fictitious play, reported.
+// by --connection-timeout), and requests over their deadline (inexact fictitious-play bounds, or
+// 504). overload.test.mjs holds the capacity, shutdown and fallback cases.
 import assert from 'node:assert/strict';
 import net from 'node:net';
 import { test } from 'node:test';
@@ -66,7 +65,9 @@ test('a client that disconnects mid-upload leaves the daemon serving', async () 
 });
 
 test('a client that disconnects mid-solve frees the worker for the next solve', async () => {
-  const d = await startDaemon(['--workers', '1', '--queue', '0', ...BIG_BODIES]);
+  // One queue place: the pool counts a job as running until it has returned, a moment after
+  // its answer went out, so a solve sent at once may wait for that moment instead of a 503.
+  const d = await startDaemon(['--workers', '1', '--queue', '1', ...BIG_BODIES]);
   try {
     const s = await connect(d.port);
     s.on('error', () => {});
@@ -77,7 +78,7 @@ test('a client that disconnects mid-solve frees the worker for the next solve', 
     // The solve runs to its end on the worker; its answer has nowhere to go.
     const m = await waitMetrics(d, (x) => x.nashgrid_solves_in_flight === 0, 'in-flight 0');
     assert.equal(m[`nashgrid_solve_duration_seconds_count{route="${MATRIX}"}`], 1);
-    // With one worker and no queue a solve is only accepted when that worker is free again.
+    // The next solve runs on the same, single worker.
     const r = await post(d.base, MATRIX, { payoffs: [[0, -1, 1], [1, 0, -1], [-1, 1, 0]] });
     assert.equal(r.status, 200, r.text);
     assert.ok(Math.abs(r.body.value) < 1e-12, `rock-paper-scissors value ${r.body.value}`);
@@ -97,7 +98,11 @@ test('a client that never finishes its headers is closed by the connection timeo
     s.write('GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Slow: ');
     // The daemon answers others meanwhile.
     assert.equal((await get(d.base, '/healthz')).status, 200);
-    const ms = await Promise.race([closed, sleep(8000).then(() => -1)]);
+    let timer;
+    const gaveUp = new Promise((resolve) => (timer = setTimeout(() => resolve(-1), 8000)));
+    const ms = await Promise.race([closed, gaveUp]);
+    clearTimeout(timer);
+    s.destroy();
     assert.ok(ms >= 900 && ms < 6000, `closed after ${ms} ms with a 1 s timeout`);
     assert.equal((await get(d.base, '/healthz')).status, 200);
   } finally {
@@ -139,88 +144,6 @@ test('over its deadline with nothing to show: a matrix game answers 504', async 
     assert.equal(r.body.type, 'tag:nashgrid,2026:problem/deadline-exceeded');
     assert.ok(r.body.errors.some((e) => e.pointer === '/solver/time_limit_s'), r.text);
     assert.equal((await metrics(d)).nashgrid_solves_in_flight, 0);
-  } finally {
-    assert.equal(await d.stop(), 0);
-  }
-});
-
-test('more concurrent solves than workers: 503 with Retry-After, every request answered', async () => {
-  const workers = 1;
-  const queue = 2;
-  const n = 10;
-  const d = await startDaemon(['--workers', String(workers), '--queue', String(queue),
-    ...BIG_BODIES]);
-  try {
-    const bodies = Array.from({ length: n }, (_, i) => ({ payoffs: randomMatrix(250, 250, i + 1) }));
-    const settled = await Promise.allSettled(bodies.map((b) => post(d.base, MATRIX, b)));
-    const lost = settled.filter((s) => s.status === 'rejected');
-    assert.equal(lost.length, 0, `requests without an answer: ${lost.map((s) => s.reason)}`);
-    const answers = settled.map((s) => s.value);
-    const ok = answers.filter((a) => a.status === 200);
-    const busy = answers.filter((a) => a.status === 503);
-    assert.equal(ok.length + busy.length, n, `statuses ${answers.map((a) => a.status)}`);
-    assert.ok(ok.length >= workers + queue, `${ok.length} solved`);
-    assert.ok(busy.length >= 1, 'some were refused');
-    for (const a of ok) assert.ok(a.body.certificate.gap <= 1e-9);
-    for (const b of busy) {
-      assert.equal(b.headers.get('retry-after'), '1');
-      assert.equal(b.body.type, 'tag:nashgrid,2026:problem/overloaded');
-    }
-    const m = await waitMetrics(d, (x) => x.nashgrid_solves_in_flight === 0, 'in-flight 0');
-    assert.equal(m[`nashgrid_http_requests_total{route="${MATRIX}",status="200"}`], ok.length);
-    assert.equal(m[`nashgrid_http_requests_total{route="${MATRIX}",status="503"}`], busy.length);
-  } finally {
-    assert.equal(await d.stop(), 0);
-  }
-});
-
-test('SIGTERM with solves running and queued: all of them finish, then exit 0', async () => {
-  const d = await startDaemon(['--workers', '2', '--queue', '4', ...BIG_BODIES]);
-  const bodies = [11, 12, 13, 14].map((s) => ({ payoffs: randomMatrix(300, 300, s) }));
-  const pending = bodies.map((b) => post(d.base, MATRIX, b));
-  await waitMetrics(d, (m) => m.nashgrid_solves_in_flight === 4, 'four solves in flight');
-  const exit = d.stop();
-  const answers = await Promise.all(pending);
-  for (const a of answers) {
-    assert.equal(a.status, 200, a.text.slice(0, 200));
-    assert.ok(a.body.certificate.gap <= 1e-9);
-    assert.equal(a.headers.get('connection'), 'close');
-  }
-  assert.equal(await exit, 0);
-  assert.ok(d.logs.some((l) => l.event === 'stopped' && l.drained === true));
-});
-
-test('a matrix LP that runs out of time falls back to fictitious play, and says so', async () => {
-  const d = await startDaemon();
-  try {
-    const game = { ...CITY.game, max_attacked_states: 3 };
-    const exact = await post(d.base, '/v1/solve', { network: CITY.network, game,
-      solver: { method: 'matrix-lp' } });
-    assert.equal(exact.status, 200, exact.text);
-    assert.equal(exact.body.solver.fallback, false);
-    const v = exact.body.value;
-    // The LP gets three quarters of the time limit after the payoff matrix is built; scan the
-    // limits from generous to tiny until the LP is the step that runs out. Every answer on the
-    // way is the exact solution, the reported fallback, or 504 once even building is too slow.
-    let fallback = null;
-    for (let limit = 0.2; limit > 1e-4 && !fallback; limit /= 1.25) {
-      const r = await post(d.base, '/v1/solve', { network: CITY.network, game,
-        solver: { method: 'matrix-lp', time_limit_s: limit } });
-      if (r.status === 504) {
-        assert.equal(r.body.type, 'tag:nashgrid,2026:problem/deadline-exceeded');
-        continue;
-      }
-      assert.equal(r.status, 200, r.text.slice(0, 300));
-      if (r.body.solver.fallback) fallback = r.body;
-      else assert.equal(r.body.solver.method, 'matrix-lp');
-    }
-    assert.ok(fallback, 'no time limit made the LP fall back');
-    assert.equal(fallback.solver.method, 'fictitious-play');
-    assert.match(fallback.solver.fallback_reason, /^matrix-lp failed \(deadline exceeded\)/);
-    const c = fallback.certificate;
-    const slack = 1e-12 * Math.abs(v);
-    assert.ok(c.lower <= v + slack && v - slack <= c.upper, `${c.lower} <= ${v} <= ${c.upper}`);
-    assert.equal(c.exact, c.gap <= 1e-9);
   } finally {
     assert.equal(await d.stop(), 0);
   }

@@ -1,0 +1,127 @@
+// overload.test.mjs: nashgridd at and past its capacity: more concurrent solves than workers
+// (503 with Retry-After, every request answered), SIGTERM with solves running and queued (all
+// finish), and a matrix LP that runs out of time falling back to fictitious play, reported.
+import assert from 'node:assert/strict';
+import { test } from 'node:test';
+
+import { get, parseMetrics, post, randomMatrix, startDaemon } from './harness.mjs';
+
+const MATRIX = '/v1/matrix-games/solve';
+const BIG_BODIES = ['--max-body', String(8 << 20)];
+// The paper-sized city (separable impact) and its exact value from the compact LP.
+const CITY = { network: { example: 'city' },
+  game: { max_attacked_states: 5, window_s: 5, connections: 1200, allocation_quantum: 100 } };
+
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+
+async function metrics(d) {
+  return parseMetrics((await get(d.base, '/metrics')).text);
+}
+
+// Polls /metrics until pred(m) holds; fails after timeoutMs.
+async function waitMetrics(d, pred, what, timeoutMs = 20000) {
+  const t0 = Date.now();
+  for (;;) {
+    const m = await metrics(d);
+    if (pred(m)) return m;
+    if (Date.now() - t0 > timeoutMs) assert.fail(`timed out waiting for ${what}`);
+    await sleep(10);
+  }
+}
+
+test('more concurrent solves than workers: 503 with Retry-After, every request answered', async () => {
+  const workers = 1;
+  const queue = 2;
+  const n = 8;
+  const d = await startDaemon(['--workers', String(workers), '--queue', String(queue),
+    ...BIG_BODIES]);
+  try {
+    const bodies = Array.from({ length: n }, (_, i) => ({ payoffs: randomMatrix(250, 250, i + 1) }));
+    const settled = await Promise.allSettled(bodies.map((b) => post(d.base, MATRIX, b)));
+    const lost = settled.filter((s) => s.status === 'rejected');
+    assert.equal(lost.length, 0, `requests without an answer: ${lost.map((s) => s.reason)}`);
+    const answers = settled.map((s) => s.value);
+    const ok = answers.filter((a) => a.status === 200);
+    const busy = answers.filter((a) => a.status === 503);
+    assert.equal(ok.length + busy.length, n, `statuses ${answers.map((a) => a.status)}`);
+    assert.ok(ok.length >= workers + queue, `${ok.length} solved`);
+    assert.ok(busy.length >= 1, 'some were refused');
+    for (const a of ok) assert.ok(a.body.certificate.gap <= 1e-9);
+    for (const b of busy) {
+      assert.equal(b.headers.get('retry-after'), '1');
+      assert.equal(b.body.type, 'tag:nashgrid,2026:problem/overloaded');
+    }
+    const m = await waitMetrics(d, (x) => x.nashgrid_solves_in_flight === 0, 'in-flight 0');
+    assert.equal(m[`nashgrid_http_requests_total{route="${MATRIX}",status="200"}`], ok.length);
+    assert.equal(m[`nashgrid_http_requests_total{route="${MATRIX}",status="503"}`], busy.length);
+  } finally {
+    assert.equal(await d.stop(), 0);
+  }
+});
+
+test('SIGTERM with solves running and queued: all of them finish, then exit 0', async () => {
+  const d = await startDaemon(['--workers', '2', '--queue', '4', ...BIG_BODIES]);
+  const bodies = [11, 12, 13, 14].map((s) => ({ payoffs: randomMatrix(250, 250, s) }));
+  const pending = bodies.map((b) => post(d.base, MATRIX, b));
+  await waitMetrics(d, (m) => m.nashgrid_solves_in_flight === 4, 'four solves in flight');
+  const exit = d.stop();
+  const answers = await Promise.all(pending);
+  for (const a of answers) {
+    assert.equal(a.status, 200, a.text.slice(0, 200));
+    assert.ok(a.body.certificate.gap <= 1e-9);
+    assert.equal(a.headers.get('connection'), 'close');
+  }
+  assert.equal(await exit, 0);
+  assert.ok(d.logs.some((l) => l.event === 'stopped' && l.drained === true));
+});
+
+test('a matrix LP that runs out of time falls back to fictitious play, and says so', async () => {
+  const d = await startDaemon();
+  try {
+    const game = { ...CITY.game, max_attacked_states: 3 };
+    const exact = await post(d.base, '/v1/solve', { network: CITY.network, game,
+      solver: { method: 'matrix-lp' } });
+    assert.equal(exact.status, 200, exact.text);
+    assert.equal(exact.body.solver.fallback, false);
+    const v = exact.body.value;
+    // The LP gets three quarters of the time limit left after the payoff matrix is built, and
+    // fictitious play the rest. Bisect the limit between a 504 (even building is too slow) and the
+    // exact LP until the LP is the step that runs out; every answer on the way is one of the three.
+    const probe = async (limit) => {
+      const r = await post(d.base, '/v1/solve', { network: CITY.network, game,
+        solver: { method: 'matrix-lp', time_limit_s: limit } });
+      if (r.status === 504) {
+        assert.equal(r.body.type, 'tag:nashgrid,2026:problem/deadline-exceeded');
+        return 'timeout';
+      }
+      assert.equal(r.status, 200, r.text.slice(0, 300));
+      if (r.body.solver.fallback) return r.body;
+      assert.equal(r.body.solver.method, 'matrix-lp');
+      return 'exact';
+    };
+    let fallback = null;
+    let lo = 1e-4;
+    let hi = 1;
+    for (let i = 0; i < 40 && !fallback; i++) {
+      const limit = Math.sqrt(lo * hi);
+      const got = await probe(limit);
+      if (got === 'timeout') lo = limit;
+      else if (got === 'exact') hi = limit;
+      else fallback = got;
+      if (hi / lo < 1.02) {
+        // Timing noise closed the bracket without a hit: open it again around the transition.
+        lo /= 1.3;
+        hi *= 1.3;
+      }
+    }
+    assert.ok(fallback, 'no time limit made the LP fall back');
+    assert.equal(fallback.solver.method, 'fictitious-play');
+    assert.match(fallback.solver.fallback_reason, /^matrix-lp failed \(deadline exceeded\)/);
+    const c = fallback.certificate;
+    const slack = 1e-12 * Math.abs(v);
+    assert.ok(c.lower <= v + slack && v - slack <= c.upper, `${c.lower} <= ${v} <= ${c.upper}`);
+    assert.equal(c.exact, c.gap <= 1e-9);
+  } finally {
+    assert.equal(await d.stop(), 0);
+  }
+});
