@@ -216,8 +216,8 @@ static enum MHD_Result respond_json(request *req, int status, json_t *body) {
   return respond_api(req, &resp, NULL, NULL);
 }
 
-/* The worker side of a solve: runs the endpoint on the body, serialises the answer, then wakes
- * the suspended connection, whose next callback queues it. */
+/* The worker side of a solve: runs the endpoint on the body and serialises the answer;
+ * solve_done then wakes the suspended connection, whose next callback queues it. */
 static void solve_job(void *arg) {
   request *req = arg;
   struct timespec t0;
@@ -229,6 +229,11 @@ static void solve_job(void *arg) {
   req->result = ng_wire_dump(resp.body, &req->result_len);
   ng_api_response_clear(&resp);
   ng_metrics_solve_time(req->route, seconds_since(&t0));
+}
+
+/* Runs once the pool no longer counts the solve against its capacity: the answer goes out. */
+static void solve_done(void *arg) {
+  request *req = arg;
   ng_metrics_in_flight_add(-1);
   req->state = ST_SOLVED;
   MHD_resume_connection(req->conn);
@@ -470,7 +475,7 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const 
     req->state = ST_SOLVING;
     MHD_suspend_connection(conn);
     ng_metrics_in_flight_add(1);
-    if (!ng_pool_submit(http->pool, solve_job, req)) {
+    if (!ng_pool_submit(http->pool, solve_job, solve_done, req)) {
       ng_metrics_in_flight_add(-1);
       req->state = ST_REJECTED;
       MHD_resume_connection(conn);

@@ -8,6 +8,7 @@
 
 typedef struct {
   ng_pool_fn fn;
+  ng_pool_fn done; /* may be NULL */
   void *arg;
 } job;
 
@@ -18,6 +19,7 @@ struct ng_pool {
   job *ring;           /* capacity = workers + queue: every worker's job passes the ring */
   size_t capacity, head, count;
   unsigned running, workers_started;
+  unsigned finishing; /* jobs past fn, in done: no longer admitted against, still drained */
   unsigned workers, queue;
   bool stopping;
   void (*thread_exit)(void);
@@ -40,6 +42,14 @@ static void *worker_main(void *p) {
     j.fn(j.arg);
     pthread_mutex_lock(&pool->lock);
     pool->running--;
+    if (j.done) {
+      /* The slot is free before done runs, so whoever done wakes can submit at once. */
+      pool->finishing++;
+      pthread_mutex_unlock(&pool->lock);
+      j.done(j.arg);
+      pthread_mutex_lock(&pool->lock);
+      pool->finishing--;
+    }
     pthread_cond_broadcast(&pool->idle);
   }
   pthread_mutex_unlock(&pool->lock);
@@ -79,12 +89,12 @@ ng_pool *ng_pool_create(unsigned workers, unsigned queue, void (*thread_exit)(vo
   return pool;
 }
 
-bool ng_pool_submit(ng_pool *pool, ng_pool_fn fn, void *arg) {
+bool ng_pool_submit(ng_pool *pool, ng_pool_fn fn, ng_pool_fn done, void *arg) {
   pthread_mutex_lock(&pool->lock);
   /* Admission counts running jobs too: at most workers running plus queue waiting. */
   bool ok = !pool->stopping && pool->count + pool->running < pool->capacity;
   if (ok) {
-    pool->ring[(pool->head + pool->count) % pool->capacity] = (job){fn, arg};
+    pool->ring[(pool->head + pool->count) % pool->capacity] = (job){fn, done, arg};
     pool->count++;
     pthread_cond_signal(&pool->work);
   }
@@ -118,9 +128,9 @@ bool ng_pool_drain(ng_pool *pool, double timeout_s) {
   }
   pthread_mutex_lock(&pool->lock);
   int rc = 0;
-  while ((pool->count || pool->running) && rc != ETIMEDOUT)
+  while ((pool->count || pool->running || pool->finishing) && rc != ETIMEDOUT)
     rc = pthread_cond_timedwait(&pool->idle, &pool->lock, &deadline);
-  bool drained = pool->count == 0 && pool->running == 0;
+  bool drained = pool->count == 0 && pool->running == 0 && pool->finishing == 0;
   pthread_mutex_unlock(&pool->lock);
   return drained;
 }

@@ -65,9 +65,7 @@ test('a client that disconnects mid-upload leaves the daemon serving', async () 
 });
 
 test('a client that disconnects mid-solve frees the worker for the next solve', async () => {
-  // One queue place: the pool counts a job as running until it has returned, a moment after
-  // its answer went out, so a solve sent at once may wait for that moment instead of a 503.
-  const d = await startDaemon(['--workers', '1', '--queue', '1', ...BIG_BODIES]);
+  const d = await startDaemon(['--workers', '1', '--queue', '0', ...BIG_BODIES]);
   try {
     const s = await connect(d.port);
     s.on('error', () => {});
@@ -78,7 +76,8 @@ test('a client that disconnects mid-solve frees the worker for the next solve', 
     // The solve runs to its end on the worker; its answer has nowhere to go.
     const m = await waitMetrics(d, (x) => x.nashgrid_solves_in_flight === 0, 'in-flight 0');
     assert.equal(m[`nashgrid_solve_duration_seconds_count{route="${MATRIX}"}`], 1);
-    // The next solve runs on the same, single worker.
+    // With one worker and no queue the next solve is accepted only if that worker is free again
+    // (the pool frees the slot before the answer goes out, so there is no window for a 503).
     const r = await post(d.base, MATRIX, { payoffs: [[0, -1, 1], [1, 0, -1], [-1, 1, 0]] });
     assert.equal(r.status, 200, r.text);
     assert.ok(Math.abs(r.body.value) < 1e-12, `rock-paper-scissors value ${r.body.value}`);
