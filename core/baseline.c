@@ -9,7 +9,8 @@
 #include "enumerate.h"
 #include "oracle.h"
 
-/* Joint damage of attack set (k targets) when every attack is detected after tau_s. */
+/* Joint damage of attack set (k targets) when every attack is detected after tau_s, bounded by
+ * the game's deadline (NG_ETIMEOUT naming the baseline). */
 static int joint_equal(const ng_game *g, const size_t *set, size_t k, double tau_s, size_t *states,
                        double *mag, double *taus, double *out, ng_error *err) {
   *out = 0.0;
@@ -20,13 +21,25 @@ static int joint_equal(const ng_game *g, const size_t *set, size_t k, double tau
     mag[r] = g->magnitude[set[r]];
     taus[r] = tau_s;
   }
-  return ng_damage_joint(g->model, states, mag, taus, k, g->window_s, out, err);
+  ng_error inner;
+  ng_error_init(&inner);
+  int rc = ng_damage_joint_until(g->model, states, mag, taus, k, g->window_s, g->deadline_s, out,
+                                 &inner);
+  if (rc == NG_ETIMEOUT)
+    return ng_error_set(err, rc, "/solver/time_limit_s",
+                        "the time limit passed while computing the equal-allocation baseline "
+                        "(a joint damage per attack set); raise solver.time_limit_s or leave "
+                        "the baseline out (report.baselines)");
+  if (rc != NG_OK)
+    ng_error_set(err, inner.code, inner.pointer, "%s", inner.message);
+  return rc;
 }
 
 /* Separable/signed: the damages at tau = T N / B (the game's equal_damage, evaluated with its
  * table; a game without it gets one table evaluation); the best response is the top-K positive
  * damages. Joint: ng_damage_joint for the mixture's sets and for every attack set (the best
- * response is found by enumeration, so large joint games are refused with NG_ETOOBIG). */
+ * response is found by enumeration, so large joint games are refused with NG_ETOOBIG). Damage
+ * evaluated after g->deadline_s gives NG_ETIMEOUT (pointer "/solver/time_limit_s"). */
 int ng_baseline_equal(const ng_game *g, const ng_solution *s, ng_equal_baseline *b, ng_error *err) {
   memset(b, 0, sizeof *b);
   if (!g->model)
@@ -47,7 +60,8 @@ int ng_baseline_equal(const ng_game *g, const ng_solution *s, ng_equal_baseline 
     if (g->equal_damage)
       memcpy(d, g->equal_damage, n * sizeof *d);
     else
-      rc = ng_damage_table(g->model, g->impact, g->target_state, g->magnitude, n, taus, 1, d, err);
+      rc = ng_damage_table_until(g->model, g->impact, g->target_state, g->magnitude, n, taus, 1,
+                                 g->deadline_s, d, err);
     if (rc == NG_OK) {
       double v = 0.0;
       for (size_t a = 0; a < s->n_attacks; a++) {

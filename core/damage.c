@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "expm.h"
 #include "linalg.h"
@@ -410,7 +411,36 @@ typedef struct run {
   double *prev_i, *cum; /* per output: int y at the last split, |.| integral up to it */
   const double *csign;  /* per output: sign of its cost weight */
   double *buf;          /* owns all of the above arrays (they are swapped around) */
+  double deadline;      /* absolute (ng_damage_clock_s), 0: none */
+  unsigned ticks;       /* grid steps since the run began: the clock is read every 256 */
+  char what[160];       /* what is being computed, for the timeout message */
 } run;
+
+double ng_damage_clock_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* NG_ETIMEOUT (pointer "/solver/time_limit_s", message naming w->what) when the deadline of w
+ * has passed, else NG_OK. */
+static int run_check(run *w, ng_error *err) {
+  if (w->deadline <= 0.0 || ng_damage_clock_s() <= w->deadline)
+    return NG_OK;
+  return ng_error_set(err, NG_ETIMEOUT, "/solver/time_limit_s",
+                      "the time limit passed while computing %s; raise solver.time_limit_s or "
+                      "make the game smaller (a shorter game.window_s, fewer connections or a "
+                      "larger allocation_quantum)",
+                      w->what[0] ? w->what : "attack damages");
+}
+
+/* Every 256th call reads the clock: NG_ETIMEOUT (with w->what in the message) once the deadline
+ * of w has passed, else NG_OK. */
+static int run_tick(run *w, ng_error *err) {
+  if (w->deadline <= 0.0 || (++w->ticks & 255u) != 0)
+    return NG_OK;
+  return run_check(w, err);
+}
 
 /* True when the exact end values and slopes leave room for a double root (a dip to zero) inside
  * a step of length h whose ends have the same sign (or a zero end). */
@@ -578,6 +608,8 @@ static int seg_run(seg *s, run *w, double L, const double *q, size_t nq, double 
     /* Signed: the exact integral at each query, stepping from query to query. */
     double base = 0.0;
     for (; p < nq; p++) {
+      if ((rc = run_tick(w, err)) != NG_OK)
+        return rc;
       if (gc && p < gc->n && gc->t[p] == q[p])
         mix_all(s, gc->fac + p * nm3, q[p], w->yb, w->db, w->ib);
       else
@@ -611,6 +643,8 @@ static int seg_run(seg *s, run *w, double L, const double *q, size_t nq, double 
   int first = 1, more;
   size_t k = 0; /* index of the grid time next */
   while ((more = grid_next(&gr, &next)) == 1) {
+    if ((rc = run_tick(w, err)) != NG_OK)
+      return rc;
     if (gc && k < gc->n && gc->t[k] == next) {
       mix_all(s, gc->fac + k * nm3, next, w->yb, w->db, w->ib);
     } else if (sp->eigen) {
@@ -771,6 +805,13 @@ static int check_attacks(const ng_model *m, const size_t *states, const double *
 int ng_damage_table(const ng_model *m, ng_impact impact, const size_t *states,
                     const double *magnitude, size_t n_states, const double *taus_s, size_t n_taus,
                     double *out, ng_error *err) {
+  return ng_damage_table_until(m, impact, states, magnitude, n_states, taus_s, n_taus, 0.0, out,
+                               err);
+}
+
+int ng_damage_table_until(const ng_model *m, ng_impact impact, const size_t *states,
+                          const double *magnitude, size_t n_states, const double *taus_s,
+                          size_t n_taus, double deadline_s, double *out, ng_error *err) {
   char ptr[NG_POINTER_MAX];
   if (impact != NG_IMPACT_SEPARABLE && impact != NG_IMPACT_SIGNED)
     return ng_error_set(err, NG_EINVAL, "/impact",
@@ -815,8 +856,14 @@ int ng_damage_table(const ng_model *m, ng_impact impact, const size_t *states,
     for (size_t k = 0; k < n_taus; k++)
       q[k] = order[k].v;
     double L = q[n_taus - 1];
+    w.deadline = deadline_s;
     gcache_build(&gc, &sp, L, q, n_taus, impact != NG_IMPACT_SIGNED);
     for (size_t r = 0; r < n_states && rc == NG_OK; r++) {
+      snprintf(w.what, sizeof w.what,
+               "the damage table (state %zu of %zu, detection times up to %g s)", r + 1, n_states,
+               L);
+      if ((rc = run_check(&w, err)) != NG_OK)
+        break;
       memset(u, 0, m->n * sizeof *u);
       memset(x0, 0, m->n * sizeof *x0);
       u[states[r]] = magnitude[r];
@@ -842,6 +889,12 @@ int ng_damage_table(const ng_model *m, ng_impact impact, const size_t *states,
 
 int ng_damage_joint(const ng_model *m, const size_t *states, const double *magnitude,
                     const double *taus_s, size_t k, double window_s, double *out, ng_error *err) {
+  return ng_damage_joint_until(m, states, magnitude, taus_s, k, window_s, 0.0, out, err);
+}
+
+int ng_damage_joint_until(const ng_model *m, const size_t *states, const double *magnitude,
+                          const double *taus_s, size_t k, double window_s, double deadline_s,
+                          double *out, ng_error *err) {
   char ptr[NG_POINTER_MAX];
   *out = 0.0;
   if (!isfinite(window_s) || window_s < 0.0)
@@ -874,6 +927,12 @@ int ng_damage_joint(const ng_model *m, const size_t *states, const double *magni
   double *x = ng_linalg_calloc(m->nd, 2, 1, sizeof(double));
   if (rc == NG_OK && (!stop || !u || !x))
     rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for a joint damage");
+  if (rc == NG_OK) {
+    w.deadline = deadline_s;
+    snprintf(w.what, sizeof w.what, "a joint damage of %zu attacks over the window of %g s", k,
+             window_s);
+    rc = run_check(&w, err);
+  }
   if (rc == NG_OK) {
     for (size_t r = 0; r < k; r++)
       stop[r] = taus_s[r] < window_s ? taus_s[r] : window_s;
@@ -914,4 +973,34 @@ int ng_damage_joint(const ng_model *m, const size_t *states, const double *magni
   seg_free(&s);
   spec_free(&sp);
   return rc;
+}
+
+int ng_damage_grid_steps(const ng_model *m, double L_s, double *steps, ng_error *err) {
+  *steps = 0.0;
+  if (!isfinite(L_s) || L_s < 0.0)
+    return ng_error_set(err, NG_EINVAL, "/window_s", "the time span %g must be finite and >= 0",
+                        L_s);
+  if (L_s == 0.0)
+    return NG_OK;
+  spec sp;
+  int rc = spec_init(&sp, m, err);
+  if (rc != NG_OK)
+    return rc;
+  /* grid_start's steps: a ramp doubling from hlev up to hmax, then steps of hmax */
+  double hmax = L_s / 16.0;
+  if (sp.omega > 0.0 && 1.0 / sp.omega < hmax)
+    hmax = 1.0 / sp.omega;
+  double hlev = sp.rho > 0.0 ? 0.25 / sp.rho : hmax;
+  if (hlev > hmax)
+    hlev = hmax;
+  hlev /= 1024.0;
+  double ramp = 0.0, covered = 0.0;
+  while (hlev < hmax && covered < L_s) {
+    covered += hlev;
+    ramp += 1.0;
+    hlev = 2.0 * hlev < hmax ? 2.0 * hlev : hmax;
+  }
+  *steps = ramp + (covered < L_s ? ceil((L_s - covered) / hmax) : 0.0);
+  spec_free(&sp);
+  return NG_OK;
 }

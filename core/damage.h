@@ -29,4 +29,28 @@ int ng_damage_table(const ng_model *m, ng_impact impact, const size_t *states,
 int ng_damage_joint(const ng_model *m, const size_t *states, const double *magnitude,
                     const double *taus_s, size_t k, double window_s, double *out, ng_error *err);
 
+/* Deadlines. A deadline is an absolute time in seconds on the monotonic clock of
+ * ng_damage_clock_s() (the clock of ng_clock_s() in enumerate.h); 0 means none. */
+double ng_damage_clock_s(void);
+
+/* ng_damage_table with a deadline, checked every 256 grid steps and between states: once it has
+ * passed the call stops with NG_ETIMEOUT (pointer "/solver/time_limit_s", the message naming the
+ * table and how far it got) and out is partly written. deadline_s 0: ng_damage_table exactly. */
+int ng_damage_table_until(const ng_model *m, ng_impact impact, const size_t *states,
+                          const double *magnitude, size_t n_states, const double *taus_s,
+                          size_t n_taus, double deadline_s, double *out, ng_error *err);
+
+/* ng_damage_joint with a deadline, checked every 256 grid steps of each segment: NG_ETIMEOUT
+ * (pointer "/solver/time_limit_s") once it has passed, *out then 0. deadline_s 0: none. */
+int ng_damage_joint_until(const ng_model *m, const size_t *states, const double *magnitude,
+                          const double *taus_s, size_t k, double window_s, double deadline_s,
+                          double *out, ng_error *err);
+
+/* The work of one damage integral over [0, L_s]: the number of time-grid steps the separable
+ * evaluator takes for a single segment of length L_s (the ramp from a tiny first step plus L_s /
+ * h_max, h_max = min(L_s / 16, 1 / omega), from the model's spectrum as the evaluator does), not
+ * counting the extra points of detection times. About L_s omega for long windows. NG_EINVAL for a
+ * negative or non-finite L_s; NG_ENOMEM when the model's modes must be computed and cannot be. */
+int ng_damage_grid_steps(const ng_model *m, double L_s, double *steps, ng_error *err);
+
 #endif

@@ -216,7 +216,15 @@ static size_t hash_levels(const size_t *k, size_t w) {
   return (size_t)(h ^ (h >> 29));
 }
 
+/* The earlier of two deadlines, either 0 (none). */
+static double earlier(double a, double b) {
+  return a <= 0.0 ? b : b <= 0.0 ? a : a < b ? a : b;
+}
+
+/* Fills pm->P of a joint game; deadline (0: none) and the game's own bound the build, each
+ * damage evaluation included (NG_ETIMEOUT naming the row reached). */
 static int build_joint(const ng_game *g, ng_payoff_matrix *pm, double deadline, ng_error *err) {
+  deadline = earlier(deadline, g->deadline_s);
   size_t R = pm->rows.n, C = pm->cols.n, N = g->n_subsystems, K = g->K;
   joint_cache jc = {0};
   jc.cap = 16;
@@ -256,12 +264,17 @@ static int build_joint(const ng_game *g, ng_payoff_matrix *pm, double deadline, 
       if (!jc.used[h]) {
         for (size_t s = 0; s < k; s++)
           taus[s] = g->window_s / (double)key[s];
-        rc = ng_damage_joint(g->model, states, mag, taus, k, g->window_s, &jc.value[h], err);
-        if (rc != NG_OK)
+        ng_error inner;
+        ng_error_init(&inner);
+        rc = ng_damage_joint_until(g->model, states, mag, taus, k, g->window_s, deadline,
+                                   &jc.value[h], &inner);
+        if (rc != NG_OK && rc != NG_ETIMEOUT) {
+          ng_error_set(err, inner.code, inner.pointer, "%s", inner.message);
           break;
+        }
         memcpy(jc.levels + h * jc.width, key, k * sizeof *key);
         jc.used[h] = 1;
-        if (deadline > 0.0 && ng_clock_s() > deadline) {
+        if (rc == NG_ETIMEOUT || (deadline > 0.0 && ng_clock_s() > deadline)) {
           rc = ng_error_set(err, NG_ETIMEOUT, "/solver/time_limit_s",
                             "the time limit passed while building the joint payoff matrix (row "
                             "%zu of %zu); raise solver.time_limit_s",

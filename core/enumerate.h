@@ -51,8 +51,9 @@ void ng_alloc_list_free(ng_alloc_list *l);
  * table (a row is its parent row plus one target's damages, so entries equal ng_game_payoff
  * bit for bit). Joint: ng_damage_joint once per distinct (set, detection-time tuple), cached
  * within a row. Refuses above limit_bytes with NG_ETOOBIG (pointer "/solver/method", message
- * naming the limit and the compact-lp method); NG_ETIMEOUT when time_limit_s (> 0; <= 0 means no
- * limit) passes during the build. On error pm is empty and safe to free. */
+ * naming the limit and the compact-lp method); NG_ETIMEOUT (pointer "/solver/time_limit_s") when
+ * time_limit_s (> 0; <= 0 means no limit) or the game's deadline_s passes during the build, also
+ * inside one joint damage. On error pm is empty and safe to free. */
 int ng_payoff_matrix_build(const ng_game *g, size_t limit_bytes, double time_limit_s,
                            ng_payoff_matrix *pm, ng_error *err);
 

@@ -142,7 +142,7 @@ static bool stats_round(ng_fictplay_stats *st, const ng_fictplay_params *p, doub
   }
   if (st->iterations >= p->max_iterations)
     return true;
-  if (deadline > 0.0 && (st->iterations & 7) == 0 && ng_clock_s() > deadline) {
+  if (deadline > 0.0 && ng_clock_s() > deadline) {
     st->timed_out = true;
     return true;
   }
@@ -248,33 +248,48 @@ done:
   return rc;
 }
 
-/* out[r] = payoff(row r, column c) for all rows: from the matrix or by ng_game_payoff. */
-static int column_of(const ng_game *g, const ng_payoff_matrix *pm, size_t c, double *out,
-                     ng_error *err) {
+/* One payoff computed by ng_game_payoff (no stored matrix); the clock is read every 16th entry
+ * (each is a joint damage, microseconds at least). NG_ETIMEOUT, with err left alone, once deadline
+ * (0: none) or the game's deadline has passed; other errors are set into err. */
+static int computed_payoff(const ng_game *g, const ng_payoff_matrix *pm, size_t r, size_t c,
+                           size_t count, double deadline, double *out, ng_error *err) {
+  if (deadline > 0.0 && (count & 15) == 15 && ng_clock_s() > deadline)
+    return NG_ETIMEOUT;
+  ng_error inner;
+  ng_error_init(&inner);
+  int rc = ng_game_payoff(g, pm->rows.set + r * pm->rows.K, pm->rows.size[r],
+                          pm->cols.alloc + c * pm->cols.n_subsystems, out, &inner);
+  if (rc != NG_OK && rc != NG_ETIMEOUT)
+    ng_error_set(err, inner.code, inner.pointer, "%s", inner.message);
+  return rc;
+}
+
+/* out[r] = payoff(row r, column c) for all rows: from the matrix or computed (errors as
+ * computed_payoff). */
+static int column_of(const ng_game *g, const ng_payoff_matrix *pm, size_t c, double deadline,
+                     double *out, ng_error *err) {
   size_t R = pm->rows.n, C = pm->cols.n;
   for (size_t r = 0; r < R; r++) {
     if (pm->P) {
       out[r] = pm->P[r * C + c];
       continue;
     }
-    int rc = ng_game_payoff(g, pm->rows.set + r * pm->rows.K, pm->rows.size[r],
-                            pm->cols.alloc + c * pm->cols.n_subsystems, &out[r], err);
+    int rc = computed_payoff(g, pm, r, c, r, deadline, &out[r], err);
     if (rc != NG_OK)
       return rc;
   }
   return NG_OK;
 }
 
-static int row_of(const ng_game *g, const ng_payoff_matrix *pm, size_t r, double *out,
-                  ng_error *err) {
+static int row_of(const ng_game *g, const ng_payoff_matrix *pm, size_t r, double deadline,
+                  double *out, ng_error *err) {
   size_t C = pm->cols.n;
   if (pm->P) {
     memcpy(out, pm->P + r * C, C * sizeof *out);
     return NG_OK;
   }
   for (size_t c = 0; c < C; c++) {
-    int rc = ng_game_payoff(g, pm->rows.set + r * pm->rows.K, pm->rows.size[r],
-                            pm->cols.alloc + c * pm->cols.n_subsystems, &out[c], err);
+    int rc = computed_payoff(g, pm, r, c, c, deadline, &out[c], err);
     if (rc != NG_OK)
       return rc;
   }
@@ -288,13 +303,15 @@ int ng_fictplay_listed(const ng_game *g, const ng_payoff_matrix *pm, const ng_fi
   ng_fictplay_stats *st = stats ? stats : &local;
   stats_start(st);
   double deadline = p->time_limit_s > 0.0 ? ng_clock_s() + p->time_limit_s : 0.0;
+  if (g->deadline_s > 0.0 && (deadline <= 0.0 || g->deadline_s < deadline))
+    deadline = g->deadline_s;
   size_t R = pm->rows.n, C = pm->cols.n, K = g->K, N = g->n_subsystems;
   /* Ru[r]: cumulative payoff of row r against the defender's plays; Cu[c] likewise. */
   double *Ru = calloc(R, sizeof *Ru), *Cu = calloc(C, sizeof *Cu);
   double *rcount = calloc(R, sizeof *rcount), *ccount = calloc(C, sizeof *ccount);
-  double *buf = calloc(R > C ? R : C, sizeof *buf);
+  double *colbuf = calloc(R ? R : 1, sizeof *colbuf), *rowbuf = calloc(C ? C : 1, sizeof *rowbuf);
   int rc = NG_OK;
-  if (!Ru || !Cu || !rcount || !ccount || !buf || R == 0 || C == 0) {
+  if (!Ru || !Cu || !rcount || !ccount || !colbuf || !rowbuf || R == 0 || C == 0) {
     rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for fictitious play");
     goto done;
   }
@@ -302,24 +319,41 @@ int ng_fictplay_listed(const ng_game *g, const ng_payoff_matrix *pm, const ng_fi
   size_t col = 0, row = 0; /* opening play: the first allocation (every subsystem at q) */
   bool opening = true;
   while (true) {
-    if ((rc = column_of(g, pm, col, buf, err)) != NG_OK)
-      goto done;
-    for (size_t r = 0; r < R; r++)
-      Ru[r] += buf[r];
-    ccount[col] += 1.0;
-    n_def += 1.0;
-    if (opening) {
+    /* Both plays' payoffs are computed before either joins the cumulative sums, so a deadline
+     * inside a round leaves the mixtures and bounds of the last complete round. */
+    rc = column_of(g, pm, col, deadline, colbuf, err);
+    if (rc == NG_OK && opening) {
       /* The attacker opens with its best response to the defender's opening. */
       row = 0;
       for (size_t r = 1; r < R; r++)
-        if (Ru[r] > Ru[row])
+        if (colbuf[r] > colbuf[row])
           row = r;
-      opening = false;
     }
-    if ((rc = row_of(g, pm, row, buf, err)) != NG_OK)
+    if (rc == NG_OK)
+      rc = row_of(g, pm, row, deadline, rowbuf, err);
+    if (rc == NG_ETIMEOUT && st->iterations > 0) {
+      st->timed_out = true;
+      rc = NG_OK;
+      break;
+    }
+    if (rc == NG_ETIMEOUT) {
+      rc = ng_error_set(err, NG_ETIMEOUT, "/solver/time_limit_s",
+                        "the time limit passed during the first round of fictitious play "
+                        "(payoffs of one attack set against %zu allocations, each a joint "
+                        "damage), before any bounds; raise solver.time_limit_s or make the game "
+                        "smaller (fewer connections or a larger allocation_quantum)",
+                        C);
       goto done;
+    }
+    if (rc != NG_OK)
+      goto done;
+    for (size_t r = 0; r < R; r++)
+      Ru[r] += colbuf[r];
+    ccount[col] += 1.0;
+    n_def += 1.0;
+    opening = false;
     for (size_t c = 0; c < C; c++)
-      Cu[c] += buf[c];
+      Cu[c] += rowbuf[c];
     rcount[row] += 1.0;
     n_att += 1.0;
     /* Exact best responses to the current mixtures: their payoffs bound the value. */
@@ -366,6 +400,7 @@ done:
   free(Cu);
   free(rcount);
   free(ccount);
-  free(buf);
+  free(colbuf);
+  free(rowbuf);
   return rc;
 }

@@ -44,8 +44,14 @@ int ng_fictplay_implicit(const ng_game *g, const ng_fictplay_params *p, ng_solut
 
 /* Fictitious play over the listed strategies of pm: with pm->P (the payoff matrix) each round is
  * O(rows + cols); with pm->P NULL the needed row and column of payoffs are computed each round by
- * ng_game_payoff (joint impact without a stored matrix; slow, bounded by the time limit). Same
- * outputs and stopping rules as ng_fictplay_implicit; errors of ng_game_payoff are passed on. */
+ * ng_game_payoff (joint impact without a stored matrix; slow). The time limit and g->deadline_s
+ * (the earlier of the two) are checked every round and every 16 computed payoffs: a deadline
+ * inside a round ends the run with the mixtures and bounds of the last complete round
+ * (stats->timed_out), or, when not even the first round completed, with NG_ETIMEOUT (pointer
+ * "/solver/time_limit_s"). Without a stored matrix, stats->lower/upper are exactly the
+ * certificate of the returned mixtures (the cumulative payoffs are sums over all rows and
+ * columns), up to the rounding of the summation order. Otherwise the outputs and stopping rules
+ * of ng_fictplay_implicit; other errors of ng_game_payoff are passed on. */
 int ng_fictplay_listed(const ng_game *g, const ng_payoff_matrix *pm, const ng_fictplay_params *p,
                        ng_solution *s, ng_fictplay_stats *stats, ng_error *err);
 

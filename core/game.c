@@ -18,6 +18,7 @@ void ng_game_params_init(ng_game_params *p) {
   p->attack_magnitude = 1.0;
   p->attackable = NULL;
   p->defended = NULL;
+  p->deadline_s = 0.0;
 }
 
 void ng_game_free(ng_game *g) {
@@ -76,6 +77,7 @@ int ng_game_init(ng_game *g, const ng_model *m, const ng_game_params *p, ng_erro
   g->q = p->quantum;
   g->window_s = p->window_s;
   g->impact = p->impact;
+  g->deadline_s = p->deadline_s > 0.0 ? p->deadline_s : 0.0;
   /* n_levels = (B - (N - 1) q) / q = B / q - (N - 1), exact in integers. */
   g->n_levels = (size_t)(p->connections / p->quantum) - (N - 1);
 
@@ -114,6 +116,25 @@ int ng_game_init(ng_game *g, const ng_model *m, const ng_game_params *p, ng_erro
   for (size_t i = 0; i < N; i++)
     g->defended[i] = p->defended ? p->defended[i] : true;
 
+  /* The work of the damage integrals, before any is computed: the table steps over the longest
+   * detection time, T / q, once per target; a joint payoff over the window per evaluation (and a
+   * row of them per target at least). */
+  double span = g->impact == NG_IMPACT_JOINT ? g->window_s : g->window_s / (double)g->q, steps;
+  int rc = ng_damage_grid_steps(m, span, &steps, err);
+  if (rc != NG_OK) {
+    ng_game_free(g);
+    return rc;
+  }
+  if (steps * (double)n_targets > NG_GAME_MAX_DAMAGE_STEPS) {
+    ng_game_free(g);
+    return ng_error_set(err, NG_ETOOBIG, "/window_s",
+                        "window_s %g needs about %.3g time steps for the damage integrals (%zu "
+                        "targets x %.3g steps over %g s, from the model's fastest oscillation and "
+                        "decay), over the limit of %.0e; shorten window_s%s",
+                        p->window_s, steps * (double)n_targets, n_targets, steps, span,
+                        NG_GAME_MAX_DAMAGE_STEPS,
+                        p->impact == NG_IMPACT_JOINT ? "" : " or raise allocation_quantum");
+  }
   if (g->impact == NG_IMPACT_JOINT)
     return NG_OK;
   /* One table evaluation serves the levels and the equal allocation's tau = T N / B (an extra
@@ -140,8 +161,8 @@ int ng_game_init(ng_game *g, const ng_model *m, const ng_game_params *p, ng_erro
   for (size_t l = 0; l < g->n_levels; l++)
     taus[l] = g->window_s / ((double)(l + 1) * (double)g->q);
   taus[g->n_levels] = g->window_s * (double)N / (double)g->B;
-  int rc =
-      ng_damage_table(m, g->impact, g->target_state, g->magnitude, n_targets, taus, nt, all, err);
+  rc = ng_damage_table_until(m, g->impact, g->target_state, g->magnitude, n_targets, taus, nt,
+                             g->deadline_s, all, err);
   free(taus);
   if (rc == NG_OK)
     for (size_t j = 0; j < n_targets; j++) {
@@ -465,7 +486,8 @@ int ng_game_payoff(const ng_game *g, const size_t *set, size_t k, const long *al
       mag[r] = g->magnitude[set[r]];
       taus[r] = g->window_s / (double)alloc[g->target_subsystem[set[r]]];
     }
-    rc = ng_damage_joint(g->model, states, mag, taus, k, g->window_s, out, err);
+    rc =
+        ng_damage_joint_until(g->model, states, mag, taus, k, g->window_s, g->deadline_s, out, err);
   }
   free(states);
   free(mag);

@@ -20,9 +20,18 @@ typedef struct ng_game_params {
   double attack_magnitude; /* v for every attacked state (default 1) */
   const bool *attackable;  /* n (model states) or NULL: the model's attackable flags */
   const bool *defended;    /* n_subsystems or NULL: all defended. Others keep m = q. */
+  /* Absolute deadline (ng_damage_clock_s / ng_clock_s seconds) of the damage table and of the
+   * game's later joint payoffs; 0 (the default): none. */
+  double deadline_s;
 } ng_game_params;
 
-/* K = 5, T = 5 s, B = 12, q = 1, separable, v = 1, attackable/defended from the model. */
+/* Most time-grid steps the damage integrals of one game may take: targets x grid steps over the
+ * longest detection time (separable, signed) or over the window (joint, per evaluation), as
+ * ng_damage_grid_steps counts them. A game beyond it is refused before any damage is computed. */
+#define NG_GAME_MAX_DAMAGE_STEPS 1e7
+
+/* K = 5, T = 5 s, B = 12, q = 1, separable, v = 1, attackable/defended from the model, no
+ * deadline. */
 void ng_game_params_init(ng_game_params *p);
 
 /* The game. Targets are the attackable states in play, in model order. An allocation gives every
@@ -45,12 +54,17 @@ typedef struct ng_game {
   /* separable/signed: n_targets, D_j(T N / B), the equal allocation's detection time (not rounded
    * to q), from the same table evaluation; NULL for joint and for games built by hand */
   double *equal_damage;
+  /* from ng_game_params: joint payoffs (ng_game_payoff, payoff matrices, baselines) evaluated
+   * after it give NG_ETIMEOUT; 0: none. Restricted games inherit it. */
+  double deadline_s;
 } ng_game;
 
 /* Builds g from an analysed model and params: picks targets, checks the budget (B >= N q, else
  * NG_EINVAL with pointer "/connections"), K >= 1 and at least one target ("/max_attacked_states"),
- * and computes the damage table in one ng_damage_table call. On error g is empty and safe to free.
- */
+ * refuses damage integrals of more than NG_GAME_MAX_DAMAGE_STEPS grid steps (NG_ETOOBIG, pointer
+ * "/window_s", the message naming the limit), and computes the damage table in one
+ * ng_damage_table_until call bounded by p->deadline_s (NG_ETIMEOUT, pointer
+ * "/solver/time_limit_s"). On error g is empty and safe to free. */
 int ng_game_init(ng_game *g, const ng_model *m, const ng_game_params *p, ng_error *err);
 void ng_game_free(ng_game *g);
 
@@ -79,12 +93,13 @@ typedef struct ng_count {
 void ng_game_count_attacks(const ng_game *g, ng_count *c);
 void ng_game_count_allocations(const ng_game *g, ng_count *c);
 
-/* Payoff of one pure profile: attack set (target indices, size k <= K) against an allocation (m_i
- * connections per subsystem). Separable/signed from the table; joint by ng_damage_joint. */
 /* The largest absolute payoff a pure profile can have, bounded above: K max |D| for separable
  * and signed impacts; 0 (unknown) for joint. Used to floor the relative gap (core/gap.h). */
 double ng_game_payoff_scale(const ng_game *g);
 
+/* Payoff of one pure profile: attack set (target indices, size k <= K) against an allocation (m_i
+ * connections per subsystem). Separable/signed from the table; joint by ng_damage_joint_until
+ * with g->deadline_s (NG_ETIMEOUT once it has passed). */
 int ng_game_payoff(const ng_game *g, const size_t *set, size_t k, const long *alloc, double *out,
                    ng_error *err);
 

@@ -22,6 +22,7 @@ void ng_solver_params_init(ng_solver_params *p) {
   p->max_iterations = 100000;
   p->matrix_limit_bytes = (size_t)256 << 20;
   p->allow_fallback = true;
+  p->deadline_s = 0.0;
 }
 
 const char *ng_method_name(ng_method m) {
@@ -291,9 +292,10 @@ static int run_matrix_lp(const ng_game *g, const ng_payoff_matrix *pm, double de
   return rc;
 }
 
-/* Fictitious play with what is left of the time. Uses pm when given (joint impact). */
+/* Fictitious play with what is left of the time. Uses pm when given (joint impact); st gets the
+ * run's bounds. */
 static int run_fictplay(const ng_game *g, const ng_solver_params *p, const ng_payoff_matrix *pm,
-                        double deadline, ng_solution *s, ng_error *err) {
+                        double deadline, ng_solution *s, ng_fictplay_stats *st, ng_error *err) {
   ng_fictplay_params fp;
   ng_fictplay_params_init(&fp);
   fp.tolerance = p->tolerance;
@@ -306,8 +308,8 @@ static int run_fictplay(const ng_game *g, const ng_solver_params *p, const ng_pa
     return ng_error_set(err, NG_ETIMEOUT, "/solver/time_limit_s",
                         "the time limit passed before fictitious play could start");
   if (g->impact != NG_IMPACT_JOINT)
-    return ng_fictplay_implicit(g, &fp, s, NULL, err);
-  return ng_fictplay_listed(g, pm, &fp, s, NULL, err);
+    return ng_fictplay_implicit(g, &fp, s, st, err);
+  return ng_fictplay_listed(g, pm, &fp, s, st, err);
 }
 
 /* Lists (and, when build_matrix, fills the matrix of) the joint game for fictitious play or the
@@ -363,6 +365,8 @@ int ng_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s, ng_err
   if (rc != NG_OK)
     return rc;
   double deadline = start + p->time_limit_s;
+  if (p->deadline_s > 0.0 && p->deadline_s < deadline)
+    deadline = p->deadline_s;
   bool joint = g->impact == NG_IMPACT_JOINT;
   ng_method method = p->method;
   if (method == NG_METHOD_AUTO)
@@ -376,6 +380,8 @@ int ng_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s, ng_err
 
   ng_payoff_matrix pm;
   memset(&pm, 0, sizeof pm);
+  ng_fictplay_stats fp_stats;
+  memset(&fp_stats, 0, sizeof fp_stats);
   ng_error attempt;
   ng_error_init(&attempt);
   bool lp_method = method == NG_METHOD_MATRIX_LP || method == NG_METHOD_COMPACT_LP;
@@ -399,7 +405,7 @@ int ng_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s, ng_err
     if (joint)
       rc = prepare_listed(g, p, matrix_fits(g, p->matrix_limit_bytes), deadline, &pm, &attempt);
     if (rc == NG_OK)
-      rc = run_fictplay(g, p, &pm, deadline, s, &attempt);
+      rc = run_fictplay(g, p, &pm, deadline, s, &fp_stats, &attempt);
   }
   ng_method used = method;
   /* An LP that failed numerically or ran out of time falls back to fictitious play. */
@@ -412,7 +418,7 @@ int ng_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s, ng_err
     if (joint && !pm.rows.n)
       rc2 = prepare_listed(g, p, false, deadline, &pm, &again);
     if (rc2 == NG_OK)
-      rc2 = run_fictplay(g, p, &pm, deadline, s, &again);
+      rc2 = run_fictplay(g, p, &pm, deadline, s, &fp_stats, &again);
     if (rc2 == NG_OK) {
       s->fallback = true;
       snprintf(s->fallback_reason, sizeof s->fallback_reason, "%s failed (%s): %.100s",
@@ -430,7 +436,11 @@ int ng_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s, ng_err
   /* The certificate: from the built matrix when there is one, else from the oracles (joint:
    * by enumerating best responses). */
   double value = s->value;
-  if (joint)
+  if (joint && !pm.P && used == NG_METHOD_FICTITIOUS_PLAY) {
+    /* Without a matrix the run's last bounds are the exact best-response payoffs against its
+     * mixtures: recomputing them would evaluate every joint damage of a row and a column again. */
+    set_bounds(s, fp_stats.lower, fp_stats.upper, ng_game_payoff_scale(g));
+  } else if (joint)
     rc = certify_listed(g, &pm, s, &attempt);
   else
     rc = ng_solution_certify(g, s, &attempt);

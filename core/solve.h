@@ -26,6 +26,9 @@ typedef struct ng_solver_params {
   long max_iterations;       /* fictitious-play iterations (default 100000) */
   size_t matrix_limit_bytes; /* largest payoff matrix the matrix LP may build (default 256 MiB) */
   bool allow_fallback;       /* fall back to fictitious play when an LP fails or times out */
+  /* Absolute deadline (ng_clock_s seconds) shared with the rest of a request: the solve ends by
+   * the earlier of it and start + time_limit_s. 0 (the default): none. */
+  double deadline_s;
 } ng_solver_params;
 
 void ng_solver_params_init(ng_solver_params *p);
@@ -60,8 +63,11 @@ typedef struct ng_solution {
 /* Solves g with p. auto: compact LP for separable and signed impacts; matrix LP for joint when
  * the matrix fits p->matrix_limit_bytes, else fictitious play. A matrix LP asked for a matrix over
  * the limit is NG_ETOOBIG (pointer "/solver/method", message naming compact-lp). compact-lp on a
- * joint game is NG_EUNSUPPORTED. On deadline without an answer: NG_ETIMEOUT. Every returned
- * answer carries its certificate. On error s is empty and safe to free. */
+ * joint game is NG_EUNSUPPORTED. On deadline (p->time_limit_s from the start, or p->deadline_s
+ * when earlier) without an answer: NG_ETIMEOUT (pointer "/solver/time_limit_s", the message
+ * naming the step). Every returned answer carries its certificate; fictitious play on a joint
+ * game without a stored matrix certifies with the exact best-response payoffs it accumulated
+ * (no second pass over the payoffs). On error s is empty and safe to free. */
 int ng_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s, ng_error *err);
 
 void ng_solution_free(ng_solution *s);
