@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "enumerate.h"
 #include "model_json.h"
 
 /* Largest K a request may ask for (the equal-allocation report lists at most 64 states). */
@@ -292,12 +293,13 @@ static json_t *encode_baselines(ng_problem *p, solve_ctx *c) {
     ng_equal_baseline b;
     ng_error_init(&err);
     int rc = ng_baseline_equal(&c->g, &c->s, &b, &err);
-    /* By default a baseline the game is too large for (joint impact: found by enumeration) is
-     * left out; asked for explicitly, it is an error. */
-    bool skip =
-        rc != NG_OK && !c->explicit_baselines && (rc == NG_ETOOBIG || rc == NG_EUNSUPPORTED);
+    /* By default a baseline the game is too large for (joint impact: found by enumeration) or
+     * that no longer fits in the request's time is left out; asked for explicitly, it is an
+     * error. */
+    bool skip = rc != NG_OK && !c->explicit_baselines &&
+                (rc == NG_ETOOBIG || rc == NG_EUNSUPPORTED || rc == NG_ETIMEOUT);
     if (rc != NG_OK && !skip) {
-      ng_problem_from_error(p, &err, "/report/baselines");
+      ng_problem_from_error(p, &err, rc == NG_ETIMEOUT ? "" : "/report/baselines");
       json_decref(out);
       return NULL;
     }
@@ -316,12 +318,14 @@ static json_t *encode_baselines(ng_problem *p, solve_ctx *c) {
     ng_restriction r =
         k == BASE_DEFEND_POWER ? NG_RESTRICT_DEFEND_POWER_ONLY : NG_RESTRICT_ATTACK_POWER_ONLY;
     if (ng_baseline_restricted_game(&c->g, r, &c->sp, &value, &exact, &err) != NG_OK) {
-      /* A default report leaves out a restricted game that does not exist (no power states). */
+      /* A default report leaves out a restricted game that does not exist (no power states) or
+       * that the request's remaining time cannot solve. */
       if (!c->explicit_baselines)
         continue;
       char msg[NG_MESSAGE_MAX + 64];
       snprintf(msg, sizeof msg, "%s: %s", baseline_names[k], err.message);
-      ng_problem_add_typed(p, ng_problem_status_of(err.code), NULL, "/report/baselines", "%s", msg);
+      ng_problem_add_typed(p, ng_problem_status_of(err.code), NULL,
+                           err.code == NG_ETIMEOUT ? err.pointer : "/report/baselines", "%s", msg);
       json_decref(out);
       return NULL;
     }
@@ -382,6 +386,7 @@ static json_t *encode_answer(ng_problem *p, solve_ctx *c) {
 
 json_t *ng_api_solve_request(ng_problem *p, json_t *request, const ng_api_config *cfg) {
   static const char *const allowed[] = {"network", "game", "solver", "report", NULL};
+  double start_s = ng_clock_s();
   solve_ctx c;
   memset(&c, 0, sizeof c);
   json_t *answer = NULL;
@@ -399,12 +404,15 @@ json_t *ng_api_solve_request(ng_problem *p, json_t *request, const ng_api_config
   ok = dec_report(p, json_object_get(request, "report"), &c) && ok;
   if (!ok || !check_game(p, &c))
     goto done;
+  /* One deadline for the whole request, from its start: the damage table, the solve, the joint
+   * payoffs and the baselines all end by it. */
+  c.sp.deadline_s = c.gp.deadline_s = start_s + c.sp.time_limit_s;
   if (!ng_api_analyse_network(p, &c.d, &c.info, &c.m))
     goto done;
   ng_error err;
   ng_error_init(&err);
   if (ng_game_init(&c.g, &c.m, &c.gp, &err) != NG_OK) {
-    ng_problem_from_error(p, &err, "/game");
+    ng_problem_from_error(p, &err, err.code == NG_ETIMEOUT ? "" : "/game");
     goto done;
   }
   if (ng_solve(&c.g, &c.sp, &c.s, &err) != NG_OK) {

@@ -1,8 +1,10 @@
 /* sweeps.c: POST /v1/sweeps: one base solve request, one varied field, one solve per value. */
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "encode.h"
+#include "enumerate.h"
 
 /* Longest dotted path of vary.field and its number of segments. */
 #define SWEEP_FIELD_MAX 200
@@ -105,6 +107,17 @@ static void report_entry(ng_problem *p, ng_problem *inner, const sweep_field *f,
                          inner->detail);
 }
 
+/* The time limit of the whole sweep: base.solver.time_limit_s when it is a number > 0 (an invalid
+ * one is reported by the entries' own validation), else the server's default, capped by the
+ * server's maximum. The values share it: each entry gets what is left. */
+static double sweep_time_limit(json_t *base, const ng_api_config *cfg) {
+  json_t *v = json_object_get(json_object_get(base, "solver"), "time_limit_s");
+  double limit = cfg->default_time_limit_s;
+  if (json_is_number(v) && json_number_value(v) > 0.0 && isfinite(json_number_value(v)))
+    limit = json_number_value(v);
+  return limit < cfg->max_time_limit_s ? limit : cfg->max_time_limit_s;
+}
+
 /* Copies member key of src into dst (when present). */
 static bool copy_member(json_t *dst, json_t *src, const char *key) {
   json_t *v = json_object_get(src, key);
@@ -114,6 +127,7 @@ static bool copy_member(json_t *dst, json_t *src, const char *key) {
 void ng_api_sweeps(json_t *request, const ng_api_config *cfg, ng_api_response *out) {
   static const char *const allowed[] = {"base", "vary", NULL};
   static const char *const vary_allowed[] = {"field", "values", NULL};
+  double start_s = ng_clock_s();
   ng_problem p;
   ng_problem_init(&p);
   json_t *results = NULL, *values = NULL;
@@ -138,8 +152,23 @@ void ng_api_sweeps(json_t *request, const ng_api_config *cfg, ng_api_response *o
     ng_problem_add(&p, 500, "", "out of memory");
     goto fail;
   }
+  double limit_s = sweep_time_limit(base, cfg);
   for (size_t i = 0; i < json_array_size(values); i++) {
     json_t *value = json_array_get(values, i);
+    /* One deadline for the sweep: an entry may use only the time the earlier ones left. */
+    double left_s = start_s + limit_s - ng_clock_s();
+    if (!(left_s > 0.0)) {
+      ng_problem_add(&p, 504, "/base/solver/time_limit_s",
+                     "the sweep's time limit of %g s passed after %zu of its %zu values; raise "
+                     "solver.time_limit_s in base (at most %g s) or sweep fewer values",
+                     limit_s, i, json_array_size(values), cfg->max_time_limit_s);
+      goto fail;
+    }
+    ng_api_config entry_cfg = *cfg;
+    if (entry_cfg.max_time_limit_s > left_s)
+      entry_cfg.max_time_limit_s = left_s;
+    if (entry_cfg.default_time_limit_s > left_s)
+      entry_cfg.default_time_limit_s = left_s;
     json_t *req = json_deep_copy(base);
     if (!req) {
       ng_problem_add(&p, 500, "", "out of memory");
@@ -155,7 +184,7 @@ void ng_api_sweeps(json_t *request, const ng_api_config *cfg, ng_api_response *o
     ng_problem inner;
     ng_problem_init(&inner);
     if (set_field(&p, req, &f, value))
-      answer = ng_api_solve_request(&inner, req, cfg);
+      answer = ng_api_solve_request(&inner, req, &entry_cfg);
     json_decref(req);
     if (!answer) {
       if (ng_problem_failed(&inner))
