@@ -122,6 +122,13 @@ static void utf8_clean(char *s) {
 
 /* Appends one {pointer, message}; the first call also fixes status, title, slug and detail. */
 static void problem_addv(ng_problem *p, int status, const char *slug, const char *pointer,
+                         const char *fmt, va_list ap)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 5, 0)))
+#endif
+    ;
+
+static void problem_addv(ng_problem *p, int status, const char *slug, const char *pointer,
                          const char *fmt, va_list ap) {
   char message[NG_MESSAGE_MAX], ptr[NG_POINTER_MAX * 2];
   vsnprintf(message, sizeof message, fmt, ap);
