@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "api.h"
+#include "enumerate.h"
 #include "model.h"
 #include "model_json.h"
 #include "problem.h"
@@ -86,6 +87,9 @@ void ng_api_simulate(json_t *request, const ng_api_config *cfg, ng_api_response 
                                         "samples", "outputs", NULL};
   static const char *const attack_keys[] = {"states",  "magnitude", "magnitudes",
                                             "start_s", "end_s",     NULL};
+  /* A simulation has no time limit of its own: the server's cap on any request bounds it,
+   * checked between chunks of samples (1024 samples of 60 states take about 20 ms). */
+  double deadline_s = ng_clock_s() + cfg->max_time_limit_s;
   ng_problem p;
   ng_problem_init(&p);
   ng_descriptor d;
@@ -214,7 +218,19 @@ void ng_api_simulate(json_t *request, const ng_api_config *cfg, ng_api_response 
   double *times = series, *cost = series + nt, *cost_abs = series + 2 * nt;
   for (size_t k = 0; k < nt; k++)
     times[k] = fmin((double)k * step_s, horizon_s);
-  for (size_t k0 = 0; k0 < nt; k0 += NG_SIMULATE_CHUNK) {
+  for (size_t k0 = 0; k0 <= nt; k0 += NG_SIMULATE_CHUNK) {
+    if (ng_clock_s() > deadline_s) {
+      ng_problem_add(&p, 504,
+                     json_object_get(request, "samples")  ? "/samples"
+                     : json_object_get(request, "step_s") ? "/step_s"
+                                                          : "",
+                     "the simulation passed the server's time limit of %g s after %zu of %zu "
+                     "samples; ask for fewer samples (or a larger step_s) or fewer states",
+                     cfg->max_time_limit_s, k0 < nt ? k0 : nt, nt);
+      goto fail;
+    }
+    if (k0 == nt)
+      break; /* the last check covers the time before encoding */
     size_t len = nt - k0 < NG_SIMULATE_CHUNK ? nt - k0 : NG_SIMULATE_CHUNK;
     memcpy(t, times + k0, len * sizeof *t);
     ng_error err;

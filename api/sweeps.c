@@ -109,7 +109,7 @@ static void report_entry(ng_problem *p, ng_problem *inner, const sweep_field *f,
 
 /* The time limit of the whole sweep: base.solver.time_limit_s when it is a number > 0 (an invalid
  * one is reported by the entries' own validation), else the server's default, capped by the
- * server's maximum. The values share it: each entry gets what is left. */
+ * server's maximum. The values share it: each gets an equal share of what the earlier ones left. */
 static double sweep_time_limit(json_t *base, const ng_api_config *cfg) {
   json_t *v = json_object_get(json_object_get(base, "solver"), "time_limit_s");
   double limit = cfg->default_time_limit_s;
@@ -155,20 +155,22 @@ void ng_api_sweeps(json_t *request, const ng_api_config *cfg, ng_api_response *o
   double limit_s = sweep_time_limit(base, cfg);
   for (size_t i = 0; i < json_array_size(values); i++) {
     json_t *value = json_array_get(values, i);
-    /* One deadline for the sweep: an entry may use only the time the earlier ones left. */
-    double left_s = start_s + limit_s - ng_clock_s();
-    if (!(left_s > 0.0)) {
+    /* One deadline for the sweep: an entry gets its share of the time the earlier ones left, so a
+     * value solved early passes its unused time on and none is starved. */
+    size_t n_values = json_array_size(values);
+    double left_s = start_s + limit_s - ng_clock_s(), share_s = left_s / (double)(n_values - i);
+    if (!(share_s > 0.0)) {
       ng_problem_add(&p, 504, "/base/solver/time_limit_s",
                      "the sweep's time limit of %g s passed after %zu of its %zu values; raise "
                      "solver.time_limit_s in base (at most %g s) or sweep fewer values",
-                     limit_s, i, json_array_size(values), cfg->max_time_limit_s);
+                     limit_s, i, n_values, cfg->max_time_limit_s);
       goto fail;
     }
     ng_api_config entry_cfg = *cfg;
-    if (entry_cfg.max_time_limit_s > left_s)
-      entry_cfg.max_time_limit_s = left_s;
-    if (entry_cfg.default_time_limit_s > left_s)
-      entry_cfg.default_time_limit_s = left_s;
+    if (entry_cfg.max_time_limit_s > share_s)
+      entry_cfg.max_time_limit_s = share_s;
+    if (entry_cfg.default_time_limit_s > share_s)
+      entry_cfg.default_time_limit_s = share_s;
     json_t *req = json_deep_copy(base);
     if (!req) {
       ng_problem_add(&p, 500, "", "out of memory");
