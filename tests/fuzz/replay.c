@@ -2,7 +2,11 @@
  * harnesses do, and checks each response is well-formed (one cmocka test per input).
  *
  * Usage: fuzz_replay CORPUS_DIR REGRESSIONS_DIR. CORPUS_DIR holds one directory per endpoint
- * (built by tests/fuzz/corpus.cmake); REGRESSIONS_DIR holds <endpoint>-<name>.json files. */
+ * (built by tests/fuzz/corpus.cmake); REGRESSIONS_DIR holds <endpoint>-<name>.json files.
+ * Regressions named <endpoint>-deadline-<name>.json are requests whose work once outran the
+ * fuzzing time limit (0.05 s): each must also be answered within DEADLINE_MAX_S, with 504
+ * (deadline exceeded), 422 limit-exceeded (work refused up front), or 200 carrying an inexact
+ * certificate (fictitious play cut short), never a late exact answer. */
 #include <dirent.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -67,10 +71,41 @@ static uint8_t *read_file(const char *path, size_t *len) {
   return NULL;
 }
 
+/* Wall-clock bound of a -deadline- input: 40 times the fuzzing limit, loose enough for a loaded
+ * machine and the sanitizer build, far below the seconds these inputs took unbounded. */
+#define DEADLINE_MAX_S 2.0
+
 static double now_s(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* True when a certificate in body (its own, or one of a sweep's results) is inexact. */
+static bool has_inexact_certificate(json_t *body) {
+  json_t *c = json_object_get(body, "certificate");
+  if (c && json_is_false(json_object_get(c, "exact")))
+    return true;
+  json_t *results = json_object_get(body, "results");
+  for (size_t i = 0; i < json_array_size(results); i++)
+    if (has_inexact_certificate(json_array_get(results, i)))
+      return true;
+  return false;
+}
+
+/* Why a -deadline- input's answer is wrong (into why, n bytes), or false when it is bounded. */
+static bool deadline_defect(const ng_api_response *resp, double elapsed_s, char *why, size_t n) {
+  const char *type = json_string_value(json_object_get(resp->body, "type"));
+  if (elapsed_s > DEADLINE_MAX_S)
+    snprintf(why, n, "answered after %.2f s (at most %.1f s for a 0.05 s limit)", elapsed_s,
+             DEADLINE_MAX_S);
+  else if (resp->status == 504 || (resp->status == 422 && type && strstr(type, "limit-exceeded")))
+    return false;
+  else if (resp->status == 200 && has_inexact_certificate(resp->body))
+    return false;
+  else
+    snprintf(why, n, "status %d is not 504, 422 limit-exceeded or an inexact 200", resp->status);
+  return true;
 }
 
 /* An input whose response is not well-formed fails with the defect and the answer's body. */
@@ -94,6 +129,9 @@ static void replay_input(void **state) {
   char why[256];
   char report[3400] = "";
   bool ok = ng_fuzz_check(&resp, why, sizeof why);
+  const char *dash = strchr(in->name, '/');
+  if (ok && dash && strncmp(strchr(dash, '-') ? strchr(dash, '-') : "", "-deadline-", 10) == 0)
+    ok = !deadline_defect(&resp, elapsed_s, why, sizeof why);
   if (!ok) {
     char *text = resp.body ? json_dumps(resp.body, JSON_COMPACT) : NULL;
     snprintf(report, sizeof report, "%.1024s: %.255s; body: %.2000s", in->path, why,
