@@ -522,6 +522,124 @@ static void test_damage_rejects_bad_arguments_with_pointers(void **state) {
   ng_descriptor_free(&d);
 }
 
+/* A deadline already past stops a table and a joint damage at once with NG_ETIMEOUT, pointing at
+ * the time limit and naming what was being computed. */
+static void test_past_deadline_stops_table_and_joint_with_timeout(void **state) {
+  (void)state;
+  ng_descriptor d;
+  ng_model m;
+  make_city(&d, &m);
+  size_t st[12];
+  double mag[12], out[12 * 15], joint = -1.0;
+  city_targets(st, mag);
+  double past = ng_damage_clock_s() - 1.0;
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(
+      ng_damage_table_until(&m, NG_IMPACT_SEPARABLE, st, mag, 12, city_taus, 15, past, out, &err),
+      NG_ETIMEOUT);
+  assert_string_equal(err.pointer, "/solver/time_limit_s");
+  assert_non_null(strstr(err.message, "damage table (state 1 of 12"));
+  ng_error_init(&err);
+  assert_int_equal(
+      ng_damage_table_until(&m, NG_IMPACT_SIGNED, st, mag, 12, city_taus, 15, past, out, &err),
+      NG_ETIMEOUT);
+  double jt[2] = {0.0125, 0.05};
+  ng_error_init(&err);
+  assert_int_equal(ng_damage_joint_until(&m, st, mag, jt, 2, 5.0, past, &joint, &err), NG_ETIMEOUT);
+  assert_string_equal(err.pointer, "/solver/time_limit_s");
+  assert_non_null(strstr(err.message, "joint damage of 2 attacks"));
+  assert_true(joint == 0.0);
+  ng_model_free(&m);
+  ng_descriptor_free(&d);
+}
+
+/* A deadline far ahead changes nothing: tables and joint damages are bitwise those without. */
+static void test_generous_deadline_leaves_damages_bitwise_unchanged(void **state) {
+  (void)state;
+  ng_descriptor d;
+  ng_model m;
+  make_city(&d, &m);
+  size_t st[12];
+  double mag[12], ref[12 * 15], out[12 * 15];
+  city_targets(st, mag);
+  double later = ng_damage_clock_s() + 3600.0;
+  for (int impact = NG_IMPACT_SEPARABLE; impact <= NG_IMPACT_SIGNED; impact++) {
+    assert_int_equal(ng_damage_table(&m, (ng_impact)impact, st, mag, 12, city_taus, 15, ref, NULL),
+                     NG_OK);
+    assert_int_equal(
+        ng_damage_table_until(&m, (ng_impact)impact, st, mag, 12, city_taus, 15, later, out, NULL),
+        NG_OK);
+    assert_memory_equal(ref, out, sizeof ref);
+  }
+  size_t js[5] = {st[4], st[6], st[7], st[9], st[10]};
+  double jm[5] = {1, 1, 1, 1, 1}, jt[5] = {0.0125, 0.025, 5.0 / 300, 0.05, 0.0125}, a, b;
+  assert_int_equal(ng_damage_joint(&m, js, jm, jt, 5, 5.0, &a, NULL), NG_OK);
+  assert_int_equal(ng_damage_joint_until(&m, js, jm, jt, 5, 5.0, later, &b, NULL), NG_OK);
+  assert_true(a == b && rel(b, city_joint) <= 1e-12);
+  ng_model_free(&m);
+  ng_descriptor_free(&d);
+}
+
+/* A table over a long detection time (the city at tau = 1e4 s: about 4e4 grid steps per state,
+ * a second unbounded) stops within a few milliseconds of a deadline 20 ms ahead. */
+static void test_deadline_inside_a_long_table_stops_it_promptly(void **state) {
+  (void)state;
+  ng_descriptor d;
+  ng_model m;
+  make_city(&d, &m);
+  size_t st[12];
+  double mag[12], taus[2] = {1e4, 5e3}, out[24];
+  city_targets(st, mag);
+  double t0 = ng_damage_clock_s();
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(
+      ng_damage_table_until(&m, NG_IMPACT_SEPARABLE, st, mag, 12, taus, 2, t0 + 0.02, out, &err),
+      NG_ETIMEOUT);
+  double elapsed = ng_damage_clock_s() - t0;
+  assert_true(elapsed >= 0.02 && elapsed < 0.5);
+  assert_non_null(strstr(err.message, "detection times up to 10000 s"));
+  ng_model_free(&m);
+  ng_descriptor_free(&d);
+}
+
+/* The step count follows the evaluator's grid: about L omega steps of 1 / omega for an
+ * oscillating model (omega = the damped frequency), and 16 steps of L / 16 plus the ramp for a
+ * non-oscillating one, whatever L. */
+static void test_grid_steps_follow_the_fastest_oscillation(void **state) {
+  (void)state;
+  double w0 = 2 * NG_PI, sd = 0.25, wd = sqrt(w0 * w0 - sd * sd);
+  double E[2] = {1, 1}, A[4] = {0, 1, -w0 * w0, -2 * sd}, c[2] = {0.7, 1.3};
+  ng_descriptor d;
+  ng_model m;
+  make(&d, 2, E, A, c);
+  assert_int_equal(ng_model_init(&m, &d, NULL), NG_OK);
+  double steps;
+  for (double L = 1e2; L <= 1e6; L *= 100) {
+    assert_int_equal(ng_damage_grid_steps(&m, L, &steps, NULL), NG_OK);
+    assert_true(steps >= L * wd - 1.0 && steps <= L * wd + 30.0);
+  }
+  assert_int_equal(ng_damage_grid_steps(&m, 0.0, &steps, NULL), NG_OK);
+  assert_true(steps == 0.0);
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_damage_grid_steps(&m, -1.0, &steps, &err), NG_EINVAL);
+  ng_model_free(&m);
+  ng_descriptor_free(&d);
+  double a = 1.3, E1[1] = {1}, A1[1] = {-a}, c1[1] = {1};
+  make(&d, 1, E1, A1, c1);
+  assert_int_equal(ng_model_init(&m, &d, NULL), NG_OK);
+  for (double L = 16.0; L <= 1.6e7; L *= 1000) {
+    assert_int_equal(ng_damage_grid_steps(&m, L, &steps, NULL), NG_OK);
+    /* the ramp doubles from 0.25 / (1024 a) up to L / 16 */
+    double ramp = ceil(log2((L / 16.0) / (0.25 / a / 1024.0)));
+    assert_true(steps >= 14.0 && steps <= 16.0 + ramp + 1.0);
+  }
+  ng_model_free(&m);
+  ng_descriptor_free(&d);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_scalar_decay_damage_matches_closed_form),
@@ -533,6 +651,10 @@ int main(void) {
       cmocka_unit_test(test_damage_rejects_bad_arguments_with_pointers),
       cmocka_unit_test(test_city_tables_and_joint_reproduce_reference_values),
       cmocka_unit_test(test_city_table_column_equals_single_tau_table),
+      cmocka_unit_test(test_past_deadline_stops_table_and_joint_with_timeout),
+      cmocka_unit_test(test_generous_deadline_leaves_damages_bitwise_unchanged),
+      cmocka_unit_test(test_deadline_inside_a_long_table_stops_it_promptly),
+      cmocka_unit_test(test_grid_steps_follow_the_fastest_oscillation),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -10,8 +10,10 @@
 
 #include <cmocka.h>
 
+#include "baseline.h"
 #include "descriptor.h"
 #include "enumerate.h"
+#include "fictplay.h"
 #include "game.h"
 #include "model.h"
 #include "solve.h"
@@ -453,6 +455,160 @@ static void test_joint_fictitious_play_brackets_the_matrix_lp_value(void **state
   fixture_free(&f);
 }
 
+/* A deadline already past: ng_game_init stops in the damage table and ng_solve before its method,
+ * both with NG_ETIMEOUT at /solver/time_limit_s, leaving empty outputs. */
+static void test_past_deadline_makes_game_init_and_solve_time_out(void **state) {
+  (void)state;
+  fixture f;
+  random_model(&f, 7);
+  ng_game_params gp;
+  ng_game_params_init(&gp);
+  gp.deadline_s = ng_clock_s() - 1.0;
+  ng_game g;
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_game_init(&g, &f.m, &gp, &err), NG_ETIMEOUT);
+  assert_string_equal(err.pointer, "/solver/time_limit_s");
+  assert_non_null(strstr(err.message, "damage table"));
+  assert_null(g.damage);
+  assert_int_equal(g.n_targets, 0);
+  gp.deadline_s = 0.0;
+  assert_int_equal(ng_game_init(&g, &f.m, &gp, NULL), NG_OK);
+  for (ng_method m = NG_METHOD_AUTO; m <= NG_METHOD_FICTITIOUS_PLAY; m++) {
+    ng_solver_params p;
+    ng_solver_params_init(&p);
+    p.method = m;
+    p.deadline_s = ng_clock_s() - 1.0;
+    ng_solution s;
+    ng_error_init(&err);
+    assert_int_equal(ng_solve(&g, &p, &s, &err), NG_ETIMEOUT);
+    assert_string_equal(err.pointer, "/solver/time_limit_s");
+    assert_int_equal(s.n_attacks, 0);
+    assert_null(s.attack_prob);
+  }
+  ng_game_free(&g);
+  fixture_free(&f);
+}
+
+/* A deadline far ahead changes nothing: the same damage table bit for bit, the same value. */
+static void test_generous_deadline_leaves_game_and_solution_unchanged(void **state) {
+  (void)state;
+  fixture f;
+  random_model(&f, 8);
+  ng_game_params gp;
+  ng_game_params_init(&gp);
+  ng_game a, b;
+  assert_int_equal(ng_game_init(&a, &f.m, &gp, NULL), NG_OK);
+  gp.deadline_s = ng_clock_s() + 3600.0;
+  assert_int_equal(ng_game_init(&b, &f.m, &gp, NULL), NG_OK);
+  assert_memory_equal(a.damage, b.damage, a.n_targets * a.n_levels * sizeof *a.damage);
+  assert_memory_equal(a.equal_damage, b.equal_damage, a.n_targets * sizeof *a.equal_damage);
+  ng_solver_params p;
+  ng_solver_params_init(&p);
+  ng_solution sa, sb;
+  assert_int_equal(ng_solve(&a, &p, &sa, NULL), NG_OK);
+  p.deadline_s = gp.deadline_s;
+  assert_int_equal(ng_solve(&b, &p, &sb, NULL), NG_OK);
+  assert_true(sa.value == sb.value && sa.lower == sb.lower && sa.upper == sb.upper);
+  assert_true(sb.exact);
+  ng_solution_free(&sa);
+  ng_solution_free(&sb);
+  ng_game_free(&a);
+  ng_game_free(&b);
+  fixture_free(&f);
+}
+
+/* A lightly damped oscillator (omega = 2 pi) over a window of 1e7 s needs about 6e7 grid steps
+ * per target: refused at /window_s naming the limit, before any damage. 1e5 s (1.3e6 steps in
+ * all) is allowed and reaches the table (stopped there by a past deadline). */
+static void test_window_beyond_the_step_limit_is_refused_at_window_s(void **state) {
+  (void)state;
+  ng_descriptor d;
+  assert_int_equal(ng_descriptor_alloc(&d, 2, 1, NULL), NG_OK);
+  snprintf(d.subsystems[0].name, NG_NAME_MAX, "s0");
+  double w0 = 2.0 * 3.14159265358979323846, A[4] = {0, 1, -w0 * w0, -0.5};
+  for (size_t i = 0; i < 2; i++) {
+    snprintf(d.states[i].name, NG_NAME_MAX, "x%zu", i);
+    d.E[i] = 1.0;
+    d.states[i].cost_weight = 1.0;
+    d.states[i].attackable = true;
+  }
+  memcpy(d.A, A, sizeof A);
+  ng_model m;
+  assert_int_equal(ng_model_init(&m, &d, NULL), NG_OK);
+  ng_game_params gp;
+  ng_game_params_init(&gp);
+  gp.window_s = 1e7;
+  ng_game g;
+  ng_error err;
+  for (int impact = NG_IMPACT_SEPARABLE; impact <= NG_IMPACT_JOINT; impact++) {
+    gp.impact = (ng_impact)impact;
+    ng_error_init(&err);
+    assert_int_equal(ng_game_init(&g, &m, &gp, &err), NG_ETOOBIG);
+    assert_string_equal(err.pointer, "/window_s");
+    assert_non_null(strstr(err.message, "over the limit of 1e+07"));
+    assert_null(g.damage);
+  }
+  gp.impact = NG_IMPACT_SEPARABLE;
+  gp.window_s = 1e5;
+  gp.deadline_s = ng_clock_s() - 1.0;
+  ng_error_init(&err);
+  assert_int_equal(ng_game_init(&g, &m, &gp, &err), NG_ETIMEOUT);
+  ng_model_free(&m);
+  ng_descriptor_free(&d);
+}
+
+/* Joint fictitious play on the lists (no matrix) stopped by its time limit answers with the
+ * bounds of its last complete round; they bracket the matrix LP value and equal the certificate
+ * recomputed by enumeration (ng_solution_certify) to rounding. */
+static void test_joint_fictitious_play_stopped_by_deadline_certifies_its_mixtures(void **state) {
+  (void)state;
+  fixture f;
+  ng_game g;
+  joint_game(&f, &g, 6);
+  ng_solution exact;
+  solve_with(&g, NG_METHOD_MATRIX_LP, &exact);
+  double v = exact.value, eps = 1e-12 * fabs(v);
+  ng_solution_free(&exact);
+  ng_solver_params p;
+  ng_solver_params_init(&p);
+  p.method = NG_METHOD_FICTITIOUS_PLAY;
+  p.matrix_limit_bytes = 20000; /* the lists fit, the matrix does not */
+  p.max_iterations = 1000000000;
+  p.tolerance = 1e-15;
+  p.time_limit_s = 0.2;
+  ng_solution s;
+  ng_error err;
+  ng_error_init(&err);
+  double t0 = ng_clock_s();
+  assert_int_equal(ng_solve(&g, &p, &s, &err), NG_OK);
+  assert_true(ng_clock_s() - t0 < 1.0);
+  assert_true(s.iterations >= 1 && s.iterations < p.max_iterations);
+  assert_true(s.lower <= v + eps && v <= s.upper + eps);
+  double lo = s.lower, up = s.upper;
+  assert_int_equal(ng_solution_certify(&g, &s, NULL), NG_OK);
+  assert_true(rel_diff(s.lower, lo) <= 1e-12 && rel_diff(s.upper, up) <= 1e-12);
+  ng_solution_free(&s);
+  /* With the game's deadline already past not even the first round completes: NG_ETIMEOUT. The
+   * equal-allocation baseline's joint damages stop the same way. */
+  g.deadline_s = ng_clock_s() - 1.0;
+  ng_error_init(&err);
+  assert_int_equal(ng_solve(&g, &p, &s, &err), NG_ETIMEOUT);
+  assert_string_equal(err.pointer, "/solver/time_limit_s");
+  assert_non_null(strstr(err.message, "first round of fictitious play"));
+  g.deadline_s = 0.0;
+  solve_with(&g, NG_METHOD_MATRIX_LP, &exact);
+  g.deadline_s = ng_clock_s() - 1.0;
+  ng_equal_baseline b;
+  ng_error_init(&err);
+  assert_int_equal(ng_baseline_equal(&g, &exact, &b, &err), NG_ETIMEOUT);
+  assert_string_equal(err.pointer, "/solver/time_limit_s");
+  assert_non_null(strstr(err.message, "equal-allocation baseline"));
+  ng_solution_free(&exact);
+  ng_game_free(&g);
+  fixture_free(&f);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_matrix_lp_equals_compact_lp_on_random_separable_games),
@@ -465,6 +621,10 @@ int main(void) {
       cmocka_unit_test(test_matrix_lp_equals_compact_lp_on_random_stable_descriptor_systems),
       cmocka_unit_test(test_joint_auto_is_matrix_lp_and_certifies_by_enumeration),
       cmocka_unit_test(test_joint_fictitious_play_brackets_the_matrix_lp_value),
+      cmocka_unit_test(test_past_deadline_makes_game_init_and_solve_time_out),
+      cmocka_unit_test(test_generous_deadline_leaves_game_and_solution_unchanged),
+      cmocka_unit_test(test_window_beyond_the_step_limit_is_refused_at_window_s),
+      cmocka_unit_test(test_joint_fictitious_play_stopped_by_deadline_certifies_its_mixtures),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
