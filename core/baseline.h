@@ -17,6 +17,10 @@ typedef struct ng_equal_baseline {
   size_t best_response[64]; /* target indices (K <= 64 for this report) */
 } ng_equal_baseline;
 
+/* The equal allocation against the attacker's mixture of s and against its best pure response.
+ * Separable/signed from g->equal_damage (no new damage); joint by one joint damage per attack
+ * set, bounded by g->deadline_s (NG_ETIMEOUT, pointer "/solver/time_limit_s"). NG_EUNSUPPORTED
+ * when K > 64. */
 int ng_baseline_equal(const ng_game *g, const ng_solution *s, ng_equal_baseline *b, ng_error *err);
 
 typedef enum ng_restriction {
@@ -25,7 +29,7 @@ typedef enum ng_restriction {
 } ng_restriction;
 
 /* Value of the restricted game built from the same model and params; *value is its certified
- * value, *exact its status. */
+ * value, *exact its status. gp->deadline_s bounds its damage table, sp->deadline_s its solve. */
 int ng_baseline_restricted(const ng_model *m, const ng_game_params *gp, ng_restriction r,
                            const ng_solver_params *sp, double *value, bool *exact, ng_error *err);
 
