@@ -137,6 +137,16 @@ int ng_game_init(ng_game *g, const ng_model *m, const ng_game_params *p, ng_erro
   }
   if (g->impact == NG_IMPACT_JOINT)
     return NG_OK;
+  size_t levels = g->n_levels;
+  double dp_ops = (double)g->n_subsystems * (double)levels * (double)levels;
+  if (dp_ops > NG_GAME_MAX_BEST_RESPONSE_OPS) {
+    ng_game_free(g);
+    return ng_error_set(err, NG_ETOOBIG, "/connections",
+                        "connections %ld in quanta of %ld give %zu allocation levels per "
+                        "subsystem: an exact defender best response would take about %.3g "
+                        "operations, over the limit of %.0e; raise allocation_quantum",
+                        p->connections, p->quantum, levels, dp_ops, NG_GAME_MAX_BEST_RESPONSE_OPS);
+  }
   /* One table evaluation serves the levels and the equal allocation's tau = T N / B (an extra
    * column: the time grid is shared by all columns). */
   size_t nt = g->n_levels + 1;

@@ -29,6 +29,10 @@ typedef struct ng_game_params {
  * longest detection time (separable, signed) or over the window (joint, per evaluation), as
  * ng_damage_grid_steps counts them. A game beyond it is refused before any damage is computed. */
 #define NG_GAME_MAX_DAMAGE_STEPS 1e7
+/* Most operations one exact defender best response may take (N x n_levels^2 for the dynamic
+ * programme of core/oracle.h; about 0.25 s here): beyond it no exact solve of a separable or
+ * signed game fits a request, so the game is refused (NG_ETOOBIG, pointer "/connections"). */
+#define NG_GAME_MAX_BEST_RESPONSE_OPS 5e8
 
 /* K = 5, T = 5 s, B = 12, q = 1, separable, v = 1, attackable/defended from the model, no
  * deadline. */
