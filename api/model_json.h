@@ -36,8 +36,10 @@ bool ng_api_analyse_network(ng_problem *p, const ng_descriptor *d, const ng_netw
 /* Looks a state up by name; returns its index or -1. */
 long ng_api_state_index(const ng_descriptor *d, const char *name);
 
-/* Largest descriptor model a request may give (n states: A alone holds n * n doubles). */
-#define NG_API_MAX_STATES 2048
+/* Largest model a request may give or assemble to. The model's analysis (LU, eigendecomposition)
+ * is O(n^3) and runs inside LAPACK where no deadline can reach it: at 512 states it takes about
+ * 0.3 s here (2.4 s at 1024), so this bound keeps every request within its time limit plus that. */
+#define NG_API_MAX_STATES 512
 
 /* {states: [{name, subsystem, infrastructure, cost_weight, attackable}], E: [...], A: [[...]]}:
  * the descriptor input format, so the answer decodes back to the same model. New reference, NULL
