@@ -26,7 +26,18 @@ info:
     - Strategies are sorted by decreasing probability, ties by name, so equal requests give equal
       answers (apart from `solver.elapsed_ms`).
     - Errors are `application/problem+json` (RFC 9457) with an `errors` list of JSON pointers
-      (RFC 6901) into the request.
+      (RFC 6901) into the request. Their `type` is `tag:nashgrid,2026:problem/<slug>`, the slug
+      one of malformed-request, bad-request (400); unauthorized (401); not-found (404);
+      method-not-allowed (405); payload-too-large (413); unsupported-media-type (415);
+      invalid-request, singular-model, limit-exceeded, unsupported (422); internal-error,
+      numerical-failure (500); overloaded (503); deadline-exceeded (504).
+    - Limits, each a 422 limit-exceeded naming the field and the remedy: models of at most 512
+      states; a window that needs more than 1e7 time steps for the damage integrals
+      (/game/window_s); so many allocation levels (connections / allocation_quantum) that one exact
+      defender best response would take over 5e8 operations (/game/connections); a payoff matrix
+      over the server's matrix limit for matrix-lp (/solver/method, naming compact-lp).
+    - With a token configured (see bearerAuth), unknown routes also answer 401, so they reveal
+      nothing without it.
   license:
     name: MIT
     identifier: MIT
@@ -145,6 +156,7 @@ paths:
         '413': { $ref: '#/components/responses/TooLarge' }
         '422': { $ref: '#/components/responses/Unprocessable' }
         '503': { $ref: '#/components/responses/Overloaded' }
+        '504': { $ref: '#/components/responses/Timeout' }
   /v1/sweeps:
     post:
       tags: [games]
@@ -587,7 +599,18 @@ components:
       properties:
         method: { type: string, enum: [auto, matrix-lp, compact-lp, fictitious-play], default: auto }
         tolerance: { type: number, exclusiveMinimum: 0, default: 1.0e-9, description: 'Relative gap at which fictitious play stops.' }
-        time_limit_s: { type: number, exclusiveMinimum: 0, default: 10, description: 'Capped by the server''s maximum.' }
+        time_limit_s:
+          type: number
+          exclusiveMinimum: 0
+          default: 10
+          description: >-
+            Wall-clock limit of the whole request from its arrival, capped by the server's
+            maximum: the damage table, the solve, joint payoffs and the baselines all end by it.
+            Past it the answer is 504 deadline-exceeded at /solver/time_limit_s, unless fictitious
+            play already has bounds (200 with certificate.exact false); default baselines that no
+            longer fit are left out. In /v1/sweeps the base's limit (or the server default) bounds
+            the whole sweep: each value gets an equal share of the time the earlier values left.
+            The model's analysis (at most 512 states) is not interruptible and adds up to ~0.3 s.
         max_iterations: { type: integer, minimum: 1, default: 100000 }
     SolveRequest:
       type: object
