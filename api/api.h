@@ -33,7 +33,7 @@ typedef void (*ng_api_handler)(json_t *request, const ng_api_config *cfg, ng_api
 
 /* Parses body (len bytes, not necessarily NUL-terminated) strictly (duplicate keys rejected, one
  * JSON object or array, nothing after it) and calls handler; malformed JSON answers 400 with the
- * line and column in the detail. */
+ * line and column in the detail, and a repeated key also with the pointer of that member. */
 void ng_api_handle_body(ng_api_handler handler, const char *body, size_t len,
                         const ng_api_config *cfg, ng_api_response *out);
 
