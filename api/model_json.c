@@ -49,7 +49,9 @@ static bool dec_state(ng_problem *p, json_t *s, const char *sp, ng_descriptor *d
   bool ok = ng_dec_string(p, s, sp, "name", true, NULL, &name);
   ok = ng_dec_string(p, s, sp, "subsystem", true, NULL, &sub) && ok;
   ok = ng_dec_enum(p, s, sp, "infrastructure", true, infras, 0, &infra) && ok;
-  ok = ng_dec_number(p, s, sp, "cost_weight", false, -DBL_MAX, DBL_MAX, 0, &w) && ok;
+  ok = ng_dec_number(p, s, sp, "cost_weight", false, -NG_API_MAX_COST_WEIGHT,
+                     NG_API_MAX_COST_WEIGHT, 0, &w) &&
+       ok;
   *attackable = -1;
   if (json_object_get(s, "attackable")) {
     bool a = false;

@@ -41,6 +41,10 @@ long ng_api_state_index(const ng_descriptor *d, const char *name);
  * 0.3 s here (2.4 s at 1024), so this bound keeps every request within its time limit plus that. */
 #define NG_API_MAX_STATES 512
 
+/* Largest |cost_weight| of a descriptor state, the same bound as |game.attack_magnitude|: with
+ * both at it a stable model's damages stay far inside a double over any allowed window. */
+#define NG_API_MAX_COST_WEIGHT 1e12
+
 /* {states: [{name, subsystem, infrastructure, cost_weight, attackable}], E: [...], A: [[...]]}:
  * the descriptor input format, so the answer decodes back to the same model. New reference, NULL
  * on allocation failure. Non-finite numbers (never in a validated model) encode as null. */

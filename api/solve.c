@@ -3,6 +3,7 @@
 
 #include <float.h>
 #include <limits.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -276,6 +277,33 @@ static bool check_game(ng_problem *p, solve_ctx *c) {
   return ok;
 }
 
+/* Adds the 422 of a game whose damages overflow a double. Damages grow like e^(a T) for a model
+ * with spectral abscissa a > 0 and scale with the cost weights and attack magnitudes; past
+ * DBL_MAX they are inf or NaN and no comparison between strategies means anything (the LP would
+ * answer a meaningless value), so the game is refused at the window. */
+static void add_overflow(ng_problem *p, const solve_ctx *c) {
+  ng_problem_add(p, 422, "/game/window_s",
+                 "the damages are not finite: an attack's cost deviation over window_s = %g s "
+                 "overflows a double (an unstable model, spectral abscissa %g, over a long window, "
+                 "or very large cost weights or attack magnitudes); shorten window_s or rescale "
+                 "the model",
+                 c->gp.window_s, c->m.spectral_abscissa);
+}
+
+/* True when every damage of the table (and of the equal allocation) is finite; the joint impact
+ * has no table and is checked on the solution's bounds instead. */
+static bool damage_finite(const ng_game *g) {
+  if (g->damage)
+    for (size_t k = 0; k < g->n_targets * g->n_levels; k++)
+      if (!isfinite(g->damage[k]))
+        return false;
+  if (g->equal_damage)
+    for (size_t k = 0; k < g->n_targets; k++)
+      if (!isfinite(g->equal_damage[k]))
+        return false;
+  return true;
+}
+
 /* Adds member key = v to obj; false on failure or v NULL (v is released either way). */
 static bool put(json_t *obj, const char *key, json_t *v) {
   return v && json_object_set_new(obj, key, v) == 0;
@@ -415,8 +443,16 @@ json_t *ng_api_solve_request(ng_problem *p, json_t *request, const ng_api_config
     ng_problem_from_error(p, &err, err.code == NG_ETIMEOUT ? "" : "/game");
     goto done;
   }
+  if (!damage_finite(&c.g)) {
+    add_overflow(p, &c);
+    goto done;
+  }
   if (ng_solve(&c.g, &c.sp, &c.s, &err) != NG_OK) {
     ng_problem_from_error(p, &err, "");
+    goto done;
+  }
+  if (!isfinite(c.s.value) || !isfinite(c.s.lower) || !isfinite(c.s.upper)) {
+    add_overflow(p, &c);
     goto done;
   }
   answer = encode_answer(p, &c);
