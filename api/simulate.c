@@ -16,6 +16,8 @@
 #define NG_SIMULATE_MAX_SAMPLES 100000
 /* Samples when neither step_s nor samples is given. */
 #define NG_SIMULATE_DEFAULT_SAMPLES 501
+/* Largest |attack magnitude|, as for game.attack_magnitude of /v1/solve. */
+#define NG_SIMULATE_MAX_MAGNITUDE 1e12
 /* Times evaluated per ng_response_sample call (bounds the work buffer to CHUNK * n doubles). */
 #define NG_SIMULATE_CHUNK 1024
 
@@ -126,8 +128,14 @@ void ng_api_simulate(json_t *request, const ng_api_config *cfg, ng_api_response 
   ok = ng_dec_number(&p, attack, "/attack", "start_s", false, 0, 1e6, 0, &start_s);
   ok = ng_dec_number(&p, attack, "/attack", "end_s", false, 0, 1e6, horizon_s, &end_s) && ok;
   if (ok && end_s < start_s) {
-    ng_problem_add(&p, 422, "/attack/end_s", "must not be before start_s (%g), got %g", start_s,
-                   end_s);
+    /* Point at the member given: end_s, or start_s when end_s defaults to the horizon. */
+    if (json_object_get(attack, "end_s"))
+      ng_problem_add(&p, 422, "/attack/end_s", "must not be before start_s (%g), got %g", start_s,
+                     end_s);
+    else
+      ng_problem_add(&p, 422, "/attack/start_s",
+                     "must not be after end_s, which defaults to horizon_s (%g), got %g", end_s,
+                     start_s);
     ok = false;
   }
   if (json_object_get(request, "step_s") && json_object_get(request, "samples")) {
@@ -172,7 +180,8 @@ void ng_api_simulate(json_t *request, const ng_api_config *cfg, ng_api_response 
   }
   json_t *mags = NULL;
   double magnitude = 1;
-  if (!ng_dec_number(&p, attack, "/attack", "magnitude", false, -DBL_MAX, DBL_MAX, 1, &magnitude) ||
+  if (!ng_dec_number(&p, attack, "/attack", "magnitude", false, -NG_SIMULATE_MAX_MAGNITUDE,
+                     NG_SIMULATE_MAX_MAGNITUDE, 1, &magnitude) ||
       !ng_dec_array(&p, attack, "/attack", "magnitudes", false, n_att, n_att, &mags))
     goto fail;
   for (size_t i = 0; i < n_att; i++) {
@@ -186,6 +195,11 @@ void ng_api_simulate(json_t *request, const ng_api_config *cfg, ng_api_response 
         goto fail;
       }
       v = json_number_value(e);
+      if (!(fabs(v) <= NG_SIMULATE_MAX_MAGNITUDE)) {
+        ng_problem_add(&p, 422, ip, "must be between %g and %g, got %.17g",
+                       -NG_SIMULATE_MAX_MAGNITUDE, NG_SIMULATE_MAX_MAGNITUDE, v);
+        goto fail;
+      }
     }
     u[att[i]] = v;
   }
@@ -235,7 +249,20 @@ void ng_api_simulate(json_t *request, const ng_api_config *cfg, ng_api_response 
     memcpy(t, times + k0, len * sizeof *t);
     ng_error err;
     ng_error_init(&err);
-    if (ng_response_sample(&m, u, start_s, end_s, t, len, x, &err) != NG_OK) {
+    int rc = ng_response_sample(&m, u, start_s, end_s, t, len, x, &err);
+    bool finite = rc == NG_OK;
+    for (size_t k = 0; finite && k < len * n; k++)
+      finite = isfinite(x[k]);
+    if (rc == NG_ENUMERIC || rc == NG_EINVAL || (rc == NG_OK && !finite)) {
+      /* With validated inputs this is the response itself overflowing: an unstable model grows
+       * like e^(a t) and passes DBL_MAX within the horizon. */
+      ng_problem_add(&p, 422, "/horizon_s",
+                     "the response is not finite within horizon_s = %g s (spectral abscissa %g: "
+                     "it grows beyond a double); shorten horizon_s or the attack%s%s",
+                     horizon_s, m.spectral_abscissa, err.message[0] ? ": " : "", err.message);
+      goto fail;
+    }
+    if (rc != NG_OK) {
       ng_problem_from_error(&p, &err, "");
       goto fail;
     }
@@ -245,6 +272,13 @@ void ng_api_simulate(json_t *request, const ng_api_config *cfg, ng_api_response 
       for (size_t i = 0; i < n; i++) {
         c += d.states[i].cost_weight * xk[i];
         ca += d.states[i].cost_weight * fabs(xk[i]);
+      }
+      if (!isfinite(ca)) {
+        ng_problem_add(&p, 422, "/horizon_s",
+                       "the cost deviation is not finite at t = %g s (cost weights times the "
+                       "response overflow a double); shorten horizon_s or the attack",
+                       t[k]);
+        goto fail;
       }
       cost[k0 + k] = c;
       cost_abs[k0 + k] = ca;
@@ -260,8 +294,21 @@ void ng_api_simulate(json_t *request, const ng_api_config *cfg, ng_api_response 
   if (enc && info.nominal_cost > 0) {
     double *pct = malloc(nt * sizeof *pct);
     enc = pct != NULL;
-    for (size_t k = 0; enc && k < nt; k++)
+    bool pct_finite = true;
+    for (size_t k = 0; enc && k < nt; k++) {
       pct[k] = 100 * cost[k] / info.nominal_cost;
+      pct_finite = pct_finite && isfinite(pct[k]);
+    }
+    if (enc && !pct_finite) {
+      char np[NG_POINTER_MAX + 16];
+      ng_ptr_key(np, sizeof np, info.source, "nominal_cost");
+      ng_problem_add(&p, 422, np,
+                     "the cost deviation in percent of nominal_cost (%g) overflows a double; "
+                     "give a larger nominal_cost",
+                     info.nominal_cost);
+      free(pct);
+      goto fail;
+    }
     enc = enc && put_series(body, "cost_deviation_percent", pct, nt) &&
           json_object_set_new(body, "nominal_cost", json_real(info.nominal_cost)) == 0;
     free(pct);
