@@ -6,26 +6,18 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
-#include <time.h>
 
 #include "compact.h"
+#include "enumerate.h"
 #include "game.h"
 #include "oracle.h"
+#include "rng.h"
 #include "solve.h"
 
 static uint64_t rng_state = 0x2545F4914F6CDD1Dull;
 
 static double uniform01(void) {
-  rng_state ^= rng_state << 13;
-  rng_state ^= rng_state >> 7;
-  rng_state ^= rng_state << 17;
-  return (double)(rng_state >> 11) / 9007199254740992.0;
-}
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+  return ng_test_xorshift_uniform(&rng_state);
 }
 
 /* A synthetic game: N subsystems of `per` targets each, D_j(T/m) = a_j (1 - exp(-b_j T/m)) with
@@ -76,17 +68,6 @@ static void free_instance(instance *in) {
   free(in->damage);
 }
 
-static void free_solution(ng_solution *s) {
-  free(s->attack_size);
-  free(s->attack_set);
-  free(s->attack_prob);
-  free(s->marginal);
-  free(s->alloc);
-  free(s->alloc_prob);
-  free(s->expected_connections);
-  memset(s, 0, sizeof *s);
-}
-
 /* The certificate from the decomposed mixtures (not the solver's own bounds): marginals rebuilt
  * from the attack sets, then both exact oracles. */
 static double recertify(const ng_game *g, const ng_solution *s, double *lo, double *hi) {
@@ -122,7 +103,7 @@ static int run(const char *name, size_t N, size_t per, size_t K, long B, long q,
   p.time_limit_s = 60.0;
   ng_solution s;
   ng_error err;
-  double t0 = now_s();
+  double t0 = ng_clock_s();
   for (int r = 0; r < reps; r++) {
     ng_error_init(&err);
     if (ng_compact_solve(&in.g, &p, &s, &err) != NG_OK) {
@@ -131,9 +112,9 @@ static int run(const char *name, size_t N, size_t per, size_t K, long B, long q,
       return 1;
     }
     if (r + 1 < reps)
-      free_solution(&s);
+      ng_solution_free(&s);
   }
-  double per_solve_s = (now_s() - t0) / reps;
+  double per_solve_s = (ng_clock_s() - t0) / reps;
   double lo = NAN, hi = NAN, cert = recertify(&in.g, &s, &lo, &hi);
   struct rusage ru;
   getrusage(RUSAGE_SELF, &ru);
@@ -145,7 +126,7 @@ static int run(const char *name, size_t N, size_t per, size_t K, long B, long q,
          s.value, s.gap, cert, lo, hi);
   printf("  support: %zu allocations, %zu attack sets; ru_maxrss %ld KiB\n", s.n_allocs,
          s.n_attacks, ru.ru_maxrss);
-  free_solution(&s);
+  ng_solution_free(&s);
   free_instance(&in);
   return 0;
 }

@@ -4,11 +4,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "damage.h"
+#include "enumerate.h"
 #include "model.h"
 #include "response.h"
+#include "rng.h"
 
 #define NGEN 4
 #define NBUS 6
@@ -19,16 +20,7 @@ static uint64_t rng = 0x9e3779b97f4a7c15ULL;
 
 /* Uniform in [lo, hi) from a fixed-seed xorshift. */
 static double uni(double lo, double hi) {
-  rng ^= rng << 13;
-  rng ^= rng >> 7;
-  rng ^= rng << 17;
-  return lo + (hi - lo) * (double)(rng >> 11) / 9007199254740992.0;
-}
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+  return lo + (hi - lo) * ng_test_xorshift_uniform(&rng);
 }
 
 static int cmp_double(const void *a, const void *b) {
@@ -135,21 +127,21 @@ int main(void) {
   ng_error err;
   ng_error_init(&err);
   build(&d);
-  double t0 = now_s();
+  double t0 = ng_clock_s();
   if (ng_model_init(&m, &d, &err) != NG_OK) {
     fprintf(stderr, "model: %s\n", err.message);
     return 1;
   }
-  double t_model = now_s() - t0;
+  double t_model = ng_clock_s() - t0;
   printf("model: %zu states (%zu differential, %zu algebraic), spectral abscissa %.4f, %s, "
          "first init %.1f us\n",
          m.n, m.nd, m.na, m.spectral_abscissa, m.stable ? "stable" : "unstable", 1e6 * t_model);
   double times_init[REPS];
   for (int r = 0; r < REPS; r++) {
     ng_model m2;
-    t0 = now_s();
+    t0 = ng_clock_s();
     ng_model_init(&m2, &d, NULL);
-    times_init[r] = now_s() - t0;
+    times_init[r] = ng_clock_s() - t0;
     ng_model_free(&m2);
   }
   printf("model init (validation, reduction, eigenvalues): median %.3f ms\n",
@@ -174,13 +166,13 @@ int main(void) {
                 {"signed,    tau = 5/m s, m = 1..7", NG_IMPACT_SIGNED, taus_paper}};
   for (int c = 0; c < 3; c++) {
     for (int r = 0; r < REPS; r++) {
-      t0 = now_s();
+      t0 = ng_clock_s();
       if (ng_damage_table(&m, cases[c].impact, states, mag, 12, cases[c].taus, 7, out, &err) !=
           NG_OK) {
         fprintf(stderr, "table: %s\n", err.message);
         return 1;
       }
-      times[r] = now_s() - t0;
+      times[r] = ng_clock_s() - t0;
     }
     printf("damage table 12 states x 7 taus, %s: median %.3f ms (D_0(5 s) = %.10g)\n",
            cases[c].name, 1e3 * median(times, REPS), out[0]);
@@ -188,12 +180,12 @@ int main(void) {
   size_t js[5] = {m.diff[1], m.diff[3], m.diff[8], m.diff[9], m.diff[11]};
   double jm[5] = {1, -1, 1, 1, 1}, jt[5] = {5.0 / 3, 5.0 / 7, 1.0, 5.0 / 2, 5.0 / 6}, val = 0.0;
   for (int r = 0; r < REPS; r++) {
-    t0 = now_s();
+    t0 = ng_clock_s();
     if (ng_damage_joint(&m, js, jm, jt, 5, 5.0, &val, &err) != NG_OK) {
       fprintf(stderr, "joint: %s\n", err.message);
       return 1;
     }
-    times[r] = now_s() - t0;
+    times[r] = ng_clock_s() - t0;
   }
   printf("joint damage, 5 attacked states, window 5 s: median %.3f ms (value %.10g)\n",
          1e3 * median(times, REPS), val);
@@ -213,13 +205,13 @@ int main(void) {
   for (size_t k = 0; k < NS; k++)
     ts[k] = 10.0 * (double)k / (NS - 1);
   u[m.diff[0]] = 1.0;
-  t0 = now_s();
+  t0 = ng_clock_s();
   if (ng_response_sample(&m, u, 1.0, 4.0, ts, NS, xs, &err) != NG_OK) {
     fprintf(stderr, "response: %s\n", err.message);
     return 1;
   }
-  double t_resp = now_s() - t0, worst = 0.0, scale = 0.0;
-  t0 = now_s();
+  double t_resp = ng_clock_s() - t0, worst = 0.0, scale = 0.0;
+  t0 = ng_clock_s();
   for (size_t k = 0; k < NS; k += 100) {
     ng_response_sample(&m, u, 1.0, 4.0, &ts[k], 1, x1, NULL);
     for (size_t i = 0; i < m.n; i++) {
@@ -227,7 +219,7 @@ int main(void) {
       scale = fmax(scale, fabs(x1[i]));
     }
   }
-  double t_single = (now_s() - t0) * 100.0;
+  double t_single = (ng_clock_s() - t0) * 100.0;
   printf("response, %d uniform samples: %.1f ms (sample by sample: about %.0f ms); max difference "
          "%.1e of the response\n",
          NS, 1e3 * t_resp, 1e3 * t_single, worst / scale);

@@ -2,20 +2,14 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
 
+#include "enumerate.h"
 #include "lp.h"
 
 #define TARGETS 12
 #define SUBSYSTEMS 6
 #define MAX_ATTACKED 5
 #define CONNECTIONS 12
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* Damage of target t when its subsystem has m connections (detection after T/m, T = 1). */
 static double damage(int t, long m) {
@@ -81,9 +75,9 @@ static void bench_security(int presolve) {
   for (int rep = 0; rep < 5; rep++) {
     ng_error err;
     ng_error_init(&err);
-    double t0 = now_s();
+    double t0 = ng_clock_s();
     int rc = ng_lp_matrix_game(P, (size_t)n_sets, (size_t)n_allocs, &p, &s, &err);
-    double dt = now_s() - t0;
+    double dt = ng_clock_s() - t0;
     if (rc != NG_OK) {
       fprintf(stderr, "solve failed: %s\n", err.message);
       exit(1);
@@ -124,9 +118,9 @@ static void bench_random_dense(void) {
   ng_matrix_solution s;
   ng_error err;
   ng_error_init(&err);
-  double t0 = now_s();
+  double t0 = ng_clock_s();
   int rc = ng_lp_matrix_game(P, m, n, &p, &s, &err);
-  double dt = now_s() - t0;
+  double dt = ng_clock_s() - t0;
   if (rc != NG_OK) {
     printf("random dense %zu x %zu: %s after %.1f ms\n", m, n, err.message, 1e3 * dt);
   } else {
@@ -144,7 +138,7 @@ static void bench_small(void) {
   ng_lp_params p;
   ng_lp_params_init(&p);
   double worst_gap = 0.0;
-  double t0 = now_s();
+  double t0 = ng_clock_s();
   for (int g = 0; g < GAMES; g++) {
     for (int k = 0; k < 9; k++) {
       seed = seed * 1103515245u + 12345u;
@@ -161,7 +155,7 @@ static void bench_small(void) {
       worst_gap = s.gap;
     ng_matrix_solution_free(&s);
   }
-  double dt = now_s() - t0;
+  double dt = ng_clock_s() - t0;
   printf("random 3x3 games: %.2f us per solve (%d games), worst gap %.2e\n", 1e6 * dt / GAMES,
          GAMES, worst_gap);
 }

@@ -15,12 +15,8 @@
 #include "game.h"
 #include "lp.h"
 #include "model.h"
+#include "rng.h"
 #include "solve.h"
-
-static double uniform(uint64_t *s) {
-  *s = *s * 6364136223846793005ull + 1442695040888963407ull;
-  return (double)(*s >> 11) / 9007199254740992.0;
-}
 
 /* A random stable system: N subsystems of per states (the first third power), all differential
  * and attackable, A = -diag(1 + u) + coupling of row sum < 0.9 (Gershgorin-stable); cost weights
@@ -43,11 +39,12 @@ static int random_model(ng_descriptor *d, ng_model *m, size_t N, size_t per, uin
     snprintf(s->name, NG_NAME_MAX, "x%zu", i);
     s->subsystem = i / per;
     s->infra = d->subsystems[s->subsystem].infra;
-    s->cost_weight = (s->infra == NG_INFRA_POWER ? 1.0 : 0.3) * (0.5 + uniform(&seed));
+    s->cost_weight = (s->infra == NG_INFRA_POWER ? 1.0 : 0.3) * (0.5 + ng_test_lcg_uniform(&seed));
     s->attackable = true;
-    d->E[i] = 0.5 + uniform(&seed);
+    d->E[i] = 0.5 + ng_test_lcg_uniform(&seed);
     for (size_t j = 0; j < n; j++)
-      d->A[i * n + j] = i == j ? -(1.0 + uniform(&seed)) : coupling * (2.0 * uniform(&seed) - 1.0);
+      d->A[i * n + j] = i == j ? -(1.0 + ng_test_lcg_uniform(&seed))
+                               : coupling * (2.0 * ng_test_lcg_uniform(&seed) - 1.0);
   }
   if (ng_model_init(m, d, &err) != NG_OK) {
     fprintf(stderr, "model: %s\n", err.message);

@@ -14,52 +14,10 @@
 #include "damage.h"
 #include "descriptor.h"
 #include "enumerate.h"
+#include "fixtures.h"
 #include "game.h"
 #include "model.h"
 #include "solve.h"
-
-static double uniform(uint64_t *s) {
-  *s = *s * 6364136223846793005ull + 1442695040888963407ull;
-  return (double)(*s >> 11) / 9007199254740992.0;
-}
-
-/* Paper-sized random system: 12 differential attackable states, two per subsystem (subsystems
- * 0-1 power, 2-3 gas, 4-5 water), plus 2 algebraic power states. A_dd = -diag(1 + u) + 0.05
- * coupling (Gershgorin: stable), A_aa = -2 I; cost weights on the power states. */
-typedef struct fixture {
-  ng_descriptor d;
-  ng_model m;
-} fixture;
-
-static void random_model(fixture *f, uint64_t seed) {
-  ng_error err;
-  ng_error_init(&err);
-  size_t n = 14, nd = 12;
-  assert_int_equal(ng_descriptor_alloc(&f->d, n, 6, &err), NG_OK);
-  for (size_t i = 0; i < 6; i++) {
-    snprintf(f->d.subsystems[i].name, NG_NAME_MAX, "sub%zu", i);
-    f->d.subsystems[i].infra = i < 2 ? NG_INFRA_POWER : i < 4 ? NG_INFRA_GAS : NG_INFRA_WATER;
-  }
-  for (size_t i = 0; i < n; i++) {
-    ng_state *s = &f->d.states[i];
-    snprintf(s->name, NG_NAME_MAX, "x%zu", i);
-    s->subsystem = i < nd ? i / 2 : i - nd;
-    s->infra = f->d.subsystems[s->subsystem].infra;
-    s->cost_weight = s->infra == NG_INFRA_POWER ? 0.5 + uniform(&seed) : 0.0;
-    s->attackable = i < nd;
-    f->d.E[i] = i < nd ? 0.5 + uniform(&seed) : 0.0;
-    for (size_t j = 0; j < n; j++)
-      f->d.A[i * n + j] =
-          i == j ? (i < nd ? -(1.0 + uniform(&seed)) : -2.0) : 0.05 * (2.0 * uniform(&seed) - 1.0);
-  }
-  assert_int_equal(ng_model_init(&f->m, &f->d, &err), NG_OK);
-  assert_true(f->m.stable);
-}
-
-static void fixture_free(fixture *f) {
-  ng_model_free(&f->m);
-  ng_descriptor_free(&f->d);
-}
 
 static void solve_exact(const ng_game *g, ng_solution *s) {
   ng_solver_params p;
@@ -72,8 +30,8 @@ static void solve_exact(const ng_game *g, ng_solution *s) {
 
 static void test_equal_allocation_best_response_beats_equilibrium_mixture(void **state) {
   (void)state;
-  fixture f;
-  random_model(&f, 7);
+  ng_test_model f;
+  ng_test_model_random(&f, 7);
   ng_game_params gp;
   ng_game_params_init(&gp); /* K = 5, B = 12, 6 subsystems: equal allocation m = 2 is legal */
   ng_game g;
@@ -113,13 +71,13 @@ static void test_equal_allocation_best_response_beats_equilibrium_mixture(void *
   ng_attack_list_free(&rows);
   ng_solution_free(&s);
   ng_game_free(&g);
-  fixture_free(&f);
+  ng_test_model_free(&f);
 }
 
 static void test_unrounded_equal_allocation_lies_between_neighbouring_levels(void **state) {
   (void)state;
-  fixture f;
-  random_model(&f, 8);
+  ng_test_model f;
+  ng_test_model_random(&f, 8);
   ng_game_params gp;
   ng_game_params_init(&gp);
   gp.connections = 9; /* m = 1.5 per subsystem: tau = 10/3 s, between m = 1 and m = 2 */
@@ -153,13 +111,13 @@ static void test_unrounded_equal_allocation_lies_between_neighbouring_levels(voi
   assert_int_equal(b.best_response_size, g.K);
   ng_solution_free(&s);
   ng_game_free(&g);
-  fixture_free(&f);
+  ng_test_model_free(&f);
 }
 
 static void test_restricted_games_bound_the_full_value(void **state) {
   (void)state;
-  fixture f;
-  random_model(&f, 9);
+  ng_test_model f;
+  ng_test_model_random(&f, 9);
   ng_game_params gp;
   ng_game_params_init(&gp);
   ng_game g;
@@ -185,15 +143,15 @@ static void test_restricted_games_bound_the_full_value(void **state) {
   assert_true(v_att > 0.0);
   ng_solution_free(&s);
   ng_game_free(&g);
-  fixture_free(&f);
+  ng_test_model_free(&f);
 }
 
 /* The restricted game taken from the full game's table has exactly the value of the restricted
  * game rebuilt from the model (separable and signed impacts, both restrictions). */
 static void test_restricted_game_from_full_game_equals_rebuilt_restricted_game(void **state) {
   (void)state;
-  fixture f;
-  random_model(&f, 11);
+  ng_test_model f;
+  ng_test_model_random(&f, 11);
   for (int impact = NG_IMPACT_SEPARABLE; impact <= NG_IMPACT_SIGNED; impact++) {
     ng_game_params gp;
     ng_game_params_init(&gp);
@@ -217,7 +175,7 @@ static void test_restricted_game_from_full_game_equals_rebuilt_restricted_game(v
     }
     ng_game_free(&g);
   }
-  fixture_free(&f);
+  ng_test_model_free(&f);
 }
 
 /* The game's table holds the equal allocation's damages (tau = T N / B, here between two levels:
@@ -225,8 +183,8 @@ static void test_restricted_game_from_full_game_equals_rebuilt_restricted_game(v
  * baseline's values. */
 static void test_equal_allocation_damages_from_game_table_equal_separate_table(void **state) {
   (void)state;
-  fixture f;
-  random_model(&f, 13);
+  ng_test_model f;
+  ng_test_model_random(&f, 13);
   ng_game_params gp;
   ng_game_params_init(&gp);
   gp.connections = 15;
@@ -257,13 +215,13 @@ static void test_equal_allocation_damages_from_game_table_equal_separate_table(v
   assert_int_equal(from_table.best_response_size, separate.best_response_size);
   ng_solution_free(&s);
   ng_game_free(&g);
-  fixture_free(&f);
+  ng_test_model_free(&f);
 }
 
 static void test_joint_equal_allocation_best_response_is_the_enumerated_maximum(void **state) {
   (void)state;
-  fixture f;
-  random_model(&f, 10);
+  ng_test_model f;
+  ng_test_model_random(&f, 10);
   ng_game_params gp;
   ng_game_params_init(&gp);
   gp.impact = NG_IMPACT_JOINT;
@@ -302,7 +260,7 @@ static void test_joint_equal_allocation_best_response_is_the_enumerated_maximum(
   ng_attack_list_free(&rows);
   ng_solution_free(&s);
   ng_game_free(&g);
-  fixture_free(&f);
+  ng_test_model_free(&f);
 }
 
 int main(void) {

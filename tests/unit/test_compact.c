@@ -13,71 +13,28 @@
 #include <string.h>
 
 #include "compact.h"
+#include "fixtures.h"
 #include "game.h"
 #include "oracle.h"
 #include "solve.h"
 
 #define MAX_T 48
 #define MAX_N 12
-#define MAX_L 64
 
-/* A synthetic game with the fields the solver reads (model NULL). */
-typedef struct fixture {
-  ng_game g;
-  size_t sub[MAX_T];
-  bool defended[MAX_N];
-  double damage[MAX_T * MAX_L];
-} fixture;
+/* A synthetic game with the fields the solver reads (model NULL): targets past the first N on
+ * random subsystems, response rates b_j in [0.05, 0.55) 1/s (fixtures.h). */
+typedef ng_test_table_game fixture;
 
 static uint64_t rng_state = 0x9E3779B97F4A7C15ull;
 
 static double uniform01(void) {
-  rng_state ^= rng_state << 13;
-  rng_state ^= rng_state >> 7;
-  rng_state ^= rng_state << 17;
-  return (double)(rng_state >> 11) / 9007199254740992.0;
+  return ng_test_xorshift_uniform(&rng_state);
 }
 
-/* n targets over N subsystems (random but every subsystem used when n >= N); damage either
- * a_j (1 - exp(-b_j T/m)) (separable, decreasing in m) or of either sign without order. */
 static void make_game(fixture *f, size_t n, size_t N, long B, long q, size_t K, bool signed_table) {
-  memset(f, 0, sizeof *f);
-  ng_game *g = &f->g;
-  g->n_targets = n;
-  g->n_subsystems = N;
-  g->K = K < n ? K : n;
-  g->B = B;
-  g->q = q;
-  g->window_s = 5.0;
-  g->impact = signed_table ? NG_IMPACT_SIGNED : NG_IMPACT_SEPARABLE;
-  g->n_levels = (size_t)((B - (long)(N - 1) * q) / q);
-  assert_true(g->n_levels <= MAX_L);
-  g->target_subsystem = f->sub;
-  g->defended = f->defended;
-  g->damage = f->damage;
-  for (size_t j = 0; j < n; j++)
-    f->sub[j] = j < N ? j : (size_t)(uniform01() * (double)N);
-  for (size_t i = 0; i < N; i++)
-    f->defended[i] = true;
-  for (size_t j = 0; j < n; j++) {
-    double a = 0.5 + 2.0 * uniform01(), b = 0.05 + 0.5 * uniform01();
-    for (size_t l = 0; l < g->n_levels; l++) {
-      double tau = g->window_s / (double)((long)(l + 1) * q);
-      f->damage[j * g->n_levels + l] =
-          signed_table ? 2.0 * uniform01() - 1.0 : a * (1.0 - exp(-b * tau));
-    }
-  }
-}
-
-static void free_solution(ng_solution *s) {
-  free(s->attack_size);
-  free(s->attack_set);
-  free(s->attack_prob);
-  free(s->marginal);
-  free(s->alloc);
-  free(s->alloc_prob);
-  free(s->expected_connections);
-  memset(s, 0, sizeof *s);
+  static const ng_test_table_recipe recipe = {
+      .rate_lo_per_s = 0.05, .rate_span_per_s = 0.5, .random_subsystems = true};
+  ng_test_table_game_make(f, &rng_state, &recipe, n, N, B, q, K, signed_table);
 }
 
 static void params(ng_solver_params *p) {
@@ -279,7 +236,7 @@ static void check_against_matrix_lp(bool signed_table, int reps) {
     assert_true(rel(lo, hi) <= 1e-9 || hi - lo <= 1e-12);
     /* A value of 0 leaves only rounding noise (1e-17) in the bounds; relative gap is then 1. */
     assert_true(s.exact || s.upper - s.lower <= 1e-15);
-    free_solution(&s);
+    ng_solution_free(&s);
     enumerated_free(&en);
   }
 }
@@ -316,7 +273,7 @@ static void test_compact_matches_matrix_lp_on_paper_sized_game(void **state) {
   certificate(&f.g, &en, &s, &lo, &hi);
   assert_true(rel(lo, hi) <= 1e-9);
   assert_true(s.iterations >= 1);
-  free_solution(&s);
+  ng_solution_free(&s);
   enumerated_free(&en);
 }
 
@@ -335,7 +292,7 @@ static void test_compact_degenerate_zero_game_certifies_value_zero(void **state)
   assert_true(s.value == 0.0 && s.lower == 0.0 && s.upper == 0.0);
   assert_true(s.exact);
   check_mixtures(&f.g, &s);
-  free_solution(&s);
+  ng_solution_free(&s);
 }
 
 /* All-negative signed damage: the attacker's best is the empty set, value 0. */
@@ -354,7 +311,7 @@ static void test_compact_all_negative_damage_gives_empty_attack(void **state) {
   assert_true(fabs(s.value) <= 1e-15);
   assert_int_equal(s.n_attacks, 1);
   assert_int_equal(s.attack_size[0], 0);
-  free_solution(&s);
+  ng_solution_free(&s);
 }
 
 /* The certificate on games too large to enumerate, from the decomposed mixtures and the exact
@@ -396,7 +353,7 @@ static void test_compact_certificate_closes_on_mid_sized_games(void **state) {
     assert_true(rel(lo, hi) <= 1e-9);
     assert_true(lo <= s.value * (1.0 + 1e-12) && hi >= s.value * (1.0 - 1e-12));
     assert_true(s.exact && s.gap <= 1e-9);
-    free_solution(&s);
+    ng_solution_free(&s);
   }
 }
 
@@ -427,7 +384,7 @@ static void check_decomposition(const double *y, size_t n, size_t K) {
   assert_true(fabs(total - 1.0) <= 1e-12);
   for (size_t j = 0; j < n; j++)
     assert_true(fabs(back[j] - y[j]) <= 1e-12);
-  free_solution(&s);
+  ng_solution_free(&s);
 }
 
 static void test_decomposition_reproduces_random_marginals(void **state) {
@@ -475,7 +432,7 @@ static void test_decomposition_of_simple_marginals_is_explicit(void **state) {
   assert_int_equal(s.attack_size[1 - big], 1);
   assert_int_equal(s.attack_set[(1 - big) * 2], 1);
   assert_true(fabs(s.attack_prob[0] - 0.5) <= 1e-15);
-  free_solution(&s);
+  ng_solution_free(&s);
 }
 
 static void test_decomposition_rejects_marginals_outside_the_polytope(void **state) {

@@ -12,42 +12,9 @@
 
 #include "enumerate.h"
 #include "fictplay.h"
+#include "fixtures.h"
 #include "game.h"
 #include "solve.h"
-
-static double uniform(uint64_t *s) {
-  *s = *s * 6364136223846793005ull + 1442695040888963407ull;
-  return (double)(*s >> 11) / 9007199254740992.0;
-}
-
-/* A separable game without a model: damage w_j (1 - exp(-r_j T / m)), m = l + 1 connections. */
-static void synthetic_game(ng_game *g, size_t n, size_t N, size_t K, long B, uint64_t seed) {
-  memset(g, 0, sizeof *g);
-  g->n_targets = n;
-  g->n_subsystems = N;
-  g->K = K < n ? K : n;
-  g->B = B;
-  g->q = 1;
-  g->window_s = 5.0;
-  g->impact = NG_IMPACT_SEPARABLE;
-  g->n_levels = (size_t)B - (N - 1);
-  g->target_state = calloc(n, sizeof *g->target_state);
-  g->target_subsystem = calloc(n, sizeof *g->target_subsystem);
-  g->magnitude = calloc(n, sizeof *g->magnitude);
-  g->defended = calloc(N, sizeof *g->defended);
-  g->damage = calloc(n * g->n_levels, sizeof *g->damage);
-  assert_non_null(g->damage);
-  for (size_t j = 0; j < n; j++) {
-    g->target_state[j] = j;
-    g->target_subsystem[j] = j % N;
-    g->magnitude[j] = 1.0;
-    double w = 0.2 + uniform(&seed), r = 0.3 + uniform(&seed);
-    for (size_t l = 0; l < g->n_levels; l++)
-      g->damage[j * g->n_levels + l] = w * (1.0 - exp(-r * 5.0 / (double)(l + 1)));
-  }
-  for (size_t i = 0; i < N; i++)
-    g->defended[i] = true;
-}
 
 static double lp_value(const ng_game *g) {
   ng_solver_params p;
@@ -66,7 +33,7 @@ static double lp_value(const ng_game *g) {
 static void test_implicit_bounds_bracket_lp_value_and_narrow(void **state) {
   (void)state;
   ng_game g;
-  synthetic_game(&g, 12, 6, 5, 12, 3);
+  ng_test_synthetic_game(&g, 12, 6, 5, 12, NG_IMPACT_SEPARABLE, 3);
   double v = lp_value(&g), eps = 1e-12 * fabs(v);
   long iters[3] = {100, 1000, 10000};
   double gaps[3];
@@ -107,7 +74,7 @@ static void test_implicit_bounds_bracket_lp_value_and_narrow(void **state) {
 static void test_matrix_bounds_bracket_lp_value_and_narrow(void **state) {
   (void)state;
   ng_game g;
-  synthetic_game(&g, 9, 3, 3, 8, 5);
+  ng_test_synthetic_game(&g, 9, 3, 3, 8, NG_IMPACT_SEPARABLE, 5);
   double v = lp_value(&g), eps = 1e-12 * fabs(v);
   ng_payoff_matrix pm;
   ng_error err;
@@ -139,7 +106,7 @@ static void test_saddle_point_game_is_exact_by_fictitious_play(void **state) {
   /* One subsystem and B = q: a single allocation, so the attacker's top-K set is a saddle point
    * and the value is the sum of the K largest damages. */
   ng_game g;
-  synthetic_game(&g, 7, 1, 3, 1, 7);
+  ng_test_synthetic_game(&g, 7, 1, 3, 1, NG_IMPACT_SEPARABLE, 7);
   double d[7];
   for (size_t j = 0; j < 7; j++)
     d[j] = g.damage[j];
@@ -170,7 +137,7 @@ static void test_saddle_point_game_is_exact_by_fictitious_play(void **state) {
 static void test_fictitious_play_is_inexact_until_its_gap_meets_the_tolerance(void **state) {
   (void)state;
   ng_game g;
-  synthetic_game(&g, 12, 6, 5, 12, 9);
+  ng_test_synthetic_game(&g, 12, 6, 5, 12, NG_IMPACT_SEPARABLE, 9);
   ng_solver_params p;
   ng_solver_params_init(&p);
   p.method = NG_METHOD_FICTITIOUS_PLAY;
@@ -190,7 +157,7 @@ static void test_fictitious_play_is_inexact_until_its_gap_meets_the_tolerance(vo
 static void test_time_limit_ends_the_run_with_an_answer(void **state) {
   (void)state;
   ng_game g;
-  synthetic_game(&g, 12, 6, 5, 12, 11);
+  ng_test_synthetic_game(&g, 12, 6, 5, 12, NG_IMPACT_SEPARABLE, 11);
   ng_fictplay_params p;
   ng_fictplay_params_init(&p);
   p.max_iterations = 1000000000;

@@ -11,34 +11,14 @@
 #include <cmocka.h>
 
 #include "enumerate.h"
+#include "fixtures.h"
 #include "game.h"
 
 /* A synthetic game without a model: n targets spread round-robin over N subsystems, damage
  * table D_j(level l) = w_j / (l + 1) + small noise (decreasing in the connections). */
 static void synthetic_game(ng_game *g, size_t n, size_t N, size_t K, long B, long q,
                            unsigned seed) {
-  memset(g, 0, sizeof *g);
-  g->n_targets = n;
-  g->n_subsystems = N;
-  g->K = K < n ? K : n;
-  g->B = B;
-  g->q = q;
-  g->window_s = 5.0;
-  g->impact = NG_IMPACT_SEPARABLE;
-  g->n_levels = (size_t)(B / q) - (N - 1);
-  g->target_state = calloc(n, sizeof *g->target_state);
-  g->target_subsystem = calloc(n, sizeof *g->target_subsystem);
-  g->magnitude = calloc(n, sizeof *g->magnitude);
-  g->defended = calloc(N, sizeof *g->defended);
-  assert_non_null(g->target_state);
-  assert_non_null(g->defended);
-  for (size_t j = 0; j < n; j++) {
-    g->target_state[j] = j;
-    g->target_subsystem[j] = j % N;
-    g->magnitude[j] = 1.0;
-  }
-  for (size_t i = 0; i < N; i++)
-    g->defended[i] = true;
+  ng_test_game_skeleton(g, n, N, K, B, q, NG_IMPACT_SEPARABLE);
   if (g->n_levels <= 4096) {
     g->damage = calloc(n * g->n_levels, sizeof *g->damage);
     assert_non_null(g->damage);

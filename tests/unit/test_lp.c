@@ -11,6 +11,7 @@
 #include <glpk.h>
 
 #include "lp.h"
+#include "rng.h"
 
 #define TOL 1e-9
 
@@ -175,18 +176,11 @@ static void test_lp_single_column_picks_the_largest_row(void **state) {
 
 static uint64_t rng_state = 0x9E3779B97F4A7C15ull;
 
-static double uniform(void) {
-  rng_state ^= rng_state << 13;
-  rng_state ^= rng_state >> 7;
-  rng_state ^= rng_state << 17;
-  return (double)(rng_state >> 11) / 9007199254740992.0;
-}
-
 static double *random_matrix(size_t m, size_t n, double lo, double hi) {
   double *P = malloc(m * n * sizeof *P);
   assert_non_null(P);
   for (size_t k = 0; k < m * n; k++)
-    P[k] = lo + (hi - lo) * uniform();
+    P[k] = lo + (hi - lo) * ng_test_xorshift_uniform(&rng_state);
   return P;
 }
 

@@ -11,54 +11,24 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "fixtures.h"
 #include "game.h"
 #include "oracle.h"
 
-/* A synthetic game with the fields the oracles read (model NULL). */
-typedef struct fixture {
-  ng_game g;
-  size_t sub[32];
-  bool defended[16];
-  double damage[32 * 64];
-} fixture;
+/* A synthetic game with the fields the oracles read (model NULL): targets round-robin over the
+ * subsystems, response rates b_j in [0.1, 1.1) 1/s (fixtures.h). */
+typedef ng_test_table_game fixture;
 
 static uint64_t rng_state = 88172645463325252ull;
 
 static double uniform01(void) {
-  rng_state ^= rng_state << 13;
-  rng_state ^= rng_state >> 7;
-  rng_state ^= rng_state << 17;
-  return (double)(rng_state >> 11) / 9007199254740992.0;
+  return ng_test_xorshift_uniform(&rng_state);
 }
 
-/* n targets spread round-robin over N subsystems, budget B, quantum q, K. signed_table: entries
- * of either sign with no monotonicity; otherwise D_j decreasing in m, a (1 - exp(-b T/m)). */
 static void make_game(fixture *f, size_t n, size_t N, long B, long q, size_t K, bool signed_table) {
-  memset(f, 0, sizeof *f);
-  ng_game *g = &f->g;
-  g->n_targets = n;
-  g->n_subsystems = N;
-  g->K = K;
-  g->B = B;
-  g->q = q;
-  g->window_s = 5.0;
-  g->impact = signed_table ? NG_IMPACT_SIGNED : NG_IMPACT_SEPARABLE;
-  g->n_levels = (size_t)((B - (long)(N - 1) * q) / q);
-  g->target_subsystem = f->sub;
-  g->defended = f->defended;
-  g->damage = f->damage;
-  for (size_t j = 0; j < n; j++)
-    f->sub[j] = j % N;
-  for (size_t i = 0; i < N; i++)
-    f->defended[i] = true;
-  for (size_t j = 0; j < n; j++) {
-    double a = 0.5 + 2.0 * uniform01(), b = 0.1 + uniform01();
-    for (size_t l = 0; l < g->n_levels; l++) {
-      double tau = g->window_s / (double)((long)(l + 1) * q);
-      f->damage[j * g->n_levels + l] =
-          signed_table ? 2.0 * uniform01() - 1.0 : a * (1.0 - exp(-b * tau));
-    }
-  }
+  static const ng_test_table_recipe recipe = {
+      .rate_lo_per_s = 0.1, .rate_span_per_s = 1.0, .random_subsystems = false};
+  ng_test_table_game_make(f, &rng_state, &recipe, n, N, B, q, K, signed_table);
 }
 
 static double payoff_of(const ng_game *g, const double *y, const long *alloc) {

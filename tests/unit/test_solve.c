@@ -14,87 +14,10 @@
 #include "descriptor.h"
 #include "enumerate.h"
 #include "fictplay.h"
+#include "fixtures.h"
 #include "game.h"
 #include "model.h"
 #include "solve.h"
-
-/* Deterministic uniform [0, 1) from a 64-bit LCG (independent of rand()). */
-static double uniform(uint64_t *s) {
-  *s = *s * 6364136223846793005ull + 1442695040888963407ull;
-  return (double)(*s >> 11) / 9007199254740992.0;
-}
-
-/* A synthetic game without a model: n targets round-robin over N subsystems. Separable: damage
- * w_j h_j(l) decreasing in the level; signed: some targets have negative damage. */
-static void synthetic_game(ng_game *g, size_t n, size_t N, size_t K, long B, ng_impact impact,
-                           uint64_t seed) {
-  memset(g, 0, sizeof *g);
-  g->n_targets = n;
-  g->n_subsystems = N;
-  g->K = K < n ? K : n;
-  g->B = B;
-  g->q = 1;
-  g->window_s = 5.0;
-  g->impact = impact;
-  g->n_levels = (size_t)B - (N - 1);
-  g->target_state = calloc(n, sizeof *g->target_state);
-  g->target_subsystem = calloc(n, sizeof *g->target_subsystem);
-  g->magnitude = calloc(n, sizeof *g->magnitude);
-  g->defended = calloc(N, sizeof *g->defended);
-  g->damage = calloc(n * g->n_levels, sizeof *g->damage);
-  assert_non_null(g->damage);
-  for (size_t j = 0; j < n; j++) {
-    g->target_state[j] = j;
-    g->target_subsystem[j] = j % N;
-    g->magnitude[j] = 1.0;
-  }
-  for (size_t i = 0; i < N; i++)
-    g->defended[i] = true;
-  for (size_t j = 0; j < n; j++) {
-    double w = 0.2 + uniform(&seed), rate = 0.3 + uniform(&seed);
-    double sign = impact == NG_IMPACT_SIGNED && uniform(&seed) < 0.3 ? -1.0 : 1.0;
-    for (size_t l = 0; l < g->n_levels; l++) /* 1 - exp(-rate tau), tau = T / (l + 1) */
-      g->damage[j * g->n_levels + l] = sign * w * (1.0 - exp(-rate * 5.0 / (double)(l + 1)));
-  }
-}
-
-/* Paper-sized random stable descriptor system (same recipe as test_baseline.c): 12 differential
- * attackable states, two per subsystem (0-1 power, 2-3 gas, 4-5 water), 2 algebraic power states;
- * A_dd = -diag(1 + u) + 0.05 coupling (stable by Gershgorin), A_aa = -2 I, cost on power. */
-typedef struct fixture {
-  ng_descriptor d;
-  ng_model m;
-} fixture;
-
-static void random_model(fixture *f, uint64_t seed) {
-  ng_error err;
-  ng_error_init(&err);
-  size_t n = 14, nd = 12;
-  assert_int_equal(ng_descriptor_alloc(&f->d, n, 6, &err), NG_OK);
-  for (size_t i = 0; i < 6; i++) {
-    snprintf(f->d.subsystems[i].name, NG_NAME_MAX, "sub%zu", i);
-    f->d.subsystems[i].infra = i < 2 ? NG_INFRA_POWER : i < 4 ? NG_INFRA_GAS : NG_INFRA_WATER;
-  }
-  for (size_t i = 0; i < n; i++) {
-    ng_state *s = &f->d.states[i];
-    snprintf(s->name, NG_NAME_MAX, "x%zu", i);
-    s->subsystem = i < nd ? i / 2 : i - nd;
-    s->infra = f->d.subsystems[s->subsystem].infra;
-    s->cost_weight = s->infra == NG_INFRA_POWER ? 0.5 + uniform(&seed) : 0.0;
-    s->attackable = i < nd;
-    f->d.E[i] = i < nd ? 0.5 + uniform(&seed) : 0.0;
-    for (size_t j = 0; j < n; j++)
-      f->d.A[i * n + j] =
-          i == j ? (i < nd ? -(1.0 + uniform(&seed)) : -2.0) : 0.05 * (2.0 * uniform(&seed) - 1.0);
-  }
-  assert_int_equal(ng_model_init(&f->m, &f->d, &err), NG_OK);
-  assert_true(f->m.stable);
-}
-
-static void fixture_free(fixture *f) {
-  ng_model_free(&f->m);
-  ng_descriptor_free(&f->d);
-}
 
 static double rel_diff(double a, double b) {
   return fabs(a - b) / fmax(fmax(fabs(a), fabs(b)), 1e-300);
@@ -187,7 +110,7 @@ static void test_matrix_lp_equals_compact_lp_on_random_separable_games(void **st
   for (uint64_t seed = 1; seed <= 6; seed++) {
     ng_game g;
     size_t n = 6 + (size_t)seed, N = 2 + (size_t)seed % 3, K = 1 + (size_t)seed % 4;
-    synthetic_game(&g, n, N, K, (long)(N + 5), NG_IMPACT_SEPARABLE, seed);
+    ng_test_synthetic_game(&g, n, N, K, (long)(N + 5), NG_IMPACT_SEPARABLE, seed);
     ng_solution a, b;
     solve_with(&g, NG_METHOD_MATRIX_LP, &a);
     solve_with(&g, NG_METHOD_COMPACT_LP, &b);
@@ -209,7 +132,7 @@ static void test_matrix_lp_equals_compact_lp_on_signed_games(void **state) {
   (void)state;
   for (uint64_t seed = 11; seed <= 14; seed++) {
     ng_game g;
-    synthetic_game(&g, 9, 3, 3, 8, NG_IMPACT_SIGNED, seed);
+    ng_test_synthetic_game(&g, 9, 3, 3, 8, NG_IMPACT_SIGNED, seed);
     ng_solution a, b;
     solve_with(&g, NG_METHOD_MATRIX_LP, &a);
     solve_with(&g, NG_METHOD_COMPACT_LP, &b);
@@ -228,7 +151,7 @@ static void test_matrix_lp_equals_compact_lp_on_signed_games(void **state) {
 static void test_certificates_match_the_full_matrix(void **state) {
   (void)state;
   ng_game g;
-  synthetic_game(&g, 10, 4, 3, 9, NG_IMPACT_SEPARABLE, 21);
+  ng_test_synthetic_game(&g, 10, 4, 3, 9, NG_IMPACT_SEPARABLE, 21);
   for (int m = NG_METHOD_MATRIX_LP; m <= NG_METHOD_FICTITIOUS_PLAY; m++) {
     ng_solution s;
     solve_with(&g, (ng_method)m, &s);
@@ -246,7 +169,7 @@ static void test_certificates_match_the_full_matrix(void **state) {
 static void test_degenerate_game_with_duplicate_targets_certifies(void **state) {
   (void)state;
   ng_game g;
-  synthetic_game(&g, 8, 2, 2, 6, NG_IMPACT_SEPARABLE, 31);
+  ng_test_synthetic_game(&g, 8, 2, 2, 6, NG_IMPACT_SEPARABLE, 31);
   /* Targets 0, 2, 4 identical (subsystem 0); 1 and 3 identical (subsystem 1): many equilibria. */
   for (size_t l = 0; l < g.n_levels; l++) {
     g.damage[2 * g.n_levels + l] = g.damage[4 * g.n_levels + l] = g.damage[l];
@@ -266,7 +189,7 @@ static void test_degenerate_game_with_duplicate_targets_certifies(void **state) 
 static void test_auto_uses_compact_for_separable(void **state) {
   (void)state;
   ng_game g;
-  synthetic_game(&g, 8, 3, 2, 7, NG_IMPACT_SEPARABLE, 41);
+  ng_test_synthetic_game(&g, 8, 3, 2, 7, NG_IMPACT_SEPARABLE, 41);
   ng_solution s;
   solve_with(&g, NG_METHOD_AUTO, &s);
   assert_int_equal(s.method, NG_METHOD_COMPACT_LP);
@@ -279,7 +202,7 @@ static void test_auto_uses_compact_for_separable(void **state) {
 static void test_errors_name_the_field_and_the_alternative(void **state) {
   (void)state;
   ng_game g;
-  synthetic_game(&g, 12, 6, 5, 12, NG_IMPACT_SEPARABLE, 51);
+  ng_test_synthetic_game(&g, 12, 6, 5, 12, NG_IMPACT_SEPARABLE, 51);
   ng_solver_params p;
   ng_solution s;
   ng_error err;
@@ -319,7 +242,7 @@ static void test_timed_out_lp_falls_back_to_fictitious_play(void **state) {
   /* 120 targets, 30 subsystems, K = 16, B = 300: compact-lp needs seconds, so it times out
    * after its three quarters of the 0.2 s and fictitious play answers, inexact, in the rest. */
   ng_game g;
-  synthetic_game(&g, 120, 30, 16, 300, NG_IMPACT_SEPARABLE, 61);
+  ng_test_synthetic_game(&g, 120, 30, 16, 300, NG_IMPACT_SEPARABLE, 61);
   ng_solver_params p;
   ng_solver_params_init(&p);
   p.method = NG_METHOD_COMPACT_LP;
@@ -356,8 +279,8 @@ static void test_matrix_lp_equals_compact_lp_on_random_stable_descriptor_systems
   (void)state;
   for (uint64_t seed = 1; seed <= 2; seed++) {
     for (int imp = NG_IMPACT_SEPARABLE; imp <= NG_IMPACT_SIGNED; imp++) {
-      fixture f;
-      random_model(&f, seed);
+      ng_test_model f;
+      ng_test_model_random(&f, seed);
       ng_game_params gp;
       ng_game_params_init(&gp); /* paper size: 12 targets, 6 subsystems, K = 5, B = 12, q = 1 */
       gp.impact = (ng_impact)imp;
@@ -377,14 +300,14 @@ static void test_matrix_lp_equals_compact_lp_on_random_stable_descriptor_systems
       ng_solution_free(&a);
       ng_solution_free(&b);
       ng_game_free(&g);
-      fixture_free(&f);
+      ng_test_model_free(&f);
     }
   }
 }
 
 /* A small joint game on a descriptor system: 12 targets, K = 2, B = 8 (m_i in 1..3). */
-static void joint_game(fixture *f, ng_game *g, uint64_t seed) {
-  random_model(f, seed);
+static void joint_game(ng_test_model *f, ng_game *g, uint64_t seed) {
+  ng_test_model_random(f, seed);
   ng_game_params gp;
   ng_game_params_init(&gp);
   gp.impact = NG_IMPACT_JOINT;
@@ -397,7 +320,7 @@ static void joint_game(fixture *f, ng_game *g, uint64_t seed) {
 
 static void test_joint_auto_is_matrix_lp_and_certifies_by_enumeration(void **state) {
   (void)state;
-  fixture f;
+  ng_test_model f;
   ng_game g;
   joint_game(&f, &g, 4);
   ng_solution s;
@@ -416,12 +339,12 @@ static void test_joint_auto_is_matrix_lp_and_certifies_by_enumeration(void **sta
   assert_true(fabs(mlo - lo) <= 1e-12 * fabs(lo) && fabs(mup - up) <= 1e-12 * fabs(up));
   ng_solution_free(&s);
   ng_game_free(&g);
-  fixture_free(&f);
+  ng_test_model_free(&f);
 }
 
 static void test_joint_fictitious_play_brackets_the_matrix_lp_value(void **state) {
   (void)state;
-  fixture f;
+  ng_test_model f;
   ng_game g;
   joint_game(&f, &g, 5);
   ng_solution exact;
@@ -452,15 +375,15 @@ static void test_joint_fictitious_play_brackets_the_matrix_lp_value(void **state
   check_solution_shape(&g, &s);
   ng_solution_free(&s);
   ng_game_free(&g);
-  fixture_free(&f);
+  ng_test_model_free(&f);
 }
 
 /* A deadline already past: ng_game_init stops in the damage table and ng_solve before its method,
  * both with NG_ETIMEOUT at /solver/time_limit_s, leaving empty outputs. */
 static void test_past_deadline_makes_game_init_and_solve_time_out(void **state) {
   (void)state;
-  fixture f;
-  random_model(&f, 7);
+  ng_test_model f;
+  ng_test_model_random(&f, 7);
   ng_game_params gp;
   ng_game_params_init(&gp);
   gp.deadline_s = ng_clock_s() - 1.0;
@@ -487,14 +410,14 @@ static void test_past_deadline_makes_game_init_and_solve_time_out(void **state) 
     assert_null(s.attack_prob);
   }
   ng_game_free(&g);
-  fixture_free(&f);
+  ng_test_model_free(&f);
 }
 
 /* A deadline far ahead changes nothing: the same damage table bit for bit, the same value. */
 static void test_generous_deadline_leaves_game_and_solution_unchanged(void **state) {
   (void)state;
-  fixture f;
-  random_model(&f, 8);
+  ng_test_model f;
+  ng_test_model_random(&f, 8);
   ng_game_params gp;
   ng_game_params_init(&gp);
   ng_game a, b;
@@ -515,7 +438,7 @@ static void test_generous_deadline_leaves_game_and_solution_unchanged(void **sta
   ng_solution_free(&sb);
   ng_game_free(&a);
   ng_game_free(&b);
-  fixture_free(&f);
+  ng_test_model_free(&f);
 }
 
 /* A lightly damped oscillator (omega = 2 pi) over a window of 1e7 s needs about 6e7 grid steps
@@ -563,7 +486,7 @@ static void test_window_beyond_the_step_limit_is_refused_at_window_s(void **stat
  * recomputed by enumeration (ng_solution_certify) to rounding. */
 static void test_joint_fictitious_play_stopped_by_deadline_certifies_its_mixtures(void **state) {
   (void)state;
-  fixture f;
+  ng_test_model f;
   ng_game g;
   joint_game(&f, &g, 6);
   ng_solution exact;
@@ -606,7 +529,7 @@ static void test_joint_fictitious_play_stopped_by_deadline_certifies_its_mixture
   assert_non_null(strstr(err.message, "equal-allocation baseline"));
   ng_solution_free(&exact);
   ng_game_free(&g);
-  fixture_free(&f);
+  ng_test_model_free(&f);
 }
 
 int main(void) {

@@ -1,0 +1,122 @@
+/* fixtures.c: shared unit-test fixtures: a random stable descriptor model and synthetic games. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fixtures.h"
+
+void ng_test_model_random(ng_test_model *f, uint64_t seed) {
+  ng_error err;
+  ng_error_init(&err);
+  size_t n = 14, nd = 12;
+  assert_int_equal(ng_descriptor_alloc(&f->d, n, 6, &err), NG_OK);
+  for (size_t i = 0; i < 6; i++) {
+    snprintf(f->d.subsystems[i].name, NG_NAME_MAX, "sub%zu", i);
+    f->d.subsystems[i].infra = i < 2 ? NG_INFRA_POWER : i < 4 ? NG_INFRA_GAS : NG_INFRA_WATER;
+  }
+  for (size_t i = 0; i < n; i++) {
+    ng_state *s = &f->d.states[i];
+    snprintf(s->name, NG_NAME_MAX, "x%zu", i);
+    s->subsystem = i < nd ? i / 2 : i - nd;
+    s->infra = f->d.subsystems[s->subsystem].infra;
+    s->cost_weight = s->infra == NG_INFRA_POWER ? 0.5 + ng_test_lcg_uniform(&seed) : 0.0;
+    s->attackable = i < nd;
+    f->d.E[i] = i < nd ? 0.5 + ng_test_lcg_uniform(&seed) : 0.0;
+    for (size_t j = 0; j < n; j++)
+      f->d.A[i * n + j] = i == j ? (i < nd ? -(1.0 + ng_test_lcg_uniform(&seed)) : -2.0)
+                                 : 0.05 * (2.0 * ng_test_lcg_uniform(&seed) - 1.0);
+  }
+  assert_int_equal(ng_model_init(&f->m, &f->d, &err), NG_OK);
+  assert_true(f->m.stable);
+}
+
+/* Frees what ng_test_model_random allocated. */
+void ng_test_model_free(ng_test_model *f) {
+  ng_model_free(&f->m);
+  ng_descriptor_free(&f->d);
+}
+
+void ng_test_game_skeleton(ng_game *g, size_t n, size_t N, size_t K, long B, long q,
+                           ng_impact impact) {
+  memset(g, 0, sizeof *g);
+  g->n_targets = n;
+  g->n_subsystems = N;
+  g->K = K < n ? K : n;
+  g->B = B;
+  g->q = q;
+  g->window_s = 5.0;
+  g->impact = impact;
+  g->n_levels = (size_t)(B / q) - (N - 1);
+  g->target_state = calloc(n, sizeof *g->target_state);
+  g->target_subsystem = calloc(n, sizeof *g->target_subsystem);
+  g->magnitude = calloc(n, sizeof *g->magnitude);
+  g->defended = calloc(N, sizeof *g->defended);
+  assert_non_null(g->target_state);
+  assert_non_null(g->target_subsystem);
+  assert_non_null(g->magnitude);
+  assert_non_null(g->defended);
+  for (size_t j = 0; j < n; j++) {
+    g->target_state[j] = j;
+    g->target_subsystem[j] = j % N;
+    g->magnitude[j] = 1.0;
+  }
+  for (size_t i = 0; i < N; i++)
+    g->defended[i] = true;
+}
+
+void ng_test_synthetic_game(ng_game *g, size_t n, size_t N, size_t K, long B, ng_impact impact,
+                            uint64_t seed) {
+  ng_test_game_skeleton(g, n, N, K, B, 1, impact);
+  g->damage = calloc(n * g->n_levels, sizeof *g->damage);
+  assert_non_null(g->damage);
+  for (size_t j = 0; j < n; j++) {
+    double w = 0.2 + ng_test_lcg_uniform(&seed), rate = 0.3 + ng_test_lcg_uniform(&seed);
+    double sign = impact == NG_IMPACT_SIGNED && ng_test_lcg_uniform(&seed) < 0.3 ? -1.0 : 1.0;
+    for (size_t l = 0; l < g->n_levels; l++) /* 1 - exp(-rate tau), tau = T / (l + 1) */
+      g->damage[j * g->n_levels + l] = sign * w * (1.0 - exp(-rate * 5.0 / (double)(l + 1)));
+  }
+}
+
+void ng_test_table_game_make(ng_test_table_game *f, uint64_t *rng,
+                             const ng_test_table_recipe *recipe, size_t n, size_t N, long B, long q,
+                             size_t K, bool signed_table) {
+  memset(f, 0, sizeof *f);
+  ng_game *g = &f->g;
+  g->n_targets = n;
+  g->n_subsystems = N;
+  g->K = K < n ? K : n;
+  g->B = B;
+  g->q = q;
+  g->window_s = 5.0;
+  g->impact = signed_table ? NG_IMPACT_SIGNED : NG_IMPACT_SEPARABLE;
+  g->n_levels = (size_t)((B - (long)(N - 1) * q) / q);
+  assert_true(n <= NG_TEST_TABLE_MAX_TARGETS);
+  assert_true(N <= NG_TEST_TABLE_MAX_SUBSYSTEMS);
+  assert_true(g->n_levels <= NG_TEST_TABLE_MAX_LEVELS);
+  g->target_subsystem = f->sub;
+  g->defended = f->defended;
+  g->damage = f->damage;
+  for (size_t j = 0; j < n; j++)
+    f->sub[j] = !recipe->random_subsystems ? j % N
+                : j < N                    ? j
+                                           : (size_t)(ng_test_xorshift_uniform(rng) * (double)N);
+  for (size_t i = 0; i < N; i++)
+    f->defended[i] = true;
+  for (size_t j = 0; j < n; j++) {
+    double a = 0.5 + 2.0 * ng_test_xorshift_uniform(rng);
+    double b = recipe->rate_lo_per_s + recipe->rate_span_per_s * ng_test_xorshift_uniform(rng);
+    for (size_t l = 0; l < g->n_levels; l++) {
+      double tau = g->window_s / (double)((long)(l + 1) * q);
+      f->damage[j * g->n_levels + l] =
+          signed_table ? 2.0 * ng_test_xorshift_uniform(rng) - 1.0 : a * (1.0 - exp(-b * tau));
+    }
+  }
+}
