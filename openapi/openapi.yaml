@@ -23,8 +23,8 @@ info:
       the member's pointer).
     - Counts of pure strategies are JSON numbers while they are at most 2^53 and decimal strings
       beyond.
-    - Strategies are sorted by decreasing probability, ties by name, so equal requests give equal
-      answers (apart from `solver.elapsed_ms`).
+    - Strategies are sorted by decreasing probability, ties in the solver's (deterministic) order,
+      so equal requests give equal answers (apart from `solver.elapsed_ms`).
     - Errors are `application/problem+json` (RFC 9457) with an `errors` list of JSON pointers
       (RFC 6901) into the request. Their `type` is `tag:nashgrid,2026:problem/<slug>`, the slug
       one of malformed-request, bad-request (400); unauthorized (401); not-found (404);
@@ -81,6 +81,7 @@ paths:
         '400': { $ref: '#/components/responses/BadRequest' }
         '401': { $ref: '#/components/responses/Unauthorized' }
         '413': { $ref: '#/components/responses/TooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
         '422': { $ref: '#/components/responses/Unprocessable' }
         '500': { $ref: '#/components/responses/Internal' }
         '503': { $ref: '#/components/responses/Overloaded' }
@@ -108,6 +109,7 @@ paths:
         '400': { $ref: '#/components/responses/BadRequest' }
         '401': { $ref: '#/components/responses/Unauthorized' }
         '413': { $ref: '#/components/responses/TooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
         '422': { $ref: '#/components/responses/Unprocessable' }
         '500': { $ref: '#/components/responses/Internal' }
         '503': { $ref: '#/components/responses/Overloaded' }
@@ -132,7 +134,9 @@ paths:
         '400': { $ref: '#/components/responses/BadRequest' }
         '401': { $ref: '#/components/responses/Unauthorized' }
         '413': { $ref: '#/components/responses/TooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
         '422': { $ref: '#/components/responses/Unprocessable' }
+        '500': { $ref: '#/components/responses/Internal' }
         '503': { $ref: '#/components/responses/Overloaded' }
   /v1/simulate:
     post:
@@ -154,7 +158,9 @@ paths:
         '400': { $ref: '#/components/responses/BadRequest' }
         '401': { $ref: '#/components/responses/Unauthorized' }
         '413': { $ref: '#/components/responses/TooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
         '422': { $ref: '#/components/responses/Unprocessable' }
+        '500': { $ref: '#/components/responses/Internal' }
         '503': { $ref: '#/components/responses/Overloaded' }
         '504': { $ref: '#/components/responses/Timeout' }
   /v1/sweeps:
@@ -177,7 +183,9 @@ paths:
         '400': { $ref: '#/components/responses/BadRequest' }
         '401': { $ref: '#/components/responses/Unauthorized' }
         '413': { $ref: '#/components/responses/TooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
         '422': { $ref: '#/components/responses/Unprocessable' }
+        '500': { $ref: '#/components/responses/Internal' }
         '503': { $ref: '#/components/responses/Overloaded' }
         '504': { $ref: '#/components/responses/Timeout' }
   /v1/examples:
@@ -304,6 +312,11 @@ components:
       content:
         application/problem+json:
           schema: { $ref: '#/components/schemas/Problem' }
+    UnsupportedMediaType:
+      description: A Content-Type that is not JSON (application/json, text/plain, form-urlencoded or any +json are taken).
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
     Unprocessable:
       description: Well-formed but invalid (out of range, unknown names, singular model, too large a game for the method).
       content:
@@ -384,15 +397,16 @@ components:
         states:
           type: array
           minItems: 1
+          maxItems: 512
           items:
             type: object
             required: [name, subsystem, infrastructure]
             additionalProperties: false
             properties:
-              name: { type: string, minLength: 1, maxLength: 63 }
-              subsystem: { type: string, minLength: 1, maxLength: 63 }
+              name: { type: string, minLength: 1, maxLength: 63, description: At most 63 bytes of UTF-8. }
+              subsystem: { type: string, minLength: 1, maxLength: 63, description: At most 63 bytes of UTF-8. }
               infrastructure: { $ref: '#/components/schemas/Infrastructure' }
-              cost_weight: { type: number, default: 0 }
+              cost_weight: { type: number, minimum: -1.0e+12, maximum: 1.0e+12, default: 0 }
               attackable: { type: boolean, description: 'Default: true for differential states, false for algebraic ones.' }
         E:
           type: array
@@ -579,12 +593,23 @@ components:
       type: object
       additionalProperties: false
       properties:
-        max_attacked_states: { type: integer, minimum: 1, default: 5, description: 'K: most states attacked together.' }
-        window_s: { type: number, exclusiveMinimum: 0, default: 5, description: 'T: the monitoring window.' }
-        connections: { type: integer, minimum: 1, default: 12, description: 'B: connections per window (the paper''s T M).' }
-        allocation_quantum: { type: integer, minimum: 1, default: 1, description: 'q: allocations are multiples of q, each at least q.' }
+        max_attacked_states: { type: integer, minimum: 1, maximum: 64, default: 5, description: 'K: most states attacked together (at most the attackable states when given).' }
+        window_s:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 1.0e+9
+          default: 5
+          description: 'T: the monitoring window. Damages that overflow a double over it (an unstable model over a long window) are a 422 at /game/window_s.'
+        connections: { type: integer, minimum: 1, maximum: 1000000, default: 12, description: 'B: connections per window (the paper''s T M); at least allocation_quantum per subsystem, a multiple of it.' }
+        allocation_quantum: { type: integer, minimum: 1, maximum: 1000000, default: 1, description: 'q: allocations are multiples of q, each at least q.' }
         impact: { type: string, enum: [separable, signed, joint], default: separable }
-        attack_magnitude: { type: number, exclusiveMinimum: 0, default: 1 }
+        attack_magnitude:
+          type: number
+          minimum: -1.0e+12
+          maximum: 1.0e+12
+          not: { const: 0 }
+          default: 1
+          description: 'v: added to the equation of each attacked state; any non-zero value (negative attacks push the other way).'
         attackable_states:
           type: array
           description: 'State names the attacker may target (default: the model''s attackable states).'
@@ -598,10 +623,11 @@ components:
       additionalProperties: false
       properties:
         method: { type: string, enum: [auto, matrix-lp, compact-lp, fictitious-play], default: auto }
-        tolerance: { type: number, exclusiveMinimum: 0, default: 1.0e-9, description: 'Relative gap at which fictitious play stops.' }
+        tolerance: { type: number, exclusiveMinimum: 0, maximum: 1, default: 1.0e-9, description: 'Relative gap at which fictitious play stops.' }
         time_limit_s:
           type: number
           exclusiveMinimum: 0
+          maximum: 1.0e+9
           default: 10
           description: >-
             Wall-clock limit of the whole request from its arrival, capped by the server's
@@ -611,7 +637,7 @@ components:
             longer fit are left out. In /v1/sweeps the base's limit (or the server default) bounds
             the whole sweep: each value gets an equal share of the time the earlier values left.
             The model's analysis (at most 512 states) is not interruptible and adds up to ~0.3 s.
-        max_iterations: { type: integer, minimum: 1, default: 100000 }
+        max_iterations: { type: integer, minimum: 1, maximum: 1000000000, default: 100000 }
     SolveRequest:
       type: object
       required: [network]
@@ -708,10 +734,18 @@ components:
             attack_power_only: { $ref: '#/components/schemas/RestrictedValue' }
         game:
           type: object
-          required: [attacker_strategies, defender_strategies]
+          required: [attacker_strategies, defender_strategies, targets, subsystems, levels, impact, window_s, connections, allocation_quantum, max_attacked_states]
           properties:
             attacker_strategies: { $ref: '#/components/schemas/Count' }
             defender_strategies: { $ref: '#/components/schemas/Count' }
+            targets: { type: integer, minimum: 1, description: Attackable states. }
+            subsystems: { type: integer, minimum: 1 }
+            levels: { type: integer, minimum: 1, description: 'Allocation levels per subsystem (q, 2q, ...).' }
+            impact: { type: string, enum: [separable, signed, joint] }
+            window_s: { type: number }
+            connections: { type: integer }
+            allocation_quantum: { type: integer }
+            max_attacked_states: { type: integer, minimum: 1, description: 'K as solved (the default is cut to the attackable states).' }
         solver: { $ref: '#/components/schemas/SolverReport' }
         model: { $ref: '#/components/schemas/ModelSummary' }
         diagnostics: { type: object }
@@ -809,10 +843,12 @@ components:
             properties:
               name: { type: string }
               infrastructure: { $ref: '#/components/schemas/Infrastructure' }
+        model: { $ref: '#/components/schemas/ModelSummary' }
+        nominal_cost: { type: number, exclusiveMinimum: 0 }
         diagnostics: { type: object }
     SimulateRequest:
       type: object
-      required: [network, attack]
+      required: [network, attack, horizon_s]
       additionalProperties: false
       properties:
         network: { $ref: '#/components/schemas/Network' }
@@ -822,13 +858,13 @@ components:
           additionalProperties: false
           properties:
             states: { type: array, minItems: 1, items: { type: string } }
-            magnitude: { type: number, default: 1 }
-            magnitudes: { type: array, items: { type: number } }
-            start_s: { type: number, minimum: 0, default: 0 }
-            end_s: { type: number, minimum: 0 }
-        horizon_s: { type: number, exclusiveMinimum: 0 }
-        step_s: { type: number, exclusiveMinimum: 0 }
-        samples: { type: integer, minimum: 2 }
+            magnitude: { type: number, minimum: -1.0e+12, maximum: 1.0e+12, default: 1 }
+            magnitudes: { type: array, description: One per attacked state., items: { type: number, minimum: -1.0e+12, maximum: 1.0e+12 } }
+            start_s: { type: number, minimum: 0, maximum: 1.0e+6, default: 0 }
+            end_s: { type: number, minimum: 0, maximum: 1.0e+6, description: 'Default: horizon_s.' }
+        horizon_s: { type: number, exclusiveMinimum: 0, maximum: 1.0e+6, description: 'A response that overflows a double within it is a 422 at /horizon_s.' }
+        step_s: { type: number, exclusiveMinimum: 0, maximum: 1.0e+6, description: 'At most 100000 samples; not with samples.' }
+        samples: { type: integer, minimum: 2, maximum: 100000, default: 501 }
         outputs: { type: array, items: { type: string }, description: State names whose series to return. }
     SimulateResponse:
       type: object
@@ -838,6 +874,7 @@ components:
         cost_deviation: { type: array, items: { type: number }, description: 'sum_i c_i x_i(t).' }
         cost_deviation_abs: { type: array, items: { type: number }, description: 'sum_i c_i |x_i(t)|.' }
         cost_deviation_percent: { type: array, items: { type: number } }
+        nominal_cost: { type: number, exclusiveMinimum: 0 }
         states:
           type: array
           items:
@@ -858,7 +895,7 @@ components:
           additionalProperties: false
           properties:
             field: { type: string, examples: [game.connections, game.max_attacked_states] }
-            values: { type: array, minItems: 1 }
+            values: { type: array, minItems: 1, maxItems: 64, description: 'At most the server''s sweep limit (64 by default).' }
     SweepResponse:
       type: object
       required: [field, results]
@@ -868,9 +905,11 @@ components:
           type: array
           items:
             type: object
-            required: [value, certificate]
+            required: [value_of_field, value, certificate]
             properties:
+              value_of_field: { description: The value of vary.field this entry solved. }
               value: { type: number }
+              value_percent: { type: number }
               certificate: { $ref: '#/components/schemas/Certificate' }
               baselines: { type: object }
     ExampleList:
@@ -885,6 +924,7 @@ components:
             properties:
               name: { type: string }
               description: { type: string }
+              endpoint: { type: [string, 'null'], description: 'The endpoint the example request is for; null for a network (post it as {"network": {"example": name}}).' }
     Health:
       type: object
       required: [status]
@@ -892,9 +932,9 @@ components:
         status: { type: string, enum: [ok, ready, draining] }
     Version:
       type: object
-      required: [version]
+      required: [name, version, libmicrohttpd, jansson]
       properties:
+        name: { type: string, const: nashgrid }
         version: { type: string }
-        glpk: { type: string }
+        libmicrohttpd: { type: string }
         jansson: { type: string }
-        microhttpd: { type: string }

@@ -264,7 +264,7 @@ static enum MHD_Result answer_get(request *req, const char *url) {
     return respond_json(req, 200, json_pack("{s:s}", "status", "ok"));
   case R_READYZ:
     if (atomic_load(&http->stopping)) {
-      ng_api_response resp = {503, false, json_pack("{s:s}", "status", "shutting down")};
+      ng_api_response resp = {503, false, json_pack("{s:s}", "status", "draining")};
       return respond_api(req, &resp, MHD_HTTP_HEADER_RETRY_AFTER, RETRY_AFTER_S);
     }
     return respond_json(req, 200, json_pack("{s:s}", "status", "ready"));
