@@ -5,18 +5,9 @@ import assert from 'node:assert/strict';
 import { readFileSync, readdirSync } from 'node:fs';
 import path from 'node:path';
 import { after, before, test } from 'node:test';
-import { fileURLToPath } from 'node:url';
 
-import { get, post, startDaemon } from './harness.mjs';
+import { REPO_ROOT as root, ROUTE_OF as routeOf, get, post, startDaemon } from './harness.mjs';
 
-const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
-const routeOf = {
-  solve: '/v1/solve',
-  matrix: '/v1/matrix-games/solve',
-  assemble: '/v1/models/assemble',
-  simulate: '/v1/simulate',
-  sweeps: '/v1/sweeps',
-};
 const dir = path.join(root, 'tests', 'api', 'cases');
 const refused = readdirSync(dir)
   .sort()

@@ -6,32 +6,12 @@ import assert from 'node:assert/strict';
 import net from 'node:net';
 import { test } from 'node:test';
 
-import { get, parseMetrics, post, randomMatrix, startDaemon } from './harness.mjs';
+import {
+  BIG_BODIES, CITY, MATRIX, get, metrics, post, randomMatrix, sleep, startDaemon, waitMetrics,
+} from './harness.mjs';
 
-const MATRIX = '/v1/matrix-games/solve';
-const BIG_BODIES = ['--max-body', String(8 << 20)];
 // Long enough that a solve is still running when the test acts on it (as in solve.test.mjs).
 const LONG = JSON.stringify({ payoffs: randomMatrix(380, 380, 7) });
-// The paper-sized city (separable impact) and its exact value from the compact LP.
-const CITY = { network: { example: 'city' },
-  game: { max_attacked_states: 5, window_s: 5, connections: 1200, allocation_quantum: 100 } };
-
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-
-async function metrics(d) {
-  return parseMetrics((await get(d.base, '/metrics')).text);
-}
-
-// Polls /metrics until pred(m) holds; fails after timeoutMs.
-async function waitMetrics(d, pred, what, timeoutMs = 20000) {
-  const t0 = Date.now();
-  for (;;) {
-    const m = await metrics(d);
-    if (pred(m)) return m;
-    if (Date.now() - t0 > timeoutMs) assert.fail(`timed out waiting for ${what}`);
-    await sleep(10);
-  }
-}
 
 // Opens a raw connection; resolves once connected.
 function connect(port) {

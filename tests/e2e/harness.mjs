@@ -1,16 +1,36 @@
 // harness.mjs: starts a real nashgridd on an ephemeral loopback port, reads the port from its
 // first log line, waits for /healthz, and stops it with SIGTERM (checking exit code 0, and that
 // no sanitizer report, leaks included, appeared on its stderr).
+import assert from 'node:assert/strict';
 import { spawn } from 'node:child_process';
 import { once } from 'node:events';
 import http from 'node:http';
 import https from 'node:https';
+import path from 'node:path';
 import { createInterface } from 'node:readline';
+import { fileURLToPath } from 'node:url';
 
 import { assertConforms } from './schema.mjs';
 
 export const NASHGRIDD = process.env.NASHGRIDD;
 export const NASHGRID = process.env.NASHGRID;
+// The repository root (README.md, examples/, tests/api/cases/).
+export const REPO_ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
+// The route of each endpoint named by the data-driven API cases (tests/api/cases/*.json).
+export const ROUTE_OF = Object.freeze({
+  solve: '/v1/solve',
+  matrix: '/v1/matrix-games/solve',
+  assemble: '/v1/models/assemble',
+  simulate: '/v1/simulate',
+  sweeps: '/v1/sweeps',
+});
+export const MATRIX = ROUTE_OF.matrix;
+// The daemon flag letting the long matrix solves' bodies (a few MiB) through.
+export const BIG_BODIES = Object.freeze(['--max-body', String(8 << 20)]);
+// The paper-sized city (separable impact) as a /v1/solve request's network and game.
+export const CITY = Object.freeze({ network: Object.freeze({ example: 'city' }),
+  game: Object.freeze({ max_attacked_states: 5, window_s: 5, connections: 1200,
+    allocation_quantum: 100 }) });
 
 if (!NASHGRIDD) throw new Error('set NASHGRIDD to the nashgridd binary (CTest does)');
 
@@ -194,4 +214,23 @@ export function randomMatrix(n, m, seed = 1) {
     return Math.round((s / 2 ** 32) * 1000) / 1000;
   };
   return Array.from({ length: n }, () => Array.from({ length: m }, next));
+}
+
+export const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+
+// The daemon's /metrics, parsed (parseMetrics).
+export async function metrics(d) {
+  return parseMetrics((await get(d.base, '/metrics')).text);
+}
+
+// Polls /metrics every 10 ms until pred(m) holds and resolves to m; fails the test (assert.fail
+// naming `what`) after timeoutMs.
+export async function waitMetrics(d, pred, what, timeoutMs = 20000) {
+  const t0 = Date.now();
+  for (;;) {
+    const m = await metrics(d);
+    if (pred(m)) return m;
+    if (Date.now() - t0 > timeoutMs) assert.fail(`timed out waiting for ${what}`);
+    await sleep(10);
+  }
 }

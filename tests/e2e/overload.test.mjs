@@ -4,30 +4,9 @@
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
 
-import { get, parseMetrics, post, randomMatrix, startDaemon } from './harness.mjs';
-
-const MATRIX = '/v1/matrix-games/solve';
-const BIG_BODIES = ['--max-body', String(8 << 20)];
-// The paper-sized city (separable impact) and its exact value from the compact LP.
-const CITY = { network: { example: 'city' },
-  game: { max_attacked_states: 5, window_s: 5, connections: 1200, allocation_quantum: 100 } };
-
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-
-async function metrics(d) {
-  return parseMetrics((await get(d.base, '/metrics')).text);
-}
-
-// Polls /metrics until pred(m) holds; fails after timeoutMs.
-async function waitMetrics(d, pred, what, timeoutMs = 20000) {
-  const t0 = Date.now();
-  for (;;) {
-    const m = await metrics(d);
-    if (pred(m)) return m;
-    if (Date.now() - t0 > timeoutMs) assert.fail(`timed out waiting for ${what}`);
-    await sleep(10);
-  }
-}
+import {
+  BIG_BODIES, CITY, MATRIX, get, post, randomMatrix, startDaemon, waitMetrics,
+} from './harness.mjs';
 
 test('more concurrent solves than workers: 503 with Retry-After, every request answered', async () => {
   const workers = 1;

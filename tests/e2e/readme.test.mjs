@@ -5,12 +5,10 @@ import { spawnSync } from 'node:child_process';
 import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import { after, before, test } from 'node:test';
-import { fileURLToPath } from 'node:url';
 
-import { startDaemon } from './harness.mjs';
+import { REPO_ROOT as root, startDaemon } from './harness.mjs';
 import { checkAnswer } from './schema.mjs';
 
-const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
 const lines = readFileSync(path.join(root, 'README.md'), 'utf8')
   .split('\n')
   .filter((l) => l.startsWith('curl -s localhost:8080/'));

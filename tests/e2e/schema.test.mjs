@@ -4,18 +4,9 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync, readdirSync } from 'node:fs';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
 
+import { REPO_ROOT as root, ROUTE_OF as routeOf } from './harness.mjs';
 import { checkAnswer, checkRequest } from './schema.mjs';
-
-const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
-const routeOf = {
-  solve: '/v1/solve',
-  matrix: '/v1/matrix-games/solve',
-  assemble: '/v1/models/assemble',
-  simulate: '/v1/simulate',
-  sweeps: '/v1/sweeps',
-};
 
 test('a conforming matrix-game answer passes and broken ones are caught', () => {
   const good = {

@@ -5,12 +5,12 @@ import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
 import { test } from 'node:test';
 
-import { NASHGRID, get, parseMetrics, post, randomMatrix, startDaemon } from './harness.mjs';
+import {
+  BIG_BODIES, MATRIX, NASHGRID, get, parseMetrics, post, randomMatrix, startDaemon,
+} from './harness.mjs';
 
-const MATRIX = '/v1/matrix-games/solve';
 // Large enough that one solve takes a good fraction of a second on this machine.
 const LONG = { payoffs: randomMatrix(380, 380, 7) };
-const BIG_BODIES = ['--max-body', String(8 << 20)];
 
 // The probabilities of a strategy, whether encoded as numbers or as {probability} objects.
 function probs(strategy) {
