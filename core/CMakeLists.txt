@@ -1,5 +1,5 @@
 # ng_core: the mathematics. No JSON, no HTTP, no printing.
-add_library(ng_core STATIC error.c descriptor.c gap.c)
+add_library(ng_core STATIC error.c descriptor.c gap.c clock.c)
 # Each area lists its own sources explicitly in its fragment.
 include(numerics.cmake)
 include(game.cmake)

@@ -9,8 +9,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "clock.h"
 #include "oracle.h"
 
 /* Column generation stops once the relative gap between the defender mixture's best-response
@@ -28,12 +28,6 @@
 #define CG_TOL_DJ_MIN 1e-15
 /* Marginals may exceed their bounds by this much (LP rounding) and are then clamped. */
 #define MARGINAL_SLACK 1e-9
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* ---- attacker decomposition ---------------------------------------------------------------- */
 
@@ -395,10 +389,7 @@ static int check_game(const ng_game *g, ng_error *err) {
     if (g->target_subsystem[j] >= g->n_subsystems)
       return ng_error_set(err, NG_EINVAL, "", "target %zu names subsystem %zu of %zu", j,
                           g->target_subsystem[j], g->n_subsystems);
-  for (size_t k = 0; k < g->n_targets * g->n_levels; k++)
-    if (!isfinite(g->damage[k]))
-      return ng_error_set(err, NG_ENUMERIC, "", "damage entry %zu is not finite", k);
-  return NG_OK;
+  return ng_game_check_table(g, err);
 }
 
 /* Column generation (DESIGN 2.4, issue 3). The master is the defender's LP restricted to a set of
@@ -414,10 +405,11 @@ static int check_game(const ng_game *g, ng_error *err) {
  * (measured: at most 1.5e-12 relative on 400 random games). Finite: there are finitely many
  * allocations and a column never enters twice. s->iterations counts master solves.
  * Errors: NG_EUNSUPPORTED (joint impact, pointer "/solver/method"), NG_EINVAL (empty game),
- * NG_ENUMERIC (GLPK failure or a non-finite damage entry), NG_ENOMEM, NG_ETIMEOUT (pointer
+ * NG_ETOOBIG (a non-finite damage or payoff scale, ng_game_check_table), NG_ENUMERIC (GLPK
+ * failure), NG_ENOMEM, NG_ETIMEOUT (pointer
  * "/solver/time_limit_s"; time_limit_s <= 0 or p NULL means no limit); s is then empty. */
 int ng_compact_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s, ng_error *err) {
-  double t0 = now_s();
+  double t0 = ng_clock_s();
   memset(s, 0, sizeof *s);
   int rc = check_game(g, err);
   if (rc != NG_OK)
@@ -455,7 +447,7 @@ int ng_compact_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s
   long iterations = 0;
   double tol_dj = CG_TOL_DJ;
   while (rc == NG_OK) {
-    double remaining = limit - (now_s() - t0);
+    double remaining = limit - (ng_clock_s() - t0);
     if (remaining <= 0.0) {
       rc = ng_error_set(err, NG_ETIMEOUT, "/solver/time_limit_s",
                         "the compact LP exceeded its time limit after %ld iterations (gap %.3g); "
@@ -509,7 +501,7 @@ int ng_compact_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s
     s->exact = s->gap <= NG_EXACT_GAP;
     s->method = NG_METHOD_COMPACT_LP;
     s->iterations = iterations;
-    s->elapsed_ms = (now_s() - t0) * 1e3;
+    s->elapsed_ms = (ng_clock_s() - t0) * 1e3;
   } else {
     clear_solution(s);
   }

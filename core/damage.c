@@ -9,7 +9,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "expm.h"
 #include "linalg.h"
@@ -411,21 +410,19 @@ typedef struct run {
   double *prev_i, *cum; /* per output: int y at the last split, |.| integral up to it */
   const double *csign;  /* per output: sign of its cost weight */
   double *buf;          /* owns all of the above arrays (they are swapped around) */
-  double deadline;      /* absolute (ng_damage_clock_s), 0: none */
+  double deadline;      /* absolute (ng_clock_s), 0: none */
   unsigned ticks;       /* grid steps since the run began: the clock is read every 256 */
   char what[160];       /* what is being computed, for the timeout message */
 } run;
 
 double ng_damage_clock_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+  return ng_clock_s();
 }
 
 /* NG_ETIMEOUT (pointer "/solver/time_limit_s", message naming w->what) when the deadline of w
  * has passed, else NG_OK. */
 static int run_check(run *w, ng_error *err) {
-  if (w->deadline <= 0.0 || ng_damage_clock_s() <= w->deadline)
+  if (w->deadline <= 0.0 || ng_clock_s() <= w->deadline)
     return NG_OK;
   return ng_error_set(err, NG_ETIMEOUT, "/solver/time_limit_s",
                       "the time limit passed while computing %s; raise solver.time_limit_s or "
@@ -784,6 +781,18 @@ static int keyed_cmp(const void *x, const void *y) {
   return a < b ? -1 : a > b ? 1 : 0;
 }
 
+/* NG_ETOOBIG (pointer "/window_s") for a damage that is not finite: the response outgrew double
+ * precision (an unstable model over a long window, or a huge attack magnitude). */
+static int overflow_error(const ng_model *m, size_t state, size_t k, double span_s, ng_error *err) {
+  return ng_error_set(
+      err, NG_ETOOBIG, "/window_s",
+      "the damage of attacking \"%s\"%s over %g s is not finite: it overflows double "
+      "precision (the model's spectral abscissa is %g); shorten window_s or reduce "
+      "attack_magnitude",
+      m->d->states[state].name, k > 1 ? " with the other attacked states" : "", span_s,
+      m->spectral_abscissa);
+}
+
 /* Checks the attacked states and magnitudes of a damage call. */
 static int check_attacks(const ng_model *m, const size_t *states, const double *magnitude, size_t k,
                          ng_error *err) {
@@ -873,8 +882,12 @@ int ng_damage_table_until(const ng_model *m, ng_impact impact, const size_t *sta
         rc = seg_run(&s, &w, L, q, n_taus, NULL, acc_signed, NULL, &gc, err);
       else
         rc = seg_run(&s, &w, L, q, n_taus, acc_abs, NULL, NULL, &gc, err);
-      for (size_t k = 0; k < n_taus && rc == NG_OK; k++)
-        out[r * n_taus + order[k].k] = impact == NG_IMPACT_SIGNED ? acc_signed[k] : acc_abs[k];
+      for (size_t k = 0; k < n_taus && rc == NG_OK; k++) {
+        double v = impact == NG_IMPACT_SIGNED ? acc_signed[k] : acc_abs[k];
+        if (!isfinite(v))
+          rc = overflow_error(m, states[r], 1, q[k], err);
+        out[r * n_taus + order[k].k] = v;
+      }
     }
   }
   free(order);
@@ -963,6 +976,8 @@ int ng_damage_joint_until(const ng_model *m, const size_t *states, const double 
       memcpy(x, xn, m->nd * sizeof *x);
       t0 = t1;
     }
+    if (rc == NG_OK && !isfinite(total))
+      rc = overflow_error(m, states[0], k, window_s, err);
     if (rc == NG_OK)
       *out = total;
   }

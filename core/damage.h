@@ -4,6 +4,7 @@
 
 #include <stddef.h>
 
+#include "clock.h"
 #include "error.h"
 #include "model.h"
 
@@ -29,9 +30,14 @@ int ng_damage_table(const ng_model *m, ng_impact impact, const size_t *states,
 int ng_damage_joint(const ng_model *m, const size_t *states, const double *magnitude,
                     const double *taus_s, size_t k, double window_s, double *out, ng_error *err);
 
-/* Deadlines. A deadline is an absolute time in seconds on the monotonic clock of
- * ng_damage_clock_s() (the clock of ng_clock_s() in enumerate.h); 0 means none. */
+/* Deadlines. A deadline is an absolute time in seconds on the monotonic clock ng_clock_s() of
+ * core/clock.h; 0 means none. ng_damage_clock_s() is that same clock under its older name, kept
+ * for existing callers. */
 double ng_damage_clock_s(void);
+
+/* Both evaluators refuse a damage that is not finite (the response outgrew double precision: an
+ * unstable model over a long window, or a huge magnitude) with NG_ETOOBIG, pointer "/window_s",
+ * the message naming the state; the table's out is then partly written, the joint *out 0. */
 
 /* ng_damage_table with a deadline, checked every 256 grid steps and between states: once it has
  * passed the call stops with NG_ETIMEOUT (pointer "/solver/time_limit_s", the message naming the

@@ -4,6 +4,7 @@
 
 #include <stddef.h>
 
+#include "clock.h"
 #include "error.h"
 #include "game.h"
 
@@ -58,8 +59,5 @@ int ng_payoff_matrix_build(const ng_game *g, size_t limit_bytes, double time_lim
                            ng_payoff_matrix *pm, ng_error *err);
 
 void ng_payoff_matrix_free(ng_payoff_matrix *pm);
-
-/* Monotonic wall clock in seconds (for deadlines). */
-double ng_clock_s(void);
 
 #endif

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "clock.h"
 #include "oracle.h"
 
 void ng_fictplay_params_init(ng_fictplay_params *p) {
@@ -158,6 +159,9 @@ int ng_fictplay_implicit(const ng_game *g, const ng_fictplay_params *p, ng_solut
   if (g->impact == NG_IMPACT_JOINT || !g->damage)
     return ng_error_set(err, NG_EUNSUPPORTED, "/solver/method",
                         "implicit fictitious play needs separable or signed impact");
+  int rc = ng_game_check_table(g, err);
+  if (rc != NG_OK)
+    return rc;
   double deadline = p->time_limit_s > 0.0 ? ng_clock_s() + p->time_limit_s : 0.0;
   size_t n = g->n_targets, N = g->n_subsystems, K = g->K, L = g->n_levels;
   double *E = calloc(n, sizeof *E), *Y = calloc(n, sizeof *Y), *v = calloc(n, sizeof *v);
@@ -166,7 +170,6 @@ int ng_fictplay_implicit(const ng_game *g, const ng_fictplay_params *p, ng_solut
   uint64_t *akey = calloc(K + 1, sizeof *akey), *dkey = calloc(N, sizeof *dkey);
   strat_table att, def;
   bool ok_att = table_init(&att, K + 1), ok_def = table_init(&def, N);
-  int rc = NG_OK;
   if (!E || !Y || !v || !set || !alloc || !akey || !dkey || !ok_att || !ok_def) {
     rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for fictitious play");
     goto done;
@@ -174,7 +177,11 @@ int ng_fictplay_implicit(const ng_game *g, const ng_fictplay_params *p, ng_solut
   double n_att = 0.0, n_def = 0.0, y0 = (double)K / (double)n;
   for (size_t j = 0; j < n; j++)
     v[j] = y0 < 1.0 ? y0 : 1.0;
-  ng_oracle_defender(g, v, alloc); /* opening play: against uniform marginals */
+  /* opening play: against uniform marginals */
+  if (isnan(ng_oracle_defender(g, v, alloc))) {
+    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the defender's best response");
+    goto done;
+  }
   size_t set_size = 0;
   bool opening = true;
   while (true) {
@@ -227,6 +234,10 @@ int ng_fictplay_implicit(const ng_game *g, const ng_fictplay_params *p, ng_solut
     for (size_t j = 0; j < n; j++)
       v[j] = Y[j] / n_att;
     double lo = ng_oracle_defender(g, v, alloc);
+    if (isnan(lo)) {
+      rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the defender's best response");
+      goto done;
+    }
     if (stats_round(st, p, lo, up, deadline))
       break;
   }

@@ -37,8 +37,10 @@ typedef struct ng_fictplay_stats {
  * round costs O(n + N (B/q) n_levels). Converges like O(t^-1/2) or slower, so 1e-9 is reached
  * only on easy games; the caller must certify. Fills the empirical mixtures (distinct pure
  * strategies with their frequencies) into s, s->iterations and s->value (midpoint of the last
- * bounds). NG_EUNSUPPORTED for joint impact; NG_ENOMEM on allocation failure. A time limit ends
- * the run with an answer (stats->timed_out), never an error. */
+ * bounds). NG_EUNSUPPORTED for joint impact; NG_ENOMEM on allocation failure (also of the
+ * defender oracle's work arrays; s is then empty). A time limit ends the run with an answer
+ * (stats->timed_out), never an error. A table with a non-finite entry is refused as by
+ * ng_game_check_table; non-finite bounds never count as converged (core/gap.h). */
 int ng_fictplay_implicit(const ng_game *g, const ng_fictplay_params *p, ng_solution *s,
                          ng_fictplay_stats *stats, ng_error *err);
 

@@ -180,6 +180,8 @@ int ng_game_init(ng_game *g, const ng_model *m, const ng_game_params *p, ng_erro
       g->equal_damage[j] = all[j * nt + g->n_levels];
     }
   free(all);
+  if (rc == NG_OK)
+    rc = ng_game_check_table(g, err);
   if (rc != NG_OK) {
     ng_game_free(g);
     return rc;
@@ -424,7 +426,6 @@ void ng_game_count_allocations(const ng_game *g, ng_count *c) {
   big_to_count(&term, log_c, c);
 }
 
-/* Level (0-based) of m connections, or SIZE_MAX when m is not a valid multiple of q. */
 double ng_game_payoff_scale(const ng_game *g) {
   if (!g->damage)
     return 0.0;
@@ -434,6 +435,25 @@ double ng_game_payoff_scale(const ng_game *g) {
   return (double)g->K * m;
 }
 
+int ng_game_check_table(const ng_game *g, ng_error *err) {
+  if (g->impact == NG_IMPACT_JOINT || !g->damage)
+    return NG_OK;
+  for (size_t k = 0; k < g->n_targets * g->n_levels; k++)
+    if (!isfinite(g->damage[k]))
+      return ng_error_set(err, NG_ETOOBIG, "/window_s",
+                          "the damage of target %zu at level %zu is not finite in double "
+                          "precision; shorten window_s or reduce attack_magnitude",
+                          k / g->n_levels, k % g->n_levels);
+  if (!isfinite(ng_game_payoff_scale(g)))
+    return ng_error_set(err, NG_ETOOBIG, "/window_s",
+                        "the payoff of %zu attacked states at the largest damage overflows double "
+                        "precision; shorten window_s, reduce attack_magnitude or "
+                        "max_attacked_states",
+                        g->K);
+  return NG_OK;
+}
+
+/* Level (0-based) of m connections, or SIZE_MAX when m is not a valid multiple of q. */
 static size_t level_of(const ng_game *g, long m) {
   if (m < g->q || m % g->q != 0)
     return SIZE_MAX;

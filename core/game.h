@@ -20,7 +20,7 @@ typedef struct ng_game_params {
   double attack_magnitude; /* v for every attacked state (default 1) */
   const bool *attackable;  /* n (model states) or NULL: the model's attackable flags */
   const bool *defended;    /* n_subsystems or NULL: all defended. Others keep m = q. */
-  /* Absolute deadline (ng_damage_clock_s / ng_clock_s seconds) of the damage table and of the
+  /* Absolute deadline (ng_clock_s seconds, core/clock.h) of the damage table and of the
    * game's later joint payoffs; 0 (the default): none. */
   double deadline_s;
 } ng_game_params;
@@ -68,7 +68,9 @@ typedef struct ng_game {
  * refuses damage integrals of more than NG_GAME_MAX_DAMAGE_STEPS grid steps (NG_ETOOBIG, pointer
  * "/window_s", the message naming the limit), and computes the damage table in one
  * ng_damage_table_until call bounded by p->deadline_s (NG_ETIMEOUT, pointer
- * "/solver/time_limit_s"). On error g is empty and safe to free. */
+ * "/solver/time_limit_s"). A table with a damage that is not finite, or whose payoff scale
+ * K max|D| is not, is refused (NG_ETOOBIG, pointer "/window_s"): the response outgrew double
+ * precision. On error g is empty and safe to free. */
 int ng_game_init(ng_game *g, const ng_model *m, const ng_game_params *p, ng_error *err);
 void ng_game_free(ng_game *g);
 
@@ -100,6 +102,11 @@ void ng_game_count_allocations(const ng_game *g, ng_count *c);
 /* The largest absolute payoff a pure profile can have, bounded above: K max |D| for separable
  * and signed impacts; 0 (unknown) for joint. Used to floor the relative gap (core/gap.h). */
 double ng_game_payoff_scale(const ng_game *g);
+
+/* NG_OK when the damage table of a separable or signed game (also one built by hand) and its
+ * payoff scale are finite, else NG_ETOOBIG (pointer "/window_s", naming the entry): no solver
+ * can certify a game whose payoffs outgrew double precision. Joint games: NG_OK. */
+int ng_game_check_table(const ng_game *g, ng_error *err);
 
 /* Payoff of one pure profile: attack set (target indices, size k <= K) against an allocation (m_i
  * connections per subsystem). Separable/signed from the table; joint by ng_damage_joint_until

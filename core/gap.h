@@ -9,7 +9,8 @@
  * bound above the upper one can only be rounding, both being payoffs of exact best responses).
  * payoff_scale is the largest absolute payoff of a pure profile (0 when unknown): it keeps the
  * gap of a game whose value is 0 from dividing rounding noise by zero; for such a game exact then
- * means upper - lower <= 1e-15 times the payoff scale. */
+ * means upper - lower <= 1e-15 times the payoff scale. A payoff scale that is not finite floors
+ * nothing. Bounds that are NaN or infinite certify nothing: the gap is then +inf, never exact. */
 double ng_gap_relative(double lower, double upper, double payoff_scale);
 
 #endif

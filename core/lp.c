@@ -10,10 +10,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include <glpk.h>
 
+#include "clock.h"
 #include "solve.h"
 
 /* Work limit of the dominance reduction, in entry comparisons per matrix entry: bounded so a
@@ -33,12 +33,6 @@ void ng_matrix_solution_free(ng_matrix_solution *s) {
   free(s->row);
   free(s->col);
   memset(s, 0, sizeof *s);
-}
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 /* Neumaier's compensated sum step: keeps the certificate's dot products accurate to about one
@@ -301,7 +295,7 @@ static int solve_reduced(const double *P, size_t cols, const reduced *r, const n
   double half = 0.5 * pmax - 0.5 * pmin;
   if (!(half > 0.0))
     half = 1.0; /* constant game: every mixture is optimal */
-  double remaining_ms = (deadline - now_s()) * 1000.0;
+  double remaining_ms = (deadline - ng_clock_s()) * 1000.0;
   if (remaining_ms < 1.0)
     return ng_error_set(err, NG_ETIMEOUT, "/solver/time_limit_s",
                         "the time limit passed before the simplex started; raise time_limit_s");
@@ -396,7 +390,7 @@ int ng_lp_matrix_game(const double *payoff, size_t rows, size_t cols, const ng_l
     ng_lp_params_init(&defaults);
     p = &defaults;
   }
-  double t0 = now_s();
+  double t0 = ng_clock_s();
   if (!payoff || rows == 0 || cols == 0)
     return ng_error_set(err, NG_EINVAL, NULL, "the payoff matrix is empty (%zu x %zu)", rows, cols);
   if (rows >= (size_t)INT_MAX || cols >= (size_t)INT_MAX || rows > SIZE_MAX / cols ||

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "clock.h"
 #include "compact.h"
 #include "enumerate.h"
 #include "fictplay.h"
@@ -209,10 +210,15 @@ int ng_solution_certify(const ng_game *g, ng_solution *s, ng_error *err) {
     ng_oracle_expected_damage(g, s->alloc, s->alloc_prob, s->n_allocs, e);
     double upper = ng_oracle_attacker(g, e, set, &k);
     double lower = ng_oracle_defender(g, s->marginal, alloc);
-    set_bounds(s, lower, upper, ng_game_payoff_scale(g));
     free(e);
     free(set);
     free(alloc);
+    if (isnan(lower)) {
+      s->exact = false;
+      return ng_error_set(err, NG_ENOMEM, "",
+                          "out of memory for the defender's best response of the certificate");
+    }
+    set_bounds(s, lower, upper, ng_game_payoff_scale(g));
     return NG_OK;
   }
   ng_payoff_matrix pm;
@@ -367,6 +373,9 @@ int ng_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s, ng_err
   double deadline = start + p->time_limit_s;
   if (p->deadline_s > 0.0 && p->deadline_s < deadline)
     deadline = p->deadline_s;
+  /* A table that outgrew double precision cannot be certified by any method (nor by fallback). */
+  if ((rc = ng_game_check_table(g, err)) != NG_OK)
+    return rc;
   bool joint = g->impact == NG_IMPACT_JOINT;
   ng_method method = p->method;
   if (method == NG_METHOD_AUTO)
@@ -452,6 +461,12 @@ int ng_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s, ng_err
     return rc;
   }
   s->value = used == NG_METHOD_FICTITIOUS_PLAY ? 0.5 * (s->lower + s->upper) : value;
+  /* The LP value carries the simplex's rounding (a few ulps); the certificate brackets the value
+   * of the game, so a value outside it is moved onto the nearer bound. */
+  if (s->value > s->upper)
+    s->value = s->upper;
+  if (s->value < s->lower)
+    s->value = s->lower;
   s->method = used;
   s->elapsed_ms = 1e3 * (ng_clock_s() - start);
   return NG_OK;

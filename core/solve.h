@@ -26,7 +26,8 @@ typedef struct ng_solver_params {
   long max_iterations;       /* fictitious-play iterations (default 100000) */
   size_t matrix_limit_bytes; /* largest payoff matrix the matrix LP may build (default 256 MiB) */
   bool allow_fallback;       /* fall back to fictitious play when an LP fails or times out */
-  /* Absolute deadline (ng_clock_s seconds) shared with the rest of a request: the solve ends by
+  /* Absolute deadline (ng_clock_s seconds, core/clock.h) shared with the rest of a request: the
+   * solve ends by
    * the earlier of it and start + time_limit_s. 0 (the default): none. */
   double deadline_s;
 } ng_solver_params;
@@ -36,8 +37,10 @@ void ng_solver_params_init(ng_solver_params *p);
 /* A certified mixed equilibrium. Attack sets and allocations are pure strategies with positive
  * probability; probabilities sum to 1. lower = min over defender pure strategies of the attacker
  * mixture's payoff, upper = max over attacker pure strategies against the defender mixture (both
- * from exact best responses), gap = (upper - lower) / max(|upper|, |lower|, 1e-300), exact when
- * gap <= NG_EXACT_GAP; value = (lower + upper) / 2 unless exact LP value is known. */
+ * from exact best responses to the returned mixtures, never from an LP), gap = ng_gap_relative
+ * (core/gap.h: relative, floored at 1e-6 of the payoff scale, +inf for non-finite bounds), exact
+ * when gap <= NG_EXACT_GAP; value = the LP's value for matrix-lp and compact-lp, (lower + upper) /
+ * 2 for fictitious play, in both cases within [lower, upper]. */
 typedef struct ng_solution {
   double value, lower, upper, gap;
   bool exact;
@@ -72,7 +75,10 @@ int ng_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s, ng_err
 
 void ng_solution_free(ng_solution *s);
 
-/* Fills lower/upper/gap/exact of s from exact best responses to its two mixtures. */
+/* Fills lower/upper/gap/exact of s (and its marginals and expected connections) from exact best
+ * responses to its two mixtures. Joint impact enumerates both strategy spaces (NG_ETOOBIG beyond
+ * size_t, NG_ENOMEM, or the errors of ng_game_payoff). NG_ENOMEM when a best-response oracle
+ * cannot get its work arrays; NG_EINVAL when s does not belong to g. */
 int ng_solution_certify(const ng_game *g, ng_solution *s, ng_error *err);
 
 /* Allocates the arrays of s for the given sizes (zeroed). NG_OK or NG_ENOMEM. */
