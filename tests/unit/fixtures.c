@@ -44,8 +44,9 @@ void ng_test_model_free(ng_test_model *f) {
   ng_descriptor_free(&f->d);
 }
 
-void ng_test_game_skeleton(ng_game *g, size_t n, size_t N, size_t K, long B, long q,
-                           ng_impact impact) {
+/* Zeroes g and sets its sizes: n targets, N subsystems, K = min(K, n), budget B in quanta of q,
+ * T = 5 s. */
+static void game_shape(ng_game *g, size_t n, size_t N, size_t K, long B, long q) {
   memset(g, 0, sizeof *g);
   g->n_targets = n;
   g->n_subsystems = N;
@@ -53,6 +54,11 @@ void ng_test_game_skeleton(ng_game *g, size_t n, size_t N, size_t K, long B, lon
   g->B = B;
   g->q = q;
   g->window_s = 5.0;
+}
+
+void ng_test_game_skeleton(ng_game *g, size_t n, size_t N, size_t K, long B, long q,
+                           ng_impact impact) {
+  game_shape(g, n, N, K, B, q);
   g->impact = impact;
   g->n_levels = (size_t)(B / q) - (N - 1);
   g->target_state = calloc(n, sizeof *g->target_state);
@@ -90,12 +96,7 @@ void ng_test_table_game_make(ng_test_table_game *f, uint64_t *rng,
                              size_t K, bool signed_table) {
   memset(f, 0, sizeof *f);
   ng_game *g = &f->g;
-  g->n_targets = n;
-  g->n_subsystems = N;
-  g->K = K < n ? K : n;
-  g->B = B;
-  g->q = q;
-  g->window_s = 5.0;
+  game_shape(g, n, N, K, B, q);
   g->impact = signed_table ? NG_IMPACT_SIGNED : NG_IMPACT_SEPARABLE;
   g->n_levels = (size_t)((B - (long)(N - 1) * q) / q);
   assert_true(n <= NG_TEST_TABLE_MAX_TARGETS);

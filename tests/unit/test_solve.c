@@ -318,6 +318,16 @@ static void joint_game(ng_test_model *f, ng_game *g, uint64_t seed) {
   assert_int_equal(ng_game_init(g, &f->m, &gp, &err), NG_OK);
 }
 
+/* joint_game(f, g, seed), answering the game's value from the matrix LP (exact). */
+static double joint_game_value(ng_test_model *f, ng_game *g, uint64_t seed) {
+  joint_game(f, g, seed);
+  ng_solution exact;
+  solve_with(g, NG_METHOD_MATRIX_LP, &exact);
+  double v = exact.value;
+  ng_solution_free(&exact);
+  return v;
+}
+
 static void test_joint_auto_is_matrix_lp_and_certifies_by_enumeration(void **state) {
   (void)state;
   ng_test_model f;
@@ -346,11 +356,7 @@ static void test_joint_fictitious_play_brackets_the_matrix_lp_value(void **state
   (void)state;
   ng_test_model f;
   ng_game g;
-  joint_game(&f, &g, 5);
-  ng_solution exact;
-  solve_with(&g, NG_METHOD_MATRIX_LP, &exact);
-  double v = exact.value, eps = 1e-12 * fabs(v);
-  ng_solution_free(&exact);
+  double v = joint_game_value(&f, &g, 5), eps = 1e-12 * fabs(v);
   ng_solver_params p;
   ng_solver_params_init(&p);
   ng_error err;
@@ -488,11 +494,7 @@ static void test_joint_fictitious_play_stopped_by_deadline_certifies_its_mixture
   (void)state;
   ng_test_model f;
   ng_game g;
-  joint_game(&f, &g, 6);
-  ng_solution exact;
-  solve_with(&g, NG_METHOD_MATRIX_LP, &exact);
-  double v = exact.value, eps = 1e-12 * fabs(v);
-  ng_solution_free(&exact);
+  double v = joint_game_value(&f, &g, 6), eps = 1e-12 * fabs(v);
   ng_solver_params p;
   ng_solver_params_init(&p);
   p.method = NG_METHOD_FICTITIOUS_PLAY;
@@ -520,6 +522,7 @@ static void test_joint_fictitious_play_stopped_by_deadline_certifies_its_mixture
   assert_string_equal(err.pointer, "/solver/time_limit_s");
   assert_non_null(strstr(err.message, "first round of fictitious play"));
   g.deadline_s = 0.0;
+  ng_solution exact;
   solve_with(&g, NG_METHOD_MATRIX_LP, &exact);
   g.deadline_s = ng_clock_s() - 1.0;
   ng_equal_baseline b;
