@@ -108,8 +108,16 @@ function rawExchange(port, requests, gapMs) {
     sock.on('data', (b) => {
       data += b.toString('latin1');
     });
-    sock.on('error', reject);
-    sock.on('close', () => resolve({ data, sent }));
+    // A socket left open past the test would hold the run open: destroyed after 8 s at most.
+    const timer = setTimeout(() => sock.destroy(), 8000);
+    sock.on('error', (e) => {
+      clearTimeout(timer);
+      reject(e);
+    });
+    sock.on('close', () => {
+      clearTimeout(timer);
+      resolve({ data, sent });
+    });
     sock.on('connect', async () => {
       for (const r of requests) {
         if (typeof r === 'function') await r();
@@ -120,7 +128,6 @@ function rawExchange(port, requests, gapMs) {
         await new Promise((res) => setTimeout(res, gapMs));
       }
     });
-    setTimeout(() => sock.destroy(), 8000);
   });
 }
 
@@ -128,7 +135,7 @@ test('/readyz answers 503 {status: draining} on a kept-alive connection during s
   const e = await startDaemon(['--workers', '1']);
   const long = {
     network: { example: 'city' },
-    solver: { method: 'fictitious-play', tolerance: 1e-15, max_iterations: 1000000000, time_limit_s: 1.5 },
+    solver: { method: 'fictitious-play', tolerance: 1e-15, max_iterations: 1000000000, time_limit_s: 1 },
     report: { baselines: false },
   };
   const solving = post(e.base, '/v1/solve', long);
