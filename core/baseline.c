@@ -38,8 +38,9 @@ static int joint_equal(const ng_game *g, const size_t *set, size_t k, double tau
 /* Separable/signed: the damages at tau = T N / B (the game's equal_damage, evaluated with its
  * table; a game without it gets one table evaluation); the best response is the top-K positive
  * damages. Joint: ng_damage_joint for the mixture's sets and for every attack set (the best
- * response is found by enumeration, so large joint games are refused with NG_ETOOBIG). Damage
- * evaluated after g->deadline_s gives NG_ETIMEOUT (pointer "/solver/time_limit_s"). */
+ * response is found by enumeration: NG_ETOOBIG when the sets cannot be counted in size_t,
+ * NG_ENOMEM when they cannot be listed, so g->deadline_s is what bounds a large joint game).
+ * Damage evaluated after g->deadline_s gives NG_ETIMEOUT (pointer "/solver/time_limit_s"). */
 int ng_baseline_equal(const ng_game *g, const ng_solution *s, ng_equal_baseline *b, ng_error *err) {
   memset(b, 0, sizeof *b);
   if (!g->model)

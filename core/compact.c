@@ -407,7 +407,8 @@ static int check_game(const ng_game *g, ng_error *err) {
  * Errors: NG_EUNSUPPORTED (joint impact, pointer "/solver/method"), NG_EINVAL (empty game),
  * NG_ETOOBIG (a non-finite damage or payoff scale, ng_game_check_table), NG_ENUMERIC (GLPK
  * failure), NG_ENOMEM, NG_ETIMEOUT (pointer
- * "/solver/time_limit_s"; time_limit_s <= 0 or p NULL means no limit); s is then empty. */
+ * "/solver/time_limit_s"; the earlier of start + time_limit_s and deadline_s, each <= 0 or p NULL
+ * meaning none); s is then empty. */
 int ng_compact_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s, ng_error *err) {
   double t0 = ng_clock_s();
   memset(s, 0, sizeof *s);
@@ -415,6 +416,8 @@ int ng_compact_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s
   if (rc != NG_OK)
     return rc;
   double limit = p && p->time_limit_s > 0.0 ? p->time_limit_s : INFINITY;
+  if (p && p->deadline_s > 0.0 && p->deadline_s - t0 < limit)
+    limit = p->deadline_s - t0; /* the request's deadline, when earlier */
   size_t n = g->n_targets, N = g->n_subsystems;
   master mp;
   double *y = malloc(n * sizeof *y);

@@ -11,7 +11,7 @@
  * LP of DESIGN 2.4 where faster; GLPK return codes and statuses checked. Fills s with both
  * mixtures decomposed into pure strategies (systematic sampling of the marginals into attack sets;
  * the master's columns for the defender), value, iterations; the caller certifies. Honors
- * p->time_limit_s (NG_ETIMEOUT). */
+ * p->time_limit_s from the start and p->deadline_s, whichever is earlier (NG_ETIMEOUT). */
 int ng_compact_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s, ng_error *err);
 
 /* Systematic sampling: splits marginals y (0 <= y_j <= 1, sum y_j <= K) into at most n + 1 sets
