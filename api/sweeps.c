@@ -82,8 +82,9 @@ static bool set_field(ng_problem *p, json_t *req, const sweep_field *f, json_t *
   return true;
 }
 
-/* Moves the errors of one entry's solve into p: errors at the varied field (or under it) go to
- * /vary/values/<i>(rest), all others under /base; the first error keeps its status and type. */
+/* Moves the errors of one entry's solve into p: a varied field that is no member of the request
+ * goes to /vary/field, other errors at the varied field (or under it) to /vary/values/<i>(rest),
+ * all others under /base; the first error keeps its status and type. */
 static void report_entry(ng_problem *p, ng_problem *inner, const sweep_field *f, size_t i) {
   char vp[NG_POINTER_MAX];
   ng_ptr_index(vp, sizeof vp, "/vary/values", i);
@@ -95,7 +96,10 @@ static void report_entry(ng_problem *p, ng_problem *inner, const sweep_field *f,
     const char *msg = json_string_value(json_object_get(e, "message"));
     ptr = ptr ? ptr : "";
     char out[NG_POINTER_MAX * 2];
-    if (strncmp(ptr, f->pointer, flen) == 0 && (ptr[flen] == '\0' || ptr[flen] == '/'))
+    /* The field itself not existing is the field's fault, not the value's. */
+    if (strcmp(ptr, f->pointer) == 0 && msg && strncmp(msg, "unknown member", 14) == 0)
+      snprintf(out, sizeof out, "/vary/field");
+    else if (strncmp(ptr, f->pointer, flen) == 0 && (ptr[flen] == '\0' || ptr[flen] == '/'))
       snprintf(out, sizeof out, "%s%s", vp, ptr + flen);
     else
       snprintf(out, sizeof out, "/base%s", ptr);
