@@ -5,12 +5,14 @@
 #include <glpk.h>
 #include <limits.h>
 #include <math.h>
+#include <setjmp.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "clock.h"
+#include "lp.h"
 #include "oracle.h"
 
 /* Column generation stops once the relative gap between the defender mixture's best-response
@@ -392,6 +394,130 @@ static int check_game(const ng_game *g, ng_error *err) {
   return ng_game_check_table(g, err);
 }
 
+/* The column generation's memory, owned by ng_compact_solve so that it is freed also after a GLPK
+ * error unwinds the solve. */
+typedef struct cg_work {
+  master mp;
+  double *y, *e, *w;
+  size_t *set;
+  long *alloc;
+} cg_work;
+
+/* The column generation of ng_compact_solve (below), its memory in wk. */
+static int column_generation(const ng_game *g, const ng_solver_params *p, double t0, cg_work *wk,
+                             ng_solution *s, ng_error *err) {
+  int rc;
+  double limit = p && p->time_limit_s > 0.0 ? p->time_limit_s : INFINITY;
+  if (p && p->deadline_s > 0.0 && p->deadline_s - t0 < limit)
+    limit = p->deadline_s - t0; /* the request's deadline, when earlier */
+  size_t n = g->n_targets, N = g->n_subsystems;
+  master *mp = &wk->mp;
+  double *y = wk->y = malloc(n * sizeof *y);
+  double *e = wk->e = malloc(n * sizeof *e);
+  size_t *set = wk->set = malloc((g->K ? g->K : 1) * sizeof *set);
+  long *alloc = wk->alloc = malloc(N * sizeof *alloc);
+  rc = master_init(mp, g, err);
+  if (rc == NG_OK && (!y || !e || !set || !alloc))
+    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the compact solver");
+  /* Seeds: the equal allocation; best responses to uniform and to damage-weighted marginals. */
+  if (rc == NG_OK) {
+    equal_allocation(g, alloc);
+    rc = master_add(mp, alloc, err);
+  }
+  for (int seed = 0; seed < 2 && rc == NG_OK; seed++) {
+    double tot = 0.0;
+    for (size_t j = 0; j < n; j++) {
+      y[j] = seed == 0 ? 1.0 : fmax(g->damage[j * g->n_levels], 0.0);
+      tot += y[j];
+    }
+    for (size_t j = 0; j < n; j++)
+      y[j] = tot > 0.0 ? fmin(1.0, y[j] * (double)g->K / tot) : 0.0;
+    if (isnan(ng_oracle_defender(g, y, alloc)))
+      rc = ng_error_set(err, NG_ENOMEM, "", "out of memory in the defender oracle");
+    else if (!master_has(mp, alloc))
+      rc = master_add(mp, alloc, err);
+  }
+  double lower = -INFINITY, upper = INFINITY, gap = INFINITY;
+  long iterations = 0;
+  double tol_dj = CG_TOL_DJ;
+  while (rc == NG_OK) {
+    double remaining = limit - (ng_clock_s() - t0);
+    if (remaining <= 0.0) {
+      rc = ng_error_set(err, NG_ETIMEOUT, "/solver/time_limit_s",
+                        "the compact LP exceeded its time limit after %ld iterations (gap %.3g); "
+                        "raise time_limit_s or use fictitious-play",
+                        iterations, gap);
+      break;
+    }
+    rc = master_solve(mp, tol_dj, remaining, err);
+    if (rc != NG_OK)
+      break;
+    iterations++;
+    free(wk->w);
+    double *w = wk->w = malloc(mp->n_cols * sizeof *w);
+    if (!w) {
+      rc = ng_error_set(err, NG_ENOMEM, "", "out of memory reading %zu master columns", mp->n_cols);
+      break;
+    }
+    master_read(mp, y, w);
+    size_t k;
+    ng_oracle_expected_damage(g, mp->cols, w, mp->n_cols, e);
+    upper = ng_oracle_attacker(g, e, set, &k);
+    lower = ng_oracle_defender(g, y, alloc);
+    if (isnan(lower)) {
+      rc = ng_error_set(err, NG_ENOMEM, "", "out of memory in the defender oracle");
+      break;
+    }
+    gap = ng_gap_relative(lower, upper, mp->scale * (double)g->K);
+    /* Near a value of 0 the relative gap is rounding noise: also stop at an absolute gap of a
+     * few ulps of the payoff scale. */
+    if (gap <= CG_TARGET_GAP || upper - lower <= CG_ABS_GAP * mp->scale * (double)g->K)
+      break;
+    if (master_has(mp, alloc)) {
+      /* The best column is in the master but the simplex, within tol_dj, left it out: tighten
+       * and re-solve from the same basis, down to CG_TOL_DJ_MIN; then report the gap reached. */
+      if (tol_dj <= CG_TOL_DJ_MIN)
+        break;
+      tol_dj = fmax(tol_dj * 1e-2, CG_TOL_DJ_MIN);
+      continue;
+    }
+    rc = master_add(mp, alloc, err);
+  }
+  if (rc == NG_OK)
+    rc = ng_compact_decompose_marginals(y, n, g->K, s, err);
+  if (rc == NG_OK)
+    rc = fill_defender(mp, wk->w, s, err);
+  if (rc == NG_OK) {
+    s->value = glp_get_obj_val(mp->lp) * mp->scale;
+    s->lower = lower;
+    s->upper = upper;
+    s->gap = gap > 0.0 ? gap : 0.0;
+    s->exact = s->gap <= NG_EXACT_GAP;
+    s->method = NG_METHOD_COMPACT_LP;
+    s->iterations = iterations;
+    s->elapsed_ms = (ng_clock_s() - t0) * 1e3;
+  }
+  return rc;
+}
+
+/* Runs column_generation under a GLPK error hook: an internal GLPK failure (its own out of
+ * memory) frees the thread's GLPK environment, with the master's problem, and comes back here as
+ * NG_ENUMERIC instead of aborting the process. Only wk (caller-owned memory) is used after a
+ * longjmp(), so nothing is clobbered. */
+static int guarded_column_generation(const ng_game *g, const ng_solver_params *p, double t0,
+                                     cg_work *wk, ng_solution *s, ng_error *err) {
+  jmp_buf jb;
+  if (setjmp(jb)) {
+    wk->mp.lp = NULL; /* freed with the environment */
+    return ng_error_set(err, NG_ENUMERIC, NULL,
+                        "GLPK failed internally (probably out of memory) in the compact LP");
+  }
+  glp_error_hook(ng_lp_glpk_error_hook, &jb);
+  int rc = column_generation(g, p, t0, wk, s, err);
+  glp_error_hook(NULL, NULL);
+  return rc;
+}
+
 /* Column generation (DESIGN 2.4, issue 3). The master is the defender's LP restricted to a set of
  * allocations with the attacker's best response written compactly by LP duality:
  *   min K z + sum_j w_j  s.t.  z + w_j >= sum_a p_a D_j(a),  sum_a p_a = 1,  p, z, w >= 0.
@@ -415,104 +541,16 @@ int ng_compact_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s
   int rc = check_game(g, err);
   if (rc != NG_OK)
     return rc;
-  double limit = p && p->time_limit_s > 0.0 ? p->time_limit_s : INFINITY;
-  if (p && p->deadline_s > 0.0 && p->deadline_s - t0 < limit)
-    limit = p->deadline_s - t0; /* the request's deadline, when earlier */
-  size_t n = g->n_targets, N = g->n_subsystems;
-  master mp;
-  double *y = malloc(n * sizeof *y);
-  double *e = malloc(n * sizeof *e);
-  size_t *set = malloc((g->K ? g->K : 1) * sizeof *set);
-  long *alloc = malloc(N * sizeof *alloc);
-  double *w = NULL;
-  rc = master_init(&mp, g, err);
-  if (rc == NG_OK && (!y || !e || !set || !alloc))
-    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the compact solver");
-  /* Seeds: the equal allocation; best responses to uniform and to damage-weighted marginals. */
-  if (rc == NG_OK) {
-    equal_allocation(g, alloc);
-    rc = master_add(&mp, alloc, err);
-  }
-  for (int seed = 0; seed < 2 && rc == NG_OK; seed++) {
-    double tot = 0.0;
-    for (size_t j = 0; j < n; j++) {
-      y[j] = seed == 0 ? 1.0 : fmax(g->damage[j * g->n_levels], 0.0);
-      tot += y[j];
-    }
-    for (size_t j = 0; j < n; j++)
-      y[j] = tot > 0.0 ? fmin(1.0, y[j] * (double)g->K / tot) : 0.0;
-    if (isnan(ng_oracle_defender(g, y, alloc)))
-      rc = ng_error_set(err, NG_ENOMEM, "", "out of memory in the defender oracle");
-    else if (!master_has(&mp, alloc))
-      rc = master_add(&mp, alloc, err);
-  }
-  double lower = -INFINITY, upper = INFINITY, gap = INFINITY;
-  long iterations = 0;
-  double tol_dj = CG_TOL_DJ;
-  while (rc == NG_OK) {
-    double remaining = limit - (ng_clock_s() - t0);
-    if (remaining <= 0.0) {
-      rc = ng_error_set(err, NG_ETIMEOUT, "/solver/time_limit_s",
-                        "the compact LP exceeded its time limit after %ld iterations (gap %.3g); "
-                        "raise time_limit_s or use fictitious-play",
-                        iterations, gap);
-      break;
-    }
-    rc = master_solve(&mp, tol_dj, remaining, err);
-    if (rc != NG_OK)
-      break;
-    iterations++;
-    free(w);
-    w = malloc(mp.n_cols * sizeof *w);
-    if (!w) {
-      rc = ng_error_set(err, NG_ENOMEM, "", "out of memory reading %zu master columns", mp.n_cols);
-      break;
-    }
-    master_read(&mp, y, w);
-    size_t k;
-    ng_oracle_expected_damage(g, mp.cols, w, mp.n_cols, e);
-    upper = ng_oracle_attacker(g, e, set, &k);
-    lower = ng_oracle_defender(g, y, alloc);
-    if (isnan(lower)) {
-      rc = ng_error_set(err, NG_ENOMEM, "", "out of memory in the defender oracle");
-      break;
-    }
-    gap = ng_gap_relative(lower, upper, mp.scale * (double)g->K);
-    /* Near a value of 0 the relative gap is rounding noise: also stop at an absolute gap of a
-     * few ulps of the payoff scale. */
-    if (gap <= CG_TARGET_GAP || upper - lower <= CG_ABS_GAP * mp.scale * (double)g->K)
-      break;
-    if (master_has(&mp, alloc)) {
-      /* The best column is in the master but the simplex, within tol_dj, left it out: tighten
-       * and re-solve from the same basis, down to CG_TOL_DJ_MIN; then report the gap reached. */
-      if (tol_dj <= CG_TOL_DJ_MIN)
-        break;
-      tol_dj = fmax(tol_dj * 1e-2, CG_TOL_DJ_MIN);
-      continue;
-    }
-    rc = master_add(&mp, alloc, err);
-  }
-  if (rc == NG_OK)
-    rc = ng_compact_decompose_marginals(y, n, g->K, s, err);
-  if (rc == NG_OK)
-    rc = fill_defender(&mp, w, s, err);
-  if (rc == NG_OK) {
-    s->value = glp_get_obj_val(mp.lp) * mp.scale;
-    s->lower = lower;
-    s->upper = upper;
-    s->gap = gap > 0.0 ? gap : 0.0;
-    s->exact = s->gap <= NG_EXACT_GAP;
-    s->method = NG_METHOD_COMPACT_LP;
-    s->iterations = iterations;
-    s->elapsed_ms = (ng_clock_s() - t0) * 1e3;
-  } else {
+  cg_work wk;
+  memset(&wk, 0, sizeof wk);
+  rc = guarded_column_generation(g, p, t0, &wk, s, err);
+  if (rc != NG_OK)
     clear_solution(s);
-  }
-  master_free(&mp);
-  free(y);
-  free(e);
-  free(set);
-  free(alloc);
-  free(w);
+  master_free(&wk.mp);
+  free(wk.y);
+  free(wk.e);
+  free(wk.set);
+  free(wk.alloc);
+  free(wk.w);
   return rc;
 }

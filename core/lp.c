@@ -184,9 +184,7 @@ static int reduce_game(const double *P, size_t rows, size_t cols, reduced *r) {
   return NG_OK;
 }
 
-/* GLPK reports internal errors (including its own out-of-memory) through a hook and otherwise
- * aborts the process; this one resets the thread's GLPK environment and returns to the solve. */
-static void glpk_error_hook(void *info) {
+void ng_lp_glpk_error_hook(void *info) {
   glp_free_env();
   longjmp(*(jmp_buf *)info, 1);
 }
@@ -202,7 +200,7 @@ static int run_simplex(const double *P, size_t cols, const reduced *r, const ng_
     return ng_error_set(err, NG_ENUMERIC, NULL,
                         "GLPK failed internally (probably out of memory) on the %zu x %zu game", nr,
                         nc);
-  glp_error_hook(glpk_error_hook, &jb);
+  glp_error_hook(ng_lp_glpk_error_hook, &jb);
   glp_prob *lp = glp_create_prob();
   glp_set_obj_dir(lp, GLP_MAX);
   glp_add_rows(lp, (int)nr);

@@ -39,6 +39,12 @@ void ng_lp_certify(const double *payoff, ng_matrix_solution *s);
 
 void ng_matrix_solution_free(ng_matrix_solution *s);
 
+/* GLPK reports internal errors (including its own out of memory) through a hook and otherwise
+ * aborts the process. Installed with glp_error_hook(ng_lp_glpk_error_hook, &jb) after
+ * setjmp(jb), it frees the thread's GLPK environment (every GLPK object of the thread) and
+ * longjmps to jb, so the solve can answer NG_ENUMERIC instead. */
+void ng_lp_glpk_error_hook(void *info);
+
 /* Frees the calling thread's GLPK environment (GLPK keeps one per thread, allocated on first use;
  * only that thread can free it). Safe when the thread never solved; a later solve on the same
  * thread allocates a new one. Worker threads call it as they end, or the environment leaks. */
