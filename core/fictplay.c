@@ -99,6 +99,20 @@ static bool table_add(strat_table *t, const uint64_t *key) {
   return true;
 }
 
+/* Records one attacker play: the set (size set_size <= K) as a key of K + 1 words in att, its
+ * targets counted in Y, the play in *n_att. False when the table cannot grow. */
+static bool play_attack(strat_table *att, uint64_t *akey, size_t K, const size_t *set,
+                        size_t set_size, double *Y, double *n_att) {
+  memset(akey, 0, (K + 1) * sizeof *akey);
+  akey[0] = set_size;
+  for (size_t r = 0; r < set_size; r++) {
+    akey[1 + r] = set[r];
+    Y[set[r]] += 1.0;
+  }
+  *n_att += 1.0;
+  return table_add(att, akey);
+}
+
 /* Copies the two tables into s as mixtures (frequencies). Attack keys: size, then indices;
  * allocation keys: connections per subsystem. */
 static int tables_to_solution(const ng_game *g, const strat_table *att, double n_att,
@@ -187,14 +201,7 @@ int ng_fictplay_implicit(const ng_game *g, const ng_fictplay_params *p, ng_solut
   while (true) {
     if (!opening) {
       /* The last round's attacker response (set, set_size) joins the attacker's plays. */
-      memset(akey, 0, (K + 1) * sizeof *akey);
-      akey[0] = set_size;
-      for (size_t r = 0; r < set_size; r++) {
-        akey[1 + r] = set[r];
-        Y[set[r]] += 1.0;
-      }
-      n_att += 1.0;
-      if (!table_add(&att, akey)) {
+      if (!play_attack(&att, akey, K, set, set_size, Y, &n_att)) {
         rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for fictitious play");
         goto done;
       }
@@ -214,14 +221,7 @@ int ng_fictplay_implicit(const ng_game *g, const ng_fictplay_params *p, ng_solut
       for (size_t j = 0; j < n; j++)
         v[j] = E[j] / n_def;
       ng_oracle_attacker(g, v, set, &set_size);
-      memset(akey, 0, (K + 1) * sizeof *akey);
-      akey[0] = set_size;
-      for (size_t r = 0; r < set_size; r++) {
-        akey[1 + r] = set[r];
-        Y[set[r]] += 1.0;
-      }
-      n_att += 1.0;
-      if (!table_add(&att, akey)) {
+      if (!play_attack(&att, akey, K, set, set_size, Y, &n_att)) {
         rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for fictitious play");
         goto done;
       }

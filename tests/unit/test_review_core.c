@@ -17,6 +17,7 @@
 #include "descriptor.h"
 #include "enumerate.h"
 #include "fictplay.h"
+#include "fixtures.h"
 #include "game.h"
 #include "gap.h"
 #include "model.h"
@@ -25,32 +26,9 @@
 /* A hand-built separable game without a model: n targets, target j in subsystem j % N, all
  * subsystems defended, q = 1, K as given, damage rows from the caller (n x n_levels). */
 static void hand_game(ng_game *g, size_t n, size_t N, size_t K, long B, const double *damage) {
-  memset(g, 0, sizeof *g);
-  g->n_targets = n;
-  g->n_subsystems = N;
-  g->K = K < n ? K : n;
-  g->B = B;
-  g->q = 1;
-  g->window_s = 5.0;
-  g->impact = NG_IMPACT_SEPARABLE;
-  g->n_levels = (size_t)B - (N - 1);
-  g->target_state = calloc(n, sizeof *g->target_state);
-  g->target_subsystem = calloc(n, sizeof *g->target_subsystem);
-  g->magnitude = calloc(n, sizeof *g->magnitude);
-  g->defended = calloc(N, sizeof *g->defended);
+  ng_test_game_skeleton(g, n, N, K, B, 1, NG_IMPACT_SEPARABLE);
   g->damage = calloc(n * g->n_levels, sizeof *g->damage);
-  assert_non_null(g->target_state);
-  assert_non_null(g->target_subsystem);
-  assert_non_null(g->magnitude);
-  assert_non_null(g->defended);
   assert_non_null(g->damage);
-  for (size_t j = 0; j < n; j++) {
-    g->target_state[j] = j;
-    g->target_subsystem[j] = j % N;
-    g->magnitude[j] = 1.0;
-  }
-  for (size_t i = 0; i < N; i++)
-    g->defended[i] = true;
   memcpy(g->damage, damage, n * g->n_levels * sizeof *damage);
 }
 
