@@ -10,15 +10,10 @@ target_link_libraries(ng_wire PUBLIC ng_api ng_core PkgConfig::JANSSON)
 pkg_check_modules(GNUTLS REQUIRED IMPORTED_TARGET gnutls)
 ng_target_defaults(ng_wire)
 
-# The OpenAPI contract, converted to JSON and embedded. The openapi/ folder is a configure
-# dependency so that a yaml written later replaces the placeholder.
+# The OpenAPI contract, converted to JSON at build time and embedded (served at /openapi.json).
 set(NG_OPENAPI_YAML ${PROJECT_SOURCE_DIR}/openapi/openapi.yaml)
 set(NG_OPENAPI_C ${CMAKE_CURRENT_BINARY_DIR}/openapi_json.c)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/openapi)
-set(NG_OPENAPI_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/embed_openapi.py)
-if(EXISTS ${NG_OPENAPI_YAML})
-  list(APPEND NG_OPENAPI_DEPENDS ${NG_OPENAPI_YAML})
-endif()
+set(NG_OPENAPI_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/embed_openapi.py ${NG_OPENAPI_YAML})
 add_custom_command(
   OUTPUT ${NG_OPENAPI_C}
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/embed_openapi.py ${NG_OPENAPI_YAML}

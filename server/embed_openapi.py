@@ -1,7 +1,6 @@
 #!/usr/bin/python3
 """embed_openapi.py: converts openapi/openapi.yaml to JSON and writes it as a C source defining
-ng_openapi_json and ng_openapi_json_len. Without the yaml file a placeholder document is embedded
-so the daemon builds before the contract is written.
+ng_openapi_json and ng_openapi_json_len; the document's info.version must be the project's.
 
 usage: embed_openapi.py YAML OUTPUT.c VERSION
 """
@@ -9,24 +8,16 @@ import json
 import os
 import sys
 
+import yaml  # Debian's python3-yaml
+
 
 def main():
     yaml_path, out_path, version = sys.argv[1], sys.argv[2], sys.argv[3]
-    if os.path.exists(yaml_path):
-        import yaml  # Debian's python3-yaml
-
-        with open(yaml_path, encoding="utf-8") as f:
-            doc = yaml.safe_load(f)
-    else:
-        doc = {
-            "openapi": "3.1.0",
-            "info": {
-                "title": "nashgrid",
-                "version": version,
-                "description": "placeholder: openapi/openapi.yaml was absent at build time",
-            },
-            "paths": {},
-        }
+    with open(yaml_path, encoding="utf-8") as f:
+        doc = yaml.safe_load(f)
+    if doc.get("info", {}).get("version") != version:
+        sys.exit("%s: info.version %r is not the project version %r"
+                 % (yaml_path, doc.get("info", {}).get("version"), version))
     text = json.dumps(doc, ensure_ascii=True, separators=(",", ":"), default=str).encode()
     lines = []
     for i in range(0, len(text), 16):
