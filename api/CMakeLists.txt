@@ -1,9 +1,40 @@
-# ng_api: JSON <-> core structs (jansson), shared by the daemon and the CLI.
-add_library(ng_api STATIC)
-include(common.cmake)
-include(solve.cmake)
-include(matrix.cmake)
-include(network.cmake)
+# ng_api: JSON <-> core structs (jansson), one module per endpoint, shared by the daemon and the
+# CLI.
+add_library(
+  ng_api STATIC
+  # shared decoding and encoding: problem details, descriptor models, networks, numbers
+  api.c
+  problem.c
+  model_json.c
+  encode.c
+  components.c
+  examples.c
+  ${CMAKE_CURRENT_BINARY_DIR}/examples_embedded.c
+  # the endpoints
+  solve.c
+  sweeps.c
+  matrix.c
+  nfg.c
+  assemble.c
+  simulate.c)
 target_include_directories(ng_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ng_api PUBLIC ng_core PkgConfig::JANSSON)
+target_link_libraries(ng_api PUBLIC ng_solve PkgConfig::JANSSON)
 ng_target_defaults(ng_api)
+
+# The embedded examples: examples/<name>.json as C arrays (cmake/embed_examples.cmake).
+set(NG_EXAMPLE_NAMES city solve-city simulate-city assemble-city)
+set(ng_example_inputs "")
+foreach(name IN LISTS NG_EXAMPLE_NAMES)
+  list(APPEND ng_example_inputs ${PROJECT_SOURCE_DIR}/examples/${name}.json)
+endforeach()
+string(REPLACE ";" "," ng_example_names_arg "${NG_EXAMPLE_NAMES}")
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/examples_embedded.c
+  COMMAND ${CMAKE_COMMAND} -DNG_EMBED_NAMES=${ng_example_names_arg}
+          -DNG_EMBED_DIR=${PROJECT_SOURCE_DIR}/examples
+          -DNG_EMBED_OUT=${CMAKE_CURRENT_BINARY_DIR}/examples_embedded.c
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_examples.cmake
+  DEPENDS ${ng_example_inputs} ${PROJECT_SOURCE_DIR}/cmake/embed_examples.cmake
+  COMMENT "Embedding examples/*.json"
+  VERBATIM)
+

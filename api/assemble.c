@@ -2,7 +2,7 @@
 #include <string.h>
 
 #include "api.h"
-#include "model.h"
+#include "model/model.h"
 #include "model_json.h"
 #include "problem.h"
 

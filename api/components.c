@@ -7,8 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "model/network.h"
 #include "model_json.h"
-#include "network.h"
 
 /* Most entries any one component list may have (the assembled model is bounded separately). */
 #define NG_COMPONENTS_MAX_LIST 100000

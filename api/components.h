@@ -6,7 +6,7 @@
 
 #include <jansson.h>
 
-#include "descriptor.h"
+#include "model/descriptor.h"
 #include "problem.h"
 
 /* Decodes the components object at pointer ptr (for example "/network/components"), assembles it

@@ -6,11 +6,11 @@
 #include <jansson.h>
 
 #include "api.h"
-#include "baseline.h"
-#include "descriptor.h"
-#include "game.h"
+#include "game/game.h"
+#include "model/descriptor.h"
 #include "problem.h"
-#include "solve.h"
+#include "solve/baseline.h"
+#include "solve/solve.h"
 
 /* A strategy count: a JSON integer when exact and at most 2^53 (exactly representable in every
  * client's doubles), else the exact decimal string. New reference or NULL. */

@@ -8,9 +8,9 @@
 #include <time.h>
 
 #include "api.h"
-#include "lp.h"
 #include "nfg.h"
 #include "problem.h"
+#include "solve/lp.h"
 
 /* A decoded request: the matrix (owned) with optional labels (owned by nfg) and the LP options. */
 typedef struct matrix_request {

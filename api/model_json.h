@@ -6,8 +6,8 @@
 
 #include <jansson.h>
 
-#include "descriptor.h"
-#include "model.h"
+#include "model/descriptor.h"
+#include "model/model.h"
 #include "problem.h"
 
 /* What came with a decoded network besides the model. */

@@ -4,7 +4,7 @@
 
 #include <stddef.h>
 
-#include "error.h"
+#include "base/error.h"
 
 /* A two-player zero-sum game read from an .nfg file. Player 1 is the row player (maximises);
  * payoff holds player 1's payoffs, player 2's being their negatives. */

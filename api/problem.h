@@ -8,7 +8,7 @@
 #include <jansson.h>
 
 #include "api.h"
-#include "error.h"
+#include "base/error.h"
 
 /* A problem under construction: the first status set wins; errors accumulate (capped at 32). */
 typedef struct ng_problem {

@@ -6,11 +6,11 @@
 #include <string.h>
 
 #include "api.h"
-#include "enumerate.h"
-#include "model.h"
+#include "game/enumerate.h"
+#include "model/model.h"
+#include "model/response.h"
 #include "model_json.h"
 #include "problem.h"
-#include "response.h"
 
 /* Most time samples one request may ask for. */
 #define NG_SIMULATE_MAX_SAMPLES 100000

@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "enumerate.h"
+#include "game/enumerate.h"
 #include "model_json.h"
 
 /* Largest K a request may ask for (the equal-allocation report lists at most 64 states). */

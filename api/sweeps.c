@@ -4,7 +4,7 @@
 #include <string.h>
 
 #include "encode.h"
-#include "enumerate.h"
+#include "game/enumerate.h"
 
 /* Longest dotted path of vary.field and its number of segments. */
 #define SWEEP_FIELD_MAX 200

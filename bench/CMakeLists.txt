@@ -1,6 +1,37 @@
-# Benchmarks that print figures (not timed tests). Each area lists its programs in its fragment.
-include(numerics.cmake)
-include(game.cmake)
-include(lp.cmake)
-include(compact.cmake)
-include(service.cmake)
+# Benchmarks that print their figures (not timed tests), mirroring core/; the service benchmarks
+# drive a real daemon.
+
+# ng_add_bench(name source): a benchmark program on core/, with the deterministic generators of
+# tests/unit/rng.h.
+function(ng_add_bench name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ng_solve)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
+  ng_target_defaults(${name})
+endfunction()
+
+# core/model: a paper-sized damage table and joint damage evaluation.
+ng_add_bench(bench_damage model/bench_damage.c)
+# core/solve: the compact exact solver, exact solves and fictitious-play gaps, the matrix LP.
+ng_add_bench(bench_compact solve/bench_compact.c)
+ng_add_bench(bench_solve solve/bench_solve.c)
+ng_add_bench(bench_lp solve/bench_lp.c)
+
+# service benchmarks: bench/load/run drives nashgridd with wrk (make target bench_load);
+# bench/load/soak runs the mixed valid/invalid soak with resident-memory checks (bench_soak).
+add_custom_target(
+  bench_load
+  COMMAND ${CMAKE_COMMAND} -E env NASHGRIDD=$<TARGET_FILE:nashgridd> NASHGRID=$<TARGET_FILE:nashgrid>
+          ${PROJECT_SOURCE_DIR}/bench/load/run matrix 10
+  COMMAND ${CMAKE_COMMAND} -E env NASHGRIDD=$<TARGET_FILE:nashgridd> NASHGRID=$<TARGET_FILE:nashgrid>
+          ${PROJECT_SOURCE_DIR}/bench/load/run city 10
+  DEPENDS nashgridd nashgrid
+  USES_TERMINAL
+  VERBATIM)
+add_custom_target(
+  bench_soak
+  COMMAND ${CMAKE_COMMAND} -E env NASHGRIDD=$<TARGET_FILE:nashgridd>
+          ${PROJECT_SOURCE_DIR}/bench/load/soak
+  DEPENDS nashgridd
+  USES_TERMINAL
+  VERBATIM)

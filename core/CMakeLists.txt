@@ -1,11 +1,12 @@
-# ng_core: the mathematics. No JSON, no HTTP, no printing.
-add_library(ng_core STATIC error.c descriptor.c gap.c clock.c)
-# Each area lists its own sources explicitly in its fragment.
-include(numerics.cmake)
-include(game.cmake)
-include(lp.cmake)
-include(network.cmake)
-include(compact.cmake)
-target_include_directories(ng_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ng_core PUBLIC PkgConfig::LAPACKE ng_glpk m Threads::Threads)
-ng_target_defaults(ng_core)
+# core/: the mathematics, one static library per discipline. No JSON, no HTTP, no printing.
+# The direction of dependency is base <- model <- game <- solve (and model <- io); each library
+# states it in target_link_libraries, and every include is qualified by its library
+# ("model/damage.h"), so a file's place in the layering shows in its includes.
+add_subdirectory(base)
+add_subdirectory(model)
+add_subdirectory(game)
+add_subdirectory(solve)
+
+# ng_core: everything of core/, for the programs that use all of it (tests, benchmarks, api/).
+add_library(ng_core INTERFACE)
+target_link_libraries(ng_core INTERFACE ng_solve)

@@ -3,20 +3,21 @@
 # wire.c names every api/ handler, so an endpoint missing from ng_api is a link error.
 add_library(ng_wire STATIC wire.c)
 target_include_directories(ng_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ng_wire PUBLIC ng_api ng_core PkgConfig::JANSSON)
+target_link_libraries(ng_wire PUBLIC ng_api PkgConfig::JANSSON)
 
 # GnuTLS checks the HTTPS certificate and key at start-up and speaks TLS for --healthcheck
 # (libmicrohttpd itself serves TLS through it).
 pkg_check_modules(GNUTLS REQUIRED IMPORTED_TARGET gnutls)
 ng_target_defaults(ng_wire)
 
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
 # The OpenAPI contract, converted to JSON at build time and embedded (served at /openapi.json).
 set(NG_OPENAPI_YAML ${PROJECT_SOURCE_DIR}/openapi/openapi.yaml)
 set(NG_OPENAPI_C ${CMAKE_CURRENT_BINARY_DIR}/openapi_json.c)
 set(NG_OPENAPI_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/embed_openapi.py ${NG_OPENAPI_YAML})
 add_custom_command(
   OUTPUT ${NG_OPENAPI_C}
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/embed_openapi.py ${NG_OPENAPI_YAML}
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/embed_openapi.py ${NG_OPENAPI_YAML}
           ${NG_OPENAPI_C} ${PROJECT_VERSION}
   DEPENDS ${NG_OPENAPI_DEPENDS}
   COMMENT "Embedding openapi/openapi.yaml as JSON"

@@ -2,7 +2,7 @@
  * released through core/ (GLPK's environment, ng_lp_thread_release), not by naming GLPK here. */
 #include "threads.h"
 
-#include "lp.h"
+#include "solve/lp.h"
 
 void ng_threads_release(void) {
   ng_lp_thread_release();

@@ -1,28 +1,28 @@
-# Unit tests (cmocka) and end-to-end tests, all under CTest.
+# Unit tests (cmocka) mirroring core/ and api/, and the end-to-end tests, all under CTest.
 
 # The shared unit-test fixtures (unit/fixtures.h, unit/rng.h), linked into every unit test.
 add_library(ng_test_fixtures STATIC unit/fixtures.c)
 target_include_directories(ng_test_fixtures PUBLIC unit)
-target_link_libraries(ng_test_fixtures PUBLIC ng_core PkgConfig::CMOCKA)
+target_link_libraries(ng_test_fixtures PUBLIC ng_solve PkgConfig::CMOCKA)
 ng_target_defaults(ng_test_fixtures)
 
 # ng_add_unit_test(name source... [LIBS lib...]): a cmocka test executable registered with CTest.
 function(ng_add_unit_test name)
   cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
-  target_link_libraries(${name} PRIVATE ng_core PkgConfig::CMOCKA ng_test_fixtures ${T_LIBS})
+  target_link_libraries(${name} PRIVATE ng_solve PkgConfig::CMOCKA ng_test_fixtures ${T_LIBS})
   ng_target_defaults(${name})
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 
-include(unit/numerics.cmake)
-include(unit/game.cmake)
-include(unit/lp.cmake)
-include(unit/network.cmake)
-include(unit/compact.cmake)
-include(openapi/openapi.cmake)
-include(api/api.cmake)
-include(e2e/e2e.cmake)
-include(deploy/deploy.cmake)
-include(fuzz/replay.cmake)
-include(report/report.cmake)
+# The npm tools of the OpenAPI checks, shared by tests/openapi and tests/e2e.
+set(NG_NPM_OPENAPI_DIR ${CMAKE_BINARY_DIR}/npm-openapi)
+
+add_subdirectory(unit/model)
+add_subdirectory(unit/game)
+add_subdirectory(unit/solve)
+add_subdirectory(api)
+add_subdirectory(openapi)
+add_subdirectory(e2e)
+add_subdirectory(deploy)
+add_subdirectory(report)

@@ -1,11 +1,34 @@
-# libFuzzer harnesses, one per endpoint (configure with -DNG_FUZZ=ON and CC=clang; scripts/fuzz
-# does both and adds -DNG_SANITIZE=ON for ASan+UBSan).
+# The fuzzing harnesses of the request decoding. Always: fuzz_replay (the normal build), which
+# feeds the seed corpus and the regressions to their endpoints. With -DNG_FUZZ=ON (clang;
+# scripts/fuzz): one libFuzzer harness per endpoint.
+if(NG_BUILD_TESTS)
+  # fuzz replay (normal build): fuzz_corpus rebuilds the seed corpus from examples/ and
+  # tests/api/cases/ (tests/fuzz/corpus.cmake), then fuzz_replay feeds every seed and every
+  # tests/fuzz/regressions/<endpoint>-*.json input to its endpoint and checks the responses.
+  set(ng_fuzz_dir ${CMAKE_CURRENT_SOURCE_DIR})
+  add_executable(fuzz_replay ${ng_fuzz_dir}/replay.c ${ng_fuzz_dir}/fuzz_common.c)
+  target_include_directories(fuzz_replay PRIVATE ${ng_fuzz_dir})
+  target_link_libraries(fuzz_replay PRIVATE ng_api PkgConfig::CMOCKA PkgConfig::JANSSON)
+  ng_target_defaults(fuzz_replay)
+
+  add_test(NAME fuzz_corpus
+           COMMAND ${CMAKE_COMMAND} -DNG_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DNG_CORPUS_OUT=${CMAKE_CURRENT_BINARY_DIR}/fuzz-corpus -P ${ng_fuzz_dir}/corpus.cmake)
+  set_tests_properties(fuzz_corpus PROPERTIES FIXTURES_SETUP ng_fuzz_corpus)
+  add_test(NAME fuzz_replay COMMAND fuzz_replay ${CMAKE_CURRENT_BINARY_DIR}/fuzz-corpus
+                                    ${ng_fuzz_dir}/regressions)
+  set_tests_properties(fuzz_replay PROPERTIES FIXTURES_REQUIRED ng_fuzz_corpus)
+endif()
+
+if(NOT NG_FUZZ)
+  return()
+endif()
 if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "NG_FUZZ=ON needs clang (configure with CC=clang or -DCMAKE_C_COMPILER=clang)")
 endif()
 
 # Coverage feedback from the code under test, not only from the harness.
-foreach(lib ng_core ng_api)
+foreach(lib ng_base ng_model ng_game ng_solve ng_api)
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
 endforeach()
 
@@ -16,7 +39,7 @@ foreach(endpoint IN LISTS NG_FUZZ_ENDPOINTS)
   target_compile_definitions(fuzz_${endpoint} PRIVATE NG_FUZZ_ENDPOINT="${endpoint}")
   target_compile_options(fuzz_${endpoint} PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_${endpoint} PRIVATE -fsanitize=fuzzer)
-  target_link_libraries(fuzz_${endpoint} PRIVATE ng_api ng_core PkgConfig::JANSSON)
+  target_link_libraries(fuzz_${endpoint} PRIVATE ng_api PkgConfig::JANSSON)
   ng_target_defaults(fuzz_${endpoint})
   add_dependencies(ng_fuzzers fuzz_${endpoint})
 endforeach()

@@ -6,9 +6,9 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "descriptor.h"
-#include "game.h"
-#include "model.h"
+#include "game/game.h"
+#include "model/descriptor.h"
+#include "model/model.h"
 #include "rng.h"
 
 /* A paper-sized random stable descriptor system and its analysed model. */

@@ -1,1 +1,0 @@
-target_sources(ng_api PRIVATE api.c)

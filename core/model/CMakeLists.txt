@@ -1,0 +1,5 @@
+# ng_model: descriptor models, component networks and their assembly, reduction, matrix
+# exponentials, responses and damage integrals (LAPACKE).
+add_library(ng_model STATIC descriptor.c network.c model.c expm.c response.c damage.c)
+target_link_libraries(ng_model PUBLIC ng_base PkgConfig::LAPACKE)
+ng_target_defaults(ng_model)

@@ -1,0 +1,83 @@
+/* model.h: validation and index-1 reduction of a descriptor model (DESIGN 2.1). */
+#ifndef NG_MODEL_H
+#define NG_MODEL_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "base/error.h"
+#include "model/descriptor.h"
+
+/* Smallest reciprocal condition number of A_aa accepted as index 1. */
+#define NG_MODEL_RCOND_MIN 1e-12
+/* Smallest reciprocal condition number of the eigenvector matrix V of F for which the damage
+ * integrals use the modal form (error about eps / rcond(V), about 1e-11 relative at the limit). */
+#define NG_MODEL_EIG_RCOND_MIN 1e-7
+
+/* The modal form of F and the weighted outputs y_i = c_i x_i (c_i != 0) = Cy x_d + Dy u, computed
+ * once in ng_model_init for the damage integrals (core/damage.c) and only read afterwards, so one
+ * model may serve any number of concurrent readers. Complex arrays hold (re, im) pairs as C11
+ * double _Complex. usable: F = V diag(lambda) V^-1 with rcond(V) >= NG_MODEL_EIG_RCOND_MIN (also
+ * when nd == 0); otherwise the damage code uses its Van Loan fallback. */
+typedef struct ng_model_modes {
+  bool ready;           /* filled by ng_model_modes_init */
+  bool usable;          /* the modal form may be used */
+  double *cost_weight;  /* n: the cost weights the outputs were formed with */
+  size_t nw;            /* weighted outputs: states with a non-zero cost weight */
+  size_t *wout;         /* nw: their state indices, ascending */
+  double *csign;        /* nw: sign of c_i (c_i |x_i| = sign(c_i) |c_i x_i|) */
+  double *Cy;           /* nw x nd: c_i H_i */
+  double *Dy;           /* nw x n: c_i J_i */
+  double rho;           /* spectral radius of F (its 1-norm when dgeev failed) */
+  double omega;         /* largest |Im lambda| */
+  size_t nm;            /* modes kept: each real eigenvalue, one of each conjugate pair */
+  double _Complex *lam; /* nm eigenvalues */
+  double *wt;           /* nm: 1 for a real mode, 2 for a pair */
+  size_t *col;          /* nm: column of V */
+  double _Complex *V;   /* nd x nd eigenvectors (columns) */
+  double _Complex *LU;  /* nd x nd: LU factors of V (LAPACK zgetrf) */
+  int32_t *ipiv;        /* nd: its pivots (lapack_int, LP64 LAPACK) */
+  double _Complex *W;   /* nw x nd: Cy V */
+} ng_model_modes;
+
+/* The analysed model. With x_d the differential and x_a the algebraic states:
+ *   x_d' = F x_d + G u,   x = H x_d + J u,
+ * u the attack input (length n: the constant added to each state's equation). J is non-zero only on
+ * algebraic rows: algebraic states jump at t = 0+ when an attack starts or stops. */
+typedef struct ng_model {
+  const ng_descriptor *d; /* borrowed: must outlive the model */
+  size_t n, nd, na;
+  size_t *diff;             /* nd indices of differential states, ascending */
+  size_t *alg;              /* na indices of algebraic states, ascending */
+  size_t *slot;             /* n: position of state i in diff or alg */
+  double *F;                /* nd x nd */
+  double *G;                /* nd x n */
+  double *H;                /* n x nd */
+  double *J;                /* n x n */
+  double rcond;             /* reciprocal condition number of A_aa (1 when na == 0) */
+  double spectral_abscissa; /* max real part of the eigenvalues of F (-inf when nd == 0) */
+  bool stable;              /* spectral_abscissa < 0 */
+  ng_model_modes modes;     /* the modal form for the damage integrals */
+} ng_model;
+
+/* Checks d: n > 0, subsystem indices in range, names non-empty and unique, E and A finite, cost
+ * weights finite. Errors carry pointers "/states/3/name", "/E/2", "/A/1/4". */
+int ng_descriptor_validate(const ng_descriptor *d, ng_error *err);
+
+/* Validates d and reduces it to m. Refuses (NG_ESINGULAR, pointer "/E") a singular A_aa or one
+ * with rcond < NG_MODEL_RCOND_MIN; computes the spectral abscissa with LAPACKE (dgeev) and reports,
+ * never refuses, an unstable reduced system. On error m is empty and safe to free. */
+int ng_model_init(ng_model *m, const ng_descriptor *d, ng_error *err);
+
+void ng_model_free(ng_model *m);
+
+/* Computes the modal form and weighted outputs of an analysed model m (F, G, H, J and m->d set)
+ * into mm: eigenvectors by LAPACKE_dgeev, V factored by zgetrf and its condition estimated by
+ * zgecon. A failed or badly conditioned decomposition is not an error: it leaves mm->usable false.
+ * NG_ENOMEM on allocation failure, mm then empty. ng_model_init calls it; free with
+ * ng_model_modes_free (ng_model_free does for m->modes). */
+int ng_model_modes_init(ng_model_modes *mm, const ng_model *m, ng_error *err);
+void ng_model_modes_free(ng_model_modes *mm);
+
+#endif

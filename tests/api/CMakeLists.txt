@@ -1,0 +1,10 @@
+# api/: problem details and decoding helpers, the .nfg reader, and the data-driven case runner.
+ng_add_unit_test(test_problem test_problem.c LIBS ng_api)
+ng_add_unit_test(test_nfg test_nfg.c LIBS ng_api)
+
+# api_cases runs every tests/api/cases/*.json against the handlers of api.h (ordinary
+# references: a missing handler is a link error; a case naming an unknown endpoint fails).
+add_executable(api_cases run_cases.c)
+target_link_libraries(api_cases PRIVATE ng_api PkgConfig::CMOCKA PkgConfig::JANSSON)
+ng_target_defaults(api_cases)
+add_test(NAME api_cases COMMAND api_cases ${CMAKE_CURRENT_SOURCE_DIR}/cases)

@@ -1,0 +1,6 @@
+# core/model: expm, model reduction and responses, damage integrals, component networks.
+ng_add_unit_test(test_expm test_expm.c)
+ng_add_unit_test(test_model test_model.c)
+ng_add_unit_test(test_damage test_damage.c)
+# The network tests also assemble the embedded city through api/.
+ng_add_unit_test(test_network test_network.c LIBS ng_api PkgConfig::JANSSON)

@@ -1,0 +1,506 @@
+/* test_network.c: linearisation, assembly, steady state and the city, against hand references. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "api.h"
+#include "components.h"
+#include "examples.h"
+#include "model/model.h"
+#include "model/network.h"
+#include "model/response.h"
+
+/* Central difference of a flow law in h_from or h_to; error O(eps^2 f''') ~ 1e-10 relative. */
+typedef double (*flow_fn)(const double *par, double hf, double ht);
+
+static double gas_fn(const double *par, double hf, double ht) {
+  return ng_gas_pipe_flow(par[0], hf, ht, NULL, NULL);
+}
+static double water_fn(const double *par, double hf, double ht) {
+  return ng_water_pipe_flow(par[0], par[1], hf, ht, NULL, NULL);
+}
+static double comp_fn(const double *par, double hf, double ht) {
+  return ng_compressor_flow(par[0], par[1], par[2], par[3], hf, ht, NULL, NULL);
+}
+
+static void check_fd(flow_fn f, const double *par, double hf, double ht, double df, double dt) {
+  double e = 1e-5 * fmax(fabs(hf), fabs(ht));
+  double nf = (f(par, hf + e, ht) - f(par, hf - e, ht)) / (2 * e);
+  double nt = (f(par, hf, ht + e) - f(par, hf, ht - e)) / (2 * e);
+  assert_true(fabs(nf - df) <= 1e-7 * fabs(df));
+  assert_true(fabs(nt - dt) <= 1e-7 * fabs(dt));
+}
+
+static void test_gas_pipe_derivatives_match_central_differences(void **state) {
+  (void)state;
+  const double par[] = {0.7};
+  const double pts[][2] = {{70, 64}, {60, 65}, {12.5, 3.0}, {4.0, 9.0}};
+  for (size_t i = 0; i < 4; i++) {
+    double df, dt;
+    double q = ng_gas_pipe_flow(par[0], pts[i][0], pts[i][1], &df, &dt);
+    double d2 = pts[i][0] * pts[i][0] - pts[i][1] * pts[i][1];
+    assert_true(fabs(q - copysign(0.7 * sqrt(fabs(d2)), d2)) <= 1e-14 * fabs(q));
+    check_fd(gas_fn, par, pts[i][0], pts[i][1], df, dt);
+  }
+}
+
+static void test_compressor_derivatives_match_central_differences(void **state) {
+  (void)state;
+  const double par[] = {2.0, 0.4, 3.0, 0.25};
+  const double pts[][2] = {{55, 45}, {45, 55}, {80, 20}, {20, 21}};
+  for (size_t i = 0; i < 4; i++) {
+    double df, dt;
+    double q = ng_compressor_flow(par[0], par[1], par[2], par[3], pts[i][0], pts[i][1], &df, &dt);
+    double r = fmax(pts[i][0], pts[i][1]) / fmin(pts[i][0], pts[i][1]);
+    double ref = copysign(2.0 / (3.0 - 0.4 * pow(r, 0.25)), pts[i][0] - pts[i][1]);
+    assert_true(fabs(q - ref) <= 1e-14 * fabs(ref));
+    check_fd(comp_fn, par, pts[i][0], pts[i][1], df, dt);
+  }
+  /* beyond the compressor's ratio the law is undefined */
+  assert_true(isnan(ng_compressor_flow(2.0, 1.0, 1.1, 1.0, 100, 10, NULL, NULL)));
+}
+
+static void test_water_pipe_derivatives_match_central_differences(void **state) {
+  (void)state;
+  const double pts[][2] = {{40, 35}, {30, 36}, {10.0, 9.5}};
+  const double exps[] = {NG_WATER_EXPONENT_DEFAULT, 0.5, 1.0};
+  for (size_t k = 0; k < 3; k++)
+    for (size_t i = 0; i < 3; i++) {
+      const double par[] = {1.2, exps[k]};
+      double df, dt;
+      ng_water_pipe_flow(par[0], par[1], pts[i][0], pts[i][1], &df, &dt);
+      assert_true(fabs(df + dt) == 0);
+      check_fd(water_fn, par, pts[i][0], pts[i][1], df, dt);
+    }
+}
+
+static void fill_id(char *dst, const char *src) {
+  snprintf(dst, NG_NAME_MAX, "%s", src);
+}
+
+/* Generator G1 (M 2, D 0.5, x 0.5) on b1, line b1-b2 (3), grid tie at b2 (4). */
+static void test_two_bus_power_network_matches_hand_matrices(void **state) {
+  (void)state;
+  ng_net_bus buses[2];
+  memset(buses, 0, sizeof buses);
+  fill_id(buses[0].id, "b1");
+  fill_id(buses[0].subsystem, "E1");
+  fill_id(buses[1].id, "b2");
+  fill_id(buses[1].subsystem, "E2");
+  ng_net_generator gen;
+  memset(&gen, 0, sizeof gen);
+  fill_id(gen.id, "G1");
+  fill_id(gen.bus, "b1");
+  gen.inertia = 2;
+  gen.damping = 0.5;
+  gen.reactance = 0.5;
+  gen.cost_angle = 0.7;
+  gen.cost_speed = 1.1;
+  ng_net_line line = {"b1", "b2", 3};
+  ng_net_tie tie = {"b2", 4};
+  ng_network net;
+  memset(&net, 0, sizeof net);
+  net.buses = buses;
+  net.n_buses = 2;
+  net.generators = &gen;
+  net.n_generators = 1;
+  net.lines = &line;
+  net.n_lines = 1;
+  net.ties = &tie;
+  net.n_ties = 1;
+  ng_descriptor d;
+  ng_network_diag diag;
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_network_assemble(&net, &d, &diag, &err), NG_OK);
+  assert_int_equal(d.n, 4);
+  const char *names[] = {"delta.G1", "omega.G1", "theta.b1", "theta.b2"};
+  const double E[] = {1, 2, 0, 0};
+  /* rows: delta' = omega; 2 omega' = -0.5 omega - 2 (delta - theta1);
+   * 0 = -2 (theta1 - delta) - 3 (theta1 - theta2); 0 = -3 (theta2 - theta1) - 4 theta2 */
+  const double A[4][4] = {{0, 1, 0, 0}, {-2, -0.5, 2, 0}, {2, 0, -5, 3}, {0, 0, 3, -7}};
+  for (size_t i = 0; i < 4; i++) {
+    assert_string_equal(d.states[i].name, names[i]);
+    assert_true(d.E[i] == E[i]);
+    assert_true(d.states[i].attackable == (E[i] != 0));
+    assert_int_equal(d.states[i].infra, NG_INFRA_POWER);
+    for (size_t j = 0; j < 4; j++)
+      assert_true(fabs(d.A[i * 4 + j] - A[i][j]) <= 1e-15);
+  }
+  assert_true(d.states[0].cost_weight == 0.7 && d.states[1].cost_weight == 1.1);
+  assert_true(d.states[2].cost_weight == 0 && d.states[3].cost_weight == 0);
+  assert_int_equal(d.n_subsystems, 2);
+  assert_string_equal(d.subsystems[0].name, "E1");
+  assert_int_equal(d.states[0].subsystem, 0);
+  assert_int_equal(d.states[1].subsystem, 0);
+  assert_int_equal(d.states[3].subsystem, 1);
+  ng_descriptor_free(&d);
+  ng_network_diag_free(&diag);
+}
+
+/* Source gw (10) -> storage gs (8, R 3) -> junction gj (6), a gas-fired generator at gj. */
+static void test_three_node_gas_network_matches_hand_matrices(void **state) {
+  (void)state;
+  ng_net_bus bus;
+  memset(&bus, 0, sizeof bus);
+  fill_id(bus.id, "b");
+  fill_id(bus.subsystem, "E");
+  ng_net_generator gen;
+  memset(&gen, 0, sizeof gen);
+  fill_id(gen.id, "G");
+  fill_id(gen.bus, "b");
+  gen.inertia = 1;
+  gen.damping = 1;
+  gen.reactance = 1;
+  gen.has_gas = true;
+  fill_id(gen.gas_node, "gj");
+  gen.gas_intake = 0.5;
+  gen.gas_heat_rate = 2;
+  ng_net_node nodes[3];
+  memset(nodes, 0, sizeof nodes);
+  const char *ids[] = {"gw", "gs", "gj"};
+  const double heads[] = {10, 8, 6};
+  for (int i = 0; i < 3; i++) {
+    fill_id(nodes[i].id, ids[i]);
+    fill_id(nodes[i].subsystem, "NG");
+    nodes[i].kind = (ng_node_kind)i;
+    nodes[i].has_head = true;
+    nodes[i].head = heads[i];
+  }
+  nodes[1].has_capacity = true;
+  nodes[1].capacity = 3;
+  ng_net_pipe pipes[2] = {{"gw", "gs", 0.5, 0}, {"gs", "gj", 0.25, 0}};
+  ng_network net;
+  memset(&net, 0, sizeof net);
+  net.buses = &bus;
+  net.n_buses = 1;
+  net.generators = &gen;
+  net.n_generators = 1;
+  net.gas_nodes = nodes;
+  net.n_gas_nodes = 3;
+  net.gas_pipes = pipes;
+  net.n_gas_pipes = 2;
+  ng_descriptor d;
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_network_assemble(&net, &d, NULL, &err), NG_OK);
+  assert_int_equal(d.n, 5); /* delta.G omega.G theta.b head.gs head.gj */
+  assert_string_equal(d.states[3].name, "head.gs");
+  assert_string_equal(d.states[4].name, "head.gj");
+  /* pipe 1: dQ/dh_gs = -0.5 * 8 / 6; pipe 2: dQ/dh_gs = 0.25 * 8 / sqrt(28),
+   * dQ/dh_gj = -0.25 * 6 / sqrt(28). Storage: in - out; junction: in - consumer. */
+  double s28 = sqrt(28.0);
+  double a_ss = -0.5 * 8 / 6 - 0.25 * 8 / s28, a_sj = 0.25 * 6 / s28;
+  double a_js = 0.25 * 8 / s28, a_jj = -0.25 * 6 / s28 - 0.5;
+  size_t n = d.n;
+  assert_true(d.E[3] == 3 && d.E[4] == 0);
+  assert_true(fabs(d.A[3 * n + 3] - a_ss) <= 1e-15);
+  assert_true(fabs(d.A[3 * n + 4] - a_sj) <= 1e-15);
+  assert_true(fabs(d.A[4 * n + 3] - a_js) <= 1e-15);
+  assert_true(fabs(d.A[4 * n + 4] - a_jj) <= 1e-15);
+  /* the generator's mechanical power: heat_rate * intake = 1 per unit of junction head */
+  assert_true(d.A[1 * n + 4] == 1.0 && d.A[1 * n + 3] == 0);
+  /* no power -> gas entries */
+  for (size_t j = 0; j < 3; j++)
+    assert_true(d.A[3 * n + j] == 0 && d.A[4 * n + j] == 0);
+  assert_int_equal(d.n_subsystems, 2);
+  assert_string_equal(d.subsystems[1].name, "NG");
+  assert_int_equal(d.subsystems[1].infra, NG_INFRA_GAS);
+  assert_true(d.states[3].attackable && !d.states[4].attackable);
+  ng_descriptor_free(&d);
+}
+
+/* Gas: source, storage, two junctions joined by a pipe and a compressor. Heads chosen, demands
+ * computed from the nonlinear laws, heads dropped and recovered by the steady-state solve. */
+static void test_newton_recovers_known_steady_state(void **state) {
+  (void)state;
+  ng_net_node nodes[5];
+  memset(nodes, 0, sizeof nodes);
+  const char *ids[] = {"w", "s", "j1", "j2", "j3"};
+  const ng_node_kind kinds[] = {NG_NODE_SOURCE, NG_NODE_STORAGE, NG_NODE_JUNCTION, NG_NODE_JUNCTION,
+                                NG_NODE_JUNCTION};
+  const double heads[] = {70, 61, 57, 52, 44};
+  for (int i = 0; i < 5; i++) {
+    fill_id(nodes[i].id, ids[i]);
+    fill_id(nodes[i].subsystem, "NG");
+    nodes[i].kind = kinds[i];
+    nodes[i].has_head = true;
+    nodes[i].head = heads[i];
+  }
+  nodes[1].has_capacity = true;
+  nodes[1].capacity = 1;
+  ng_net_pipe pipes[4] = {
+      {"w", "s", 0.3, 0}, {"s", "j1", 0.2, 0}, {"j1", "j2", 0.1, 0}, {"w", "j3", 0.05, 0}};
+  ng_net_compressor comp;
+  memset(&comp, 0, sizeof comp);
+  fill_id(comp.from, "j2");
+  fill_id(comp.to, "j3");
+  fill_id(comp.bus, "b");
+  comp.power = 1.5;
+  comp.k1 = 0.5;
+  comp.k2 = 3;
+  comp.alpha = 0.3;
+  /* demands = inflow - outflow at the chosen heads */
+  double q[5];
+  q[0] = ng_gas_pipe_flow(0.3, 70, 61, NULL, NULL);
+  q[1] = ng_gas_pipe_flow(0.2, 61, 57, NULL, NULL);
+  q[2] = ng_gas_pipe_flow(0.1, 57, 52, NULL, NULL);
+  q[3] = ng_gas_pipe_flow(0.05, 70, 44, NULL, NULL);
+  q[4] = ng_compressor_flow(1.5, 0.5, 3, 0.3, 52, 44, NULL, NULL);
+  nodes[2].demand = q[1] - q[2];
+  nodes[3].demand = q[2] - q[4];
+  nodes[4].demand = q[3] + q[4];
+  for (int i = 2; i < 5; i++)
+    nodes[i].has_head = false;
+  ng_steady_params sp;
+  ng_steady_params_init(&sp);
+  int it;
+  double res;
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(
+      ng_network_steady_state(NG_INFRA_GAS, nodes, 5, pipes, 4, &comp, 1, &sp, &it, &res, &err),
+      NG_OK);
+  for (int i = 2; i < 5; i++) {
+    assert_true(nodes[i].has_head);
+    assert_true(fabs(nodes[i].head - heads[i]) <= 1e-9 * heads[i]);
+  }
+  assert_true(it > 0 && it < 30);
+  assert_true(res <= 1e-11);
+
+  /* Water: reservoir -> junction -> junction -> tank, default exponent. */
+  ng_net_node wn[4];
+  memset(wn, 0, sizeof wn);
+  const char *wids[] = {"r", "a", "b", "t"};
+  const ng_node_kind wk[] = {NG_NODE_SOURCE, NG_NODE_JUNCTION, NG_NODE_JUNCTION, NG_NODE_STORAGE};
+  const double wh[] = {40, 37.5, 33.25, 30};
+  for (int i = 0; i < 4; i++) {
+    fill_id(wn[i].id, wids[i]);
+    fill_id(wn[i].subsystem, "W");
+    wn[i].kind = wk[i];
+    wn[i].head = wh[i];
+  }
+  const double e = NG_WATER_EXPONENT_DEFAULT;
+  ng_net_pipe wp[3] = {{"r", "a", 1.0, e}, {"a", "b", 0.8, e}, {"b", "t", 1.5, e}};
+  double f0 = ng_water_pipe_flow(1.0, e, 40, 37.5, NULL, NULL);
+  double f1 = ng_water_pipe_flow(0.8, e, 37.5, 33.25, NULL, NULL);
+  double f2 = ng_water_pipe_flow(1.5, e, 33.25, 30, NULL, NULL);
+  wn[0].has_head = wn[3].has_head = true;
+  wn[1].demand = f0 - f1;
+  wn[2].demand = f1 - f2;
+  ng_error_init(&err);
+  assert_int_equal(
+      ng_network_steady_state(NG_INFRA_WATER, wn, 4, wp, 3, NULL, 0, &sp, &it, &res, &err), NG_OK);
+  assert_true(fabs(wn[1].head - 37.5) <= 1e-9 * 37.5);
+  assert_true(fabs(wn[2].head - 33.25) <= 1e-9 * 33.25);
+}
+
+/* Decodes the embedded city through the API decoder. */
+static void load_city(ng_descriptor *d, json_t **diag, double *nominal) {
+  json_t *net = ng_api_example_network("city");
+  assert_non_null(net);
+  ng_problem p;
+  ng_problem_init(&p);
+  bool ok = ng_api_decode_components(&p, json_object_get(net, "components"), "/components", d, diag,
+                                     nominal);
+  if (!ok)
+    fprintf(stderr, "city: %s\n", p.detail);
+  assert_true(ok);
+  ng_problem_clear(&p);
+  json_decref(net);
+}
+
+static void test_city_has_12_attackable_states_6_subsystems_and_is_stable(void **state) {
+  (void)state;
+  ng_descriptor d;
+  json_t *diag;
+  double nominal;
+  load_city(&d, &diag, &nominal);
+  size_t attackable = 0, power = 0;
+  for (size_t i = 0; i < d.n; i++) {
+    attackable += d.states[i].attackable;
+    power += d.states[i].attackable && d.states[i].infra == NG_INFRA_POWER;
+  }
+  assert_int_equal(attackable, 12);
+  assert_int_equal(power, 8);
+  assert_int_equal(d.n_subsystems, 6);
+  assert_true(nominal == 100.0);
+  /* the junction heads left out of city.json are the round heads make_city.py balanced */
+  json_t *im = json_object_get(diag, "imbalances");
+  const char *jn[] = {"gj1", "gj2", "wj1", "wj2"};
+  const double jh[] = {55, 45, 33, 31};
+  size_t found = 0, i;
+  json_t *e;
+  json_array_foreach(im, i, e) {
+    assert_true(fabs(json_real_value(json_object_get(e, "imbalance"))) <= 1e-10);
+    for (size_t k = 0; k < 4; k++)
+      if (strcmp(json_string_value(json_object_get(e, "node")), jn[k]) == 0) {
+        assert_true(fabs(json_real_value(json_object_get(e, "head")) - jh[k]) <= 1e-9 * jh[k]);
+        assert_true(json_is_true(json_object_get(e, "solved")));
+        found++;
+      }
+  }
+  assert_int_equal(found, 4);
+  ng_model m;
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_model_init(&m, &d, &err), NG_OK);
+  assert_int_equal(m.nd, 12);
+  assert_true(m.stable);
+  assert_true(m.spectral_abscissa < -0.01);
+  ng_model_free(&m);
+  json_decref(diag);
+  ng_descriptor_free(&d);
+}
+
+/* Runs the simulate endpoint on a request text. */
+static json_t *simulate(const char *text, int *status) {
+  json_t *req = json_loads(text, 0, NULL);
+  assert_non_null(req);
+  ng_api_config cfg;
+  ng_api_config_init(&cfg);
+  ng_api_response out;
+  ng_api_simulate(req, &cfg, &out);
+  json_decref(req);
+  *status = out.status;
+  return out.body;
+}
+
+static void test_simulate_matches_response_sample_on_city(void **state) {
+  (void)state;
+  int status;
+  json_t *body = simulate("{\"network\": {\"example\": \"city\"}, \"attack\": {\"states\": "
+                          "[\"head.gs1\", \"head.wt2\"], \"magnitudes\": [1.0, 0.5], \"start_s\": "
+                          "1, \"end_s\": 4}, \"horizon_s\": 5, \"samples\": 11, \"outputs\": "
+                          "[\"delta.G1\", \"head.gj1\"]}",
+                          &status);
+  assert_int_equal(status, 200);
+  ng_descriptor d;
+  load_city(&d, NULL, NULL);
+  ng_model m;
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_model_init(&m, &d, &err), NG_OK);
+  double *u = calloc(d.n, sizeof *u);
+  double t[11], *x = calloc(11 * d.n, sizeof *x);
+  long gs1 = -1, wt2 = -1, g1 = -1, gj1 = -1;
+  for (size_t i = 0; i < d.n; i++) {
+    if (!strcmp(d.states[i].name, "head.gs1"))
+      gs1 = (long)i;
+    if (!strcmp(d.states[i].name, "head.wt2"))
+      wt2 = (long)i;
+    if (!strcmp(d.states[i].name, "delta.G1"))
+      g1 = (long)i;
+    if (!strcmp(d.states[i].name, "head.gj1"))
+      gj1 = (long)i;
+  }
+  assert_true(gs1 >= 0 && wt2 >= 0 && g1 >= 0 && gj1 >= 0);
+  u[gs1] = 1.0;
+  u[wt2] = 0.5;
+  for (int k = 0; k < 11; k++)
+    t[k] = 0.5 * k;
+  assert_int_equal(ng_response_sample(&m, u, 1, 4, t, 11, x, &err), NG_OK);
+  json_t *times = json_object_get(body, "times_s");
+  json_t *cost = json_object_get(body, "cost_deviation");
+  json_t *pct = json_object_get(body, "cost_deviation_percent");
+  json_t *states = json_object_get(body, "states");
+  assert_int_equal(json_array_size(times), 11);
+  double peak = 0;
+  for (size_t k = 0; k < 11; k++) {
+    double c = 0;
+    for (size_t i = 0; i < d.n; i++)
+      c += d.states[i].cost_weight * x[k * d.n + i];
+    assert_true(fabs(json_real_value(json_array_get(times, k)) - t[k]) <= 1e-15);
+    assert_true(fabs(json_real_value(json_array_get(cost, k)) - c) <= 1e-12 * (1 + fabs(c)));
+    assert_true(fabs(json_real_value(json_array_get(pct, k)) - c) <= 1e-12 * (1 + fabs(c)));
+    double dg =
+        json_real_value(json_array_get(json_object_get(json_array_get(states, 0), "values"), k));
+    double dj =
+        json_real_value(json_array_get(json_object_get(json_array_get(states, 1), "values"), k));
+    assert_true(fabs(dg - x[k * d.n + (size_t)g1]) <= 1e-12);
+    assert_true(fabs(dj - x[k * d.n + (size_t)gj1]) <= 1e-12);
+    if (fabs(c) > peak)
+      peak = fabs(c);
+  }
+  /* the gas and water attacks move the power cost, nothing before the attack starts */
+  assert_true(fabs(json_real_value(json_array_get(cost, 1))) <= 1e-12);
+  assert_true(peak > 0.05);
+  free(u);
+  free(x);
+  ng_model_free(&m);
+  ng_descriptor_free(&d);
+  json_decref(body);
+}
+
+/* One water tank between two reservoirs (linear pipes, e = 1): R h' = -(c1 + c2) h + v, so
+ * h(t) = v / a (1 - exp(-a (t - t_on) / R)) on the attack, then decays as exp(-a (t - t_off) / R).
+ */
+static void test_simulate_scalar_tank_matches_closed_form(void **state) {
+  (void)state;
+  int status;
+  json_t *body = simulate(
+      "{\"network\": {\"components\": {\"power\": {\"buses\": [], \"generators\": []}, \"water\": "
+      "{\"nodes\": [{\"id\": \"r1\", \"kind\": \"reservoir\", \"head\": 10, \"subsystem\": \"W\"}, "
+      "{\"id\": \"t\", \"kind\": \"tank\", \"head\": 6, \"capacity\": 2, \"subsystem\": \"W\"}, "
+      "{\"id\": \"r2\", \"kind\": \"reservoir\", \"head\": 1, \"subsystem\": \"W\"}], \"pipes\": "
+      "[{\"from\": \"r1\", \"to\": \"t\", \"coefficient\": 0.5, \"exponent\": 1}, {\"from\": "
+      "\"t\", \"to\": \"r2\", \"coefficient\": 0.25, \"exponent\": 1}]}}}, \"attack\": "
+      "{\"states\": [\"head.t\"], \"magnitude\": 3, \"start_s\": 0.5, \"end_s\": 2}, "
+      "\"horizon_s\": 4, \"step_s\": 0.25}",
+      &status);
+  assert_int_equal(status, 200);
+  json_t *times = json_object_get(body, "times_s");
+  json_t *vals = json_object_get(json_array_get(json_object_get(body, "states"), 0), "values");
+  assert_int_equal(json_array_size(times), 17);
+  double a = 0.75, R = 2, v = 3;
+  for (size_t k = 0; k < 17; k++) {
+    double t = 0.25 * (double)k, ref;
+    if (t < 0.5)
+      ref = 0;
+    else if (t < 2)
+      ref = v / a * (1 - exp(-a * (t - 0.5) / R));
+    else
+      ref = v / a * (1 - exp(-a * 1.5 / R)) * exp(-a * (t - 2) / R);
+    double got = json_real_value(json_array_get(vals, k));
+    assert_true(fabs(got - ref) <= 1e-12 * (1 + fabs(ref)));
+  }
+  /* no generator: the cost deviation is identically zero, and no nominal cost: no percent */
+  assert_true(json_real_value(json_array_get(json_object_get(body, "cost_deviation"), 8)) == 0);
+  assert_null(json_object_get(body, "cost_deviation_percent"));
+  json_decref(body);
+}
+
+static void test_simulate_refuses_too_many_samples(void **state) {
+  (void)state;
+  int status;
+  json_t *body = simulate("{\"network\": {\"example\": \"city\"}, \"attack\": {\"states\": "
+                          "[\"head.gs1\"]}, \"horizon_s\": 100, \"step_s\": 1e-4}",
+                          &status);
+  assert_int_equal(status, 422);
+  json_t *e = json_array_get(json_object_get(body, "errors"), 0);
+  assert_string_equal(json_string_value(json_object_get(e, "pointer")), "/step_s");
+  json_decref(body);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_gas_pipe_derivatives_match_central_differences),
+      cmocka_unit_test(test_compressor_derivatives_match_central_differences),
+      cmocka_unit_test(test_water_pipe_derivatives_match_central_differences),
+      cmocka_unit_test(test_two_bus_power_network_matches_hand_matrices),
+      cmocka_unit_test(test_three_node_gas_network_matches_hand_matrices),
+      cmocka_unit_test(test_newton_recovers_known_steady_state),
+      cmocka_unit_test(test_city_has_12_attackable_states_6_subsystems_and_is_stable),
+      cmocka_unit_test(test_simulate_matches_response_sample_on_city),
+      cmocka_unit_test(test_simulate_scalar_tank_matches_closed_form),
+      cmocka_unit_test(test_simulate_refuses_too_many_samples),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
