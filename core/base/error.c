@@ -10,17 +10,34 @@ void ng_error_init(ng_error *err) {
     return;
   err->code = NG_OK;
   err->pointer[0] = '\0';
+  err->line = 0;
   err->message[0] = '\0';
 }
 
-int ng_error_set(ng_error *err, int code, const char *pointer, const char *fmt, ...) {
+/* Fills an unset err; the first error wins. */
+static void set_v(ng_error *err, int code, const char *pointer, long line, const char *fmt,
+                  va_list ap) {
   if (!err || err->code != NG_OK)
-    return code;
+    return;
   err->code = code;
   snprintf(err->pointer, sizeof err->pointer, "%s", pointer ? pointer : "");
+  err->line = line;
+  vsnprintf(err->message, sizeof err->message, fmt, ap);
+}
+
+int ng_error_set(ng_error *err, int code, const char *pointer, const char *fmt, ...) {
   va_list ap;
   va_start(ap, fmt);
-  vsnprintf(err->message, sizeof err->message, fmt, ap);
+  set_v(err, code, pointer, 0, fmt, ap);
+  va_end(ap);
+  return code;
+}
+
+int ng_error_set_line(ng_error *err, int code, const char *pointer, long line, const char *fmt,
+                      ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  set_v(err, code, pointer, line, fmt, ap);
   va_end(ap);
   return code;
 }

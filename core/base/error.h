@@ -25,6 +25,7 @@ enum {
 typedef struct ng_error {
   int code;
   char pointer[NG_POINTER_MAX];
+  long line; /* 1-based line of a text input (a network file) to blame; 0 when none */
   char message[NG_MESSAGE_MAX];
 } ng_error;
 
@@ -36,6 +37,14 @@ void ng_error_init(ng_error *err);
 int ng_error_set(ng_error *err, int code, const char *pointer, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
+/* As ng_error_set, and records the 1-based line of a text input that is to blame (readers of
+ * network files: the pointer then names the file's member of the request, "" in core/io). */
+int ng_error_set_line(ng_error *err, int code, const char *pointer, long line, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 5, 6)))
 #endif
     ;
 
