@@ -18,7 +18,7 @@ add_library(
   assemble.c
   simulate.c)
 target_include_directories(ng_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ng_api PUBLIC ng_solve PkgConfig::JANSSON)
+target_link_libraries(ng_api PUBLIC ng_solve ng_io PkgConfig::JANSSON)
 ng_target_defaults(ng_api)
 
 # The embedded examples: examples/<name>.json as C arrays (cmake/embed_examples.cmake).

@@ -6,6 +6,7 @@ add_subdirectory(base)
 add_subdirectory(model)
 add_subdirectory(game)
 add_subdirectory(solve)
+add_subdirectory(io)
 
 # ng_core: everything of core/, for the programs that use all of it (tests, benchmarks, api/).
 add_library(ng_core INTERFACE)
