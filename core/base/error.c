@@ -15,8 +15,11 @@ void ng_error_init(ng_error *err) {
 }
 
 /* Fills an unset err; the first error wins. */
-static void set_v(ng_error *err, int code, const char *pointer, long line, const char *fmt,
-                  va_list ap) {
+#if defined(__GNUC__)
+__attribute__((format(printf, 5, 0)))
+#endif
+static void
+set_v(ng_error *err, int code, const char *pointer, long line, const char *fmt, va_list ap) {
   if (!err || err->code != NG_OK)
     return;
   err->code = code;
