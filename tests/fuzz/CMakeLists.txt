@@ -43,3 +43,12 @@ foreach(endpoint IN LISTS NG_FUZZ_ENDPOINTS)
   ng_target_defaults(fuzz_${endpoint})
   add_dependencies(ng_fuzzers fuzz_${endpoint})
 endforeach()
+
+# fuzz_dyr: the PSS/E .dyr reader (core/io/dyr.c) on arbitrary bytes, with coverage of ng_io.
+target_compile_options(ng_io PRIVATE -fsanitize=fuzzer-no-link)
+add_executable(fuzz_dyr fuzz_dyr.c)
+target_compile_options(fuzz_dyr PRIVATE -fsanitize=fuzzer)
+target_link_options(fuzz_dyr PRIVATE -fsanitize=fuzzer)
+target_link_libraries(fuzz_dyr PRIVATE ng_io)
+ng_target_defaults(fuzz_dyr)
+add_dependencies(ng_fuzzers fuzz_dyr)
