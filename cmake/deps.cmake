@@ -12,6 +12,13 @@ add_library(ng_glpk INTERFACE)
 target_include_directories(ng_glpk INTERFACE ${GLPK_INCLUDE_DIR})
 target_link_libraries(ng_glpk INTERFACE ${GLPK_LIBRARY})
 
+# METIS (graph partitioning, core/io/partition.c) ships no pkg-config file on Debian either.
+find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
+find_library(METIS_LIBRARY metis REQUIRED)
+add_library(ng_metis INTERFACE)
+target_include_directories(ng_metis INTERFACE ${METIS_INCLUDE_DIR})
+target_link_libraries(ng_metis INTERFACE ${METIS_LIBRARY})
+
 if(NG_BUILD_TESTS)
   pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 endif()
