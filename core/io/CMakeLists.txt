@@ -1,5 +1,8 @@
 # ng_io: readers of the standard network files of each field (MATPOWER, PSS/E dyr, Matgas,
 # EPANET) into plain structs, and their translation into component networks.
-add_library(ng_io STATIC text.c dyr.c)
+add_library(ng_io STATIC text.c)
 target_link_libraries(ng_io PUBLIC ng_model)
 ng_target_defaults(ng_io)
+# The PSS/E .dyr reader, and graph partitioning with METIS.
+target_sources(ng_io PRIVATE dyr.c partition.c)
+target_link_libraries(ng_io PRIVATE ng_metis)
