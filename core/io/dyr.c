@@ -223,6 +223,19 @@ static int skip_record(lexer *lx, long line, ng_error *err) {
   }
 }
 
+/* The next token of a record that must go on: NG_EINVAL at its end ('/' or the text's), naming
+ * the missing field. */
+static int next_field(lexer *lx, long line, const char *missing, tok *t, ng_error *err) {
+  int rc = lex_next(lx, t, err);
+  if (rc)
+    return rc;
+  if (t->kind == TOK_END)
+    return missing_slash(err, line);
+  if (t->kind == TOK_SLASH)
+    return ng_error_set_line(err, NG_EINVAL, "", line, "the record ends before its %s", missing);
+  return NG_OK;
+}
+
 /* The model named by the token, or -1. */
 static int find_model(const tok *t) {
   for (size_t k = 0; k < N_MODELS; k++) {
@@ -266,15 +279,8 @@ static int read_id(const tok *t, long line, char id[NG_DYR_ID_MAX + 1], ng_error
 static int read_machine(lexer *lx, ng_dyr_model model, ng_dyr_machine *m, ng_error *err) {
   const model_info *mi = &models[model];
   tok t;
-  int rc = lex_next(lx, &t, err);
-  if (rc)
-    return rc;
-  if (t.kind == TOK_END)
-    return missing_slash(err, m->line);
-  if (t.kind == TOK_SLASH)
-    return ng_error_set_line(err, NG_EINVAL, "", m->line,
-                             "the %s record ends before its machine id", mi->name);
-  if ((rc = read_id(&t, t.line, m->id, err)))
+  int rc = next_field(lx, m->line, "machine id", &t, err);
+  if (rc || (rc = read_id(&t, t.line, m->id, err)))
     return rc;
   size_t n = 0;
   for (;;) {
@@ -368,13 +374,9 @@ static int read_record(lexer *lx, const tok *first, reading *r, ng_error *err) {
                              "a record starts with its bus number, not '%s'",
                              printable(first->p, first->len, buf, sizeof buf));
   tok t;
-  int rc = lex_next(lx, &t, err);
+  int rc = next_field(lx, line, "model name", &t, err);
   if (rc)
     return rc;
-  if (t.kind == TOK_END)
-    return missing_slash(err, line);
-  if (t.kind == TOK_SLASH)
-    return ng_error_set_line(err, NG_EINVAL, "", line, "the record ends before its model name");
   int model = find_model(&t);
   if (model < 0) {
     printable(t.p, t.len, buf, sizeof buf);

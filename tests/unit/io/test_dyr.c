@@ -34,6 +34,17 @@ static char *slurp(const char *rel, size_t *len) {
   return buf;
 }
 
+/* Reads the fixture tests/data/<rel>, which must read without error, into d and w. */
+static void read_fixture(const char *rel, ng_dyr *d, ng_io_warnings *w) {
+  size_t len;
+  char *text = slurp(rel, &len);
+  memset(w, 0, sizeof *w);
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_dyr_read(text, len, d, w, &err), NG_OK);
+  free(text);
+}
+
 /* Reads a string; returns the code and fills d, w and err. */
 static int read_text(const char *text, ng_dyr *d, ng_io_warnings *w, ng_error *err) {
   memset(w, 0, sizeof *w);
@@ -60,13 +71,9 @@ static void assert_refused(const char *text, long line, const char *what) {
 
 static void test_dyr_reads_case9_genrou_inertias_and_transient_reactances(void **state) {
   (void)state;
-  size_t len;
-  char *text = slurp("networks/power/case9.dyr", &len);
   ng_dyr d;
-  ng_io_warnings w = {0};
-  ng_error err;
-  ng_error_init(&err);
-  assert_int_equal(ng_dyr_read(text, len, &d, &w, &err), NG_OK);
+  ng_io_warnings w;
+  read_fixture("networks/power/case9.dyr", &d, &w);
   assert_int_equal(w.n, 0);
   assert_int_equal(d.n_machines, 3);
   /* Anderson and Fouad, Table 2.1, on 100 MVA */
@@ -94,18 +101,13 @@ static void test_dyr_reads_case9_genrou_inertias_and_transient_reactances(void *
   assert_true(d.machines[0].cons[2] == 0.0);
   ng_dyr_free(&d);
   ng_io_warnings_free(&w);
-  free(text);
 }
 
 static void test_dyr_reads_gencls_gensal_and_a_genrou_over_three_lines(void **state) {
   (void)state;
-  size_t len;
-  char *text = slurp("networks/power/machines.dyr", &len);
   ng_dyr d;
-  ng_io_warnings w = {0};
-  ng_error err;
-  ng_error_init(&err);
-  assert_int_equal(ng_dyr_read(text, len, &d, &w, &err), NG_OK);
+  ng_io_warnings w;
+  read_fixture("networks/power/machines.dyr", &d, &w);
   assert_int_equal(d.n_machines, 4);
 
   const ng_dyr_machine *cls = &d.machines[0];
@@ -145,18 +147,13 @@ static void test_dyr_reads_gencls_gensal_and_a_genrou_over_three_lines(void **st
   ng_dyr_free(&d);
   assert_null(d.machines);
   ng_io_warnings_free(&w);
-  free(text);
 }
 
 static void test_dyr_skips_other_models_naming_each_and_its_line(void **state) {
   (void)state;
-  size_t len;
-  char *text = slurp("networks/power/machines.dyr", &len);
   ng_dyr d;
-  ng_io_warnings w = {0};
-  ng_error err;
-  ng_error_init(&err);
-  assert_int_equal(ng_dyr_read(text, len, &d, &w, &err), NG_OK);
+  ng_io_warnings w;
+  read_fixture("networks/power/machines.dyr", &d, &w);
   const char *names[4] = {"ESST1A", "TGOV1", "IEEEX1", "USRMDL"};
   const long lines[4] = {6, 12, 13, 14};
   assert_int_equal(w.n, 4);
@@ -166,7 +163,6 @@ static void test_dyr_skips_other_models_naming_each_and_its_line(void **state) {
   }
   ng_dyr_free(&d);
   ng_io_warnings_free(&w);
-  free(text);
 }
 
 static void test_dyr_separators_comments_and_line_endings(void **state) {
