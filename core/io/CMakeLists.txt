@@ -3,3 +3,6 @@
 add_library(ng_io STATIC text.c import.c)
 target_link_libraries(ng_io PUBLIC ng_model)
 ng_target_defaults(ng_io)
+# The PSS/E .dyr reader, and graph partitioning with METIS.
+target_sources(ng_io PRIVATE dyr.c partition.c)
+target_link_libraries(ng_io PRIVATE ng_metis)
