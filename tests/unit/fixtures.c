@@ -38,7 +38,24 @@ void ng_test_model_random(ng_test_model *f, uint64_t seed) {
   assert_true(f->m.stable);
 }
 
-/* Frees what ng_test_model_random allocated. */
+void ng_test_model_scalar_pair(ng_test_model *f, double a) {
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_descriptor_alloc(&f->d, 2, 2, &err), NG_OK);
+  for (size_t i = 0; i < 2; i++) {
+    snprintf(f->d.states[i].name, NG_NAME_MAX, "x%zu", i);
+    snprintf(f->d.subsystems[i].name, NG_NAME_MAX, "s%zu", i);
+    f->d.states[i].subsystem = i;
+    f->d.states[i].cost_weight = 1.0;
+    f->d.states[i].attackable = true;
+    f->d.E[i] = 1.0;
+  }
+  f->d.A[0] = a;
+  f->d.A[3] = -1.0;
+  assert_int_equal(ng_model_init(&f->m, &f->d, &err), NG_OK);
+}
+
+/* Frees what ng_test_model_random or ng_test_model_scalar_pair allocated. */
 void ng_test_model_free(ng_test_model *f) {
   ng_model_free(&f->m);
   ng_descriptor_free(&f->d);
@@ -76,6 +93,13 @@ void ng_test_game_skeleton(ng_game *g, size_t n, size_t N, size_t K, long B, lon
   }
   for (size_t i = 0; i < N; i++)
     g->defended[i] = true;
+}
+
+void ng_test_game_of_table(ng_game *g, size_t n, size_t N, size_t K, long B, const double *damage) {
+  ng_test_game_skeleton(g, n, N, K, B, 1, NG_IMPACT_SEPARABLE);
+  g->damage = calloc(n * g->n_levels, sizeof *g->damage);
+  assert_non_null(g->damage);
+  memcpy(g->damage, damage, n * g->n_levels * sizeof *damage);
 }
 
 void ng_test_synthetic_game(ng_game *g, size_t n, size_t N, size_t K, long B, ng_impact impact,

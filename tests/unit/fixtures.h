@@ -25,12 +25,21 @@ typedef struct ng_test_model {
 void ng_test_model_random(ng_test_model *f, uint64_t seed);
 void ng_test_model_free(ng_test_model *f);
 
+/* Fills f with two differential states x0, x1 (subsystems s0, s1), both of cost weight 1 and
+ * attackable, E = I: x0' = a x0 + v (unstable for a > 0) and x1' = -x1 + v. Fails the calling
+ * cmocka test if allocation or analysis fails. Free with ng_test_model_free. */
+void ng_test_model_scalar_pair(ng_test_model *f, double a);
+
 /* Fills g (heap arrays, model NULL, free with ng_game_free) with n targets round-robin over N
  * subsystems (target j is state j, magnitude 1), all subsystems defended, K = min(K, n), budget
  * B in quanta of q, T = 5 s, and n_levels = B / q - (N - 1); the damage table is left NULL.
  * Fails the calling cmocka test on allocation failure. */
 void ng_test_game_skeleton(ng_game *g, size_t n, size_t N, size_t K, long B, long q,
                            ng_impact impact);
+
+/* ng_test_game_skeleton with q = 1, separable impact and a heap copy of the caller's damage rows
+ * (n x n_levels, n_levels = B - (N - 1)). Fails the calling cmocka test on allocation failure. */
+void ng_test_game_of_table(ng_game *g, size_t n, size_t N, size_t K, long B, const double *damage);
 
 /* ng_test_game_skeleton with q = 1 and a separable table drawn from seed (ng_test_lcg_uniform):
  * D_j(l) = s_j w_j (1 - exp(-r_j T / (l + 1))), w_j = 0.2 + u, r_j = 0.3 + u per second, and for
