@@ -18,6 +18,7 @@ endfunction()
 # The npm tools of the OpenAPI checks, shared by tests/openapi and tests/e2e.
 set(NG_NPM_OPENAPI_DIR ${CMAKE_BINARY_DIR}/npm-openapi)
 
+add_subdirectory(unit/base)
 add_subdirectory(unit/model)
 add_subdirectory(unit/game)
 add_subdirectory(unit/solve)

@@ -287,6 +287,50 @@ static void test_restricted_game_copies_rows_of_remaining_targets(void **state) 
   ng_game_free(&g);
 }
 
+/* An unstable model over a long window: e^{t} overflows double precision. The game was built on
+ * a table of NaN and the solve then reported value 0 as exact; now ng_game_init refuses it at
+ * /window_s, as it does a table whose payoff scale K max|D| overflows. */
+static void test_game_init_refuses_overflowing_damage_at_window_s(void **state) {
+  (void)state;
+  ng_test_model f;
+  ng_test_model_scalar_pair(&f, 1.0);
+  assert_false(f.m.stable);
+  ng_error err;
+  ng_error_init(&err);
+  ng_game_params gp;
+  ng_game_params_init(&gp);
+  gp.window_s = 2000.0;
+  gp.max_attacked = 1;
+  gp.connections = 4;
+  ng_game g;
+  assert_int_equal(ng_game_init(&g, &f.m, &gp, &err), NG_ETOOBIG);
+  assert_string_equal(err.pointer, "/window_s");
+  assert_non_null(strstr(err.message, "window_s"));
+  assert_null(g.damage);
+
+  /* a 1e308-sized table whose payoff scale K max|D| overflows is refused as well: e^{709.5} */
+  gp.window_s = 709.5;
+  gp.max_attacked = 2;
+  ng_error_init(&err);
+  assert_int_equal(ng_game_init(&g, &f.m, &gp, &err), NG_ETOOBIG);
+  assert_string_equal(err.pointer, "/window_s");
+
+  /* the same unstable model over a short window is fine and exact: closed form of x' = x + 1,
+   * D(tau) = (e^tau - 1) - tau, and of x' = -x + 1, D(tau) = tau - (1 - e^-tau) */
+  gp.window_s = 5.0;
+  gp.max_attacked = 1;
+  ng_error_init(&err);
+  assert_int_equal(ng_game_init(&g, &f.m, &gp, &err), NG_OK);
+  for (size_t l = 0; l < g.n_levels; l++) {
+    double t = 5.0 / (double)(l + 1);
+    double d0 = expm1(t) - t, d1 = t - (1.0 - exp(-t));
+    assert_true(fabs(g.damage[l] - d0) <= 1e-9 * d0);
+    assert_true(fabs(g.damage[g.n_levels + l] - d1) <= 1e-9 * d1);
+  }
+  ng_game_free(&g);
+  ng_test_model_free(&f);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_counts_match_closed_forms_on_paper_size),
@@ -299,6 +343,7 @@ int main(void) {
       cmocka_unit_test(test_payoff_matrix_entries_equal_game_payoff),
       cmocka_unit_test(test_payoff_refuses_invalid_profiles),
       cmocka_unit_test(test_matrix_over_limit_is_refused_naming_compact_lp),
+      cmocka_unit_test(test_game_init_refuses_overflowing_damage_at_window_s),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "fixtures.h"
 #include "model/damage.h"
 #include "model/model.h"
 
@@ -630,6 +631,31 @@ static void test_grid_steps_follow_the_fastest_oscillation(void **state) {
   ng_descriptor_free(&d);
 }
 
+/* An unstable model over a long window: e^{t} overflows double precision. The damage table held
+ * NaN (and the game built on it reported value 0 as exact); now the table and the joint damage
+ * refuse it at /window_s. */
+static void test_overflowing_damage_table_and_joint_are_refused_at_window_s(void **state) {
+  (void)state;
+  ng_test_model f;
+  ng_test_model_scalar_pair(&f, 1.0);
+  assert_false(f.m.stable);
+  ng_error err;
+  size_t st = 0;
+  double mag = 1.0, tau = 2000.0, out = 0.0;
+  ng_error_init(&err);
+  assert_int_equal(ng_damage_table(&f.m, NG_IMPACT_SEPARABLE, &st, &mag, 1, &tau, 1, &out, &err),
+                   NG_ETOOBIG);
+  assert_string_equal(err.pointer, "/window_s");
+  ng_error_init(&err);
+  assert_int_equal(ng_damage_table(&f.m, NG_IMPACT_SIGNED, &st, &mag, 1, &tau, 1, &out, &err),
+                   NG_ETOOBIG);
+  ng_error_init(&err);
+  assert_int_equal(ng_damage_joint(&f.m, &st, &mag, &tau, 1, 2000.0, &out, &err), NG_ETOOBIG);
+  assert_string_equal(err.pointer, "/window_s");
+  assert_true(out == 0.0);
+  ng_test_model_free(&f);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_scalar_decay_damage_matches_closed_form),
@@ -645,6 +671,7 @@ int main(void) {
       cmocka_unit_test(test_generous_deadline_leaves_damages_bitwise_unchanged),
       cmocka_unit_test(test_deadline_inside_a_long_table_stops_it_promptly),
       cmocka_unit_test(test_grid_steps_follow_the_fastest_oscillation),
+      cmocka_unit_test(test_overflowing_damage_table_and_joint_are_refused_at_window_s),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

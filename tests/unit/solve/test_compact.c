@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/clock.h"
 #include "fixtures.h"
 #include "game/game.h"
 #include "game/oracle.h"
@@ -484,6 +485,38 @@ static void test_compact_honours_time_limit(void **state) {
   assert_null(s.alloc);
 }
 
+/* ng_compact_solve honours ng_solver_params.deadline_s as ng_solve does (it read only
+ * time_limit_s, so a caller's request deadline was ignored): a past deadline times out. */
+static void test_compact_solve_honours_the_request_deadline(void **state) {
+  (void)state;
+  const double damage[] = {3.0, 2.0, 1.0, 4.0, 2.5, 1.5}; /* 2 targets x 3 levels */
+  ng_game g;
+  ng_test_game_of_table(&g, 2, 2, 1, 4, damage);
+  ng_solver_params p;
+  ng_solver_params_init(&p);
+  p.deadline_s = ng_clock_s() - 1.0;
+  ng_solution s;
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_compact_solve(&g, &p, &s, &err), NG_ETIMEOUT);
+  assert_string_equal(err.pointer, "/solver/time_limit_s");
+  assert_int_equal(s.n_attacks, 0);
+  /* a generous deadline changes nothing: the value equals the matrix LP's */
+  p.deadline_s = ng_clock_s() + 3600.0;
+  ng_error_init(&err);
+  assert_int_equal(ng_compact_solve(&g, &p, &s, &err), NG_OK);
+  ng_solver_params pm;
+  ng_solver_params_init(&pm);
+  pm.method = NG_METHOD_MATRIX_LP;
+  ng_solution sm;
+  assert_int_equal(ng_solve(&g, &pm, &sm, &err), NG_OK);
+  assert_true(sm.exact);
+  assert_true(fabs(s.value - sm.value) <= 1e-12 * sm.value);
+  ng_solution_free(&sm);
+  ng_solution_free(&s);
+  ng_game_free(&g);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_compact_matches_matrix_lp_on_random_separable_games),
@@ -497,6 +530,7 @@ int main(void) {
       cmocka_unit_test(test_decomposition_rejects_marginals_outside_the_polytope),
       cmocka_unit_test(test_compact_refuses_joint_impact),
       cmocka_unit_test(test_compact_honours_time_limit),
+      cmocka_unit_test(test_compact_solve_honours_the_request_deadline),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

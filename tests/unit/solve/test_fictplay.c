@@ -176,6 +176,38 @@ static void test_time_limit_ends_the_run_with_an_answer(void **state) {
   ng_game_free(&g);
 }
 
+/* A defender oracle that fails returns NaN (out of memory for its work arrays; here, without
+ * exhausting memory, a table with no allocation level, which it refuses the same way). Fictitious
+ * play took the NaN bound as a converged run and the certificate as bounds; both must fail. */
+static void test_defender_oracle_failure_is_an_error_in_fictitious_play(void **state) {
+  (void)state;
+  const double damage[] = {1.0};
+  ng_game g;
+  ng_test_game_of_table(&g, 1, 1, 1, 1, damage);
+  g.n_levels = 0;
+  ng_fictplay_params fp;
+  ng_fictplay_params_init(&fp);
+  fp.max_iterations = 5;
+  fp.payoff_scale = 1.0;
+  ng_solution s;
+  ng_fictplay_stats st;
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_fictplay_implicit(&g, &fp, &s, &st, &err), NG_ENOMEM);
+  assert_false(st.converged);
+  assert_int_equal(s.n_attacks, 0);
+  assert_int_equal(ng_solution_alloc(&s, 1, 1, 1, 1, 1), NG_OK);
+  s.attack_size[0] = 1;
+  s.attack_prob[0] = 1.0;
+  s.alloc[0] = 1;
+  s.alloc_prob[0] = 1.0;
+  ng_error_init(&err);
+  assert_int_equal(ng_solution_certify(&g, &s, &err), NG_ENOMEM);
+  assert_false(s.exact);
+  ng_solution_free(&s);
+  ng_game_free(&g);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_implicit_bounds_bracket_lp_value_and_narrow),
@@ -183,6 +215,7 @@ int main(void) {
       cmocka_unit_test(test_saddle_point_game_is_exact_by_fictitious_play),
       cmocka_unit_test(test_fictitious_play_is_inexact_until_its_gap_meets_the_tolerance),
       cmocka_unit_test(test_time_limit_ends_the_run_with_an_answer),
+      cmocka_unit_test(test_defender_oracle_failure_is_an_error_in_fictitious_play),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -54,12 +54,32 @@ static void test_zero_value_game_with_irrational_mixture_certifies_exact(void **
   ng_matrix_solution_free(&s);
 }
 
+/* NaN or infinite bounds can never certify: the gap of such bounds was 0 (NaN fails every
+ * comparison, and x / inf = 0), which made the answer `exact`. */
+static void test_gap_of_nan_or_infinite_bounds_is_not_exact(void **state) {
+  (void)state;
+  assert_false(ng_gap_relative(NAN, 1.0, 1.0) <= NG_EXACT_GAP);
+  assert_false(ng_gap_relative(0.0, NAN, 1.0) <= NG_EXACT_GAP);
+  assert_false(ng_gap_relative(1.0, INFINITY, 1.0) <= NG_EXACT_GAP);
+  assert_false(ng_gap_relative(-INFINITY, 1.0, 1.0) <= NG_EXACT_GAP);
+  assert_false(ng_gap_relative(INFINITY, INFINITY, 0.0) <= NG_EXACT_GAP);
+  /* an overflowed payoff scale floors nothing: the plain relative gap is kept */
+  assert_true(fabs(ng_gap_relative(0.5, 1.0, INFINITY) - 0.5) <= 1e-15);
+  assert_false(ng_gap_relative(0.5, 1.0, NAN) <= NG_EXACT_GAP);
+  /* finite bounds keep their meaning (solve/gap.h) */
+  double up = 1.0 + 1e-12;
+  assert_true(fabs(ng_gap_relative(1.0, up, 1.0) - (up - 1.0) / up) <= 1e-15 * 1e-12);
+  assert_true(ng_gap_relative(0.0, 1e-16, 1.0) <= NG_EXACT_GAP);
+  assert_true(ng_gap_relative(2.0, 1.0, 1.0) == 0.0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_gap_is_relative_to_the_larger_bound),
       cmocka_unit_test(test_gap_clamps_crossed_bounds_to_zero),
       cmocka_unit_test(test_gap_of_a_zero_value_is_floored_at_the_payoff_scale),
       cmocka_unit_test(test_zero_value_game_with_irrational_mixture_certifies_exact),
+      cmocka_unit_test(test_gap_of_nan_or_infinite_bounds_is_not_exact),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

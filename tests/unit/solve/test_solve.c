@@ -535,6 +535,97 @@ static void test_joint_fictitious_play_stopped_by_deadline_certifies_its_mixture
   ng_test_model_free(&f);
 }
 
+/* Damages of 1e308 make the payoff scale K max|D| overflow to inf: the certificate of a mixture
+ * pair far from equilibrium (upper about 1e308, lower 0.5) was called exact. */
+static void test_overflowed_payoff_scale_does_not_certify_a_wrong_answer(void **state) {
+  (void)state;
+  const double damage[] = {1e308, 1e307, 1.0, 0.5}; /* 2 targets x 2 levels */
+  ng_game g;
+  ng_test_game_of_table(&g, 2, 2, 2, 3, damage);
+  assert_true(isinf(ng_game_payoff_scale(&g)));
+  ng_solution s;
+  assert_int_equal(ng_solution_alloc(&s, 2, 1, 2, 2, 1), NG_OK);
+  s.attack_size[0] = 1; /* the attacker always hits target 1 */
+  s.attack_set[0] = 1;
+  s.attack_prob[0] = 1.0;
+  s.alloc[0] = 1; /* the defender always guards subsystem 1 */
+  s.alloc[1] = 2;
+  s.alloc_prob[0] = 1.0;
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_solution_certify(&g, &s, &err), NG_OK);
+  /* independent: best attack on (1, 2) is both targets, 1e308 + 0.5; best defence against
+   * target 1 alone gives it 2 connections, 0.5 */
+  assert_true(s.upper == 1e308);
+  assert_true(s.lower == 0.5);
+  assert_false(s.exact);
+  assert_true(s.gap > 0.99);
+  ng_solution_free(&s);
+  ng_game_free(&g);
+}
+
+/* A table with NaN entries, as an unstable model over a long window produced: the attacker never
+ * attacks a NaN target and the defender's cost ignores it, so both bounds were 0 and every method
+ * (compact-lp via its fallback) answered value 0 as exact. Such a table is now refused by every
+ * solver, before any fallback, at /window_s. */
+static void test_nan_damage_never_yields_an_exact_answer(void **state) {
+  (void)state;
+  const double damage[] = {NAN, NAN, 1.0, NAN, NAN, 2.0}; /* 2 targets x 3 levels */
+  ng_game g;
+  ng_test_game_of_table(&g, 2, 2, 1, 4, damage);
+  for (int m = NG_METHOD_AUTO; m <= NG_METHOD_FICTITIOUS_PLAY; m++) {
+    ng_solver_params p;
+    ng_solver_params_init(&p);
+    p.method = (ng_method)m;
+    p.max_iterations = 50;
+    ng_solution s;
+    ng_error err;
+    ng_error_init(&err);
+    assert_int_equal(ng_solve(&g, &p, &s, &err), NG_ETOOBIG);
+    assert_string_equal(err.pointer, "/window_s");
+    assert_int_equal(s.n_attacks, 0);
+    assert_false(s.exact);
+  }
+  ng_fictplay_params fp;
+  ng_fictplay_params_init(&fp);
+  fp.max_iterations = 50;
+  fp.payoff_scale = 2.0;
+  ng_fictplay_stats st;
+  ng_solution s;
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_fictplay_implicit(&g, &fp, &s, &st, &err), NG_ETOOBIG);
+  assert_false(st.converged);
+  ng_game_free(&g);
+}
+
+/* Every solver's value lies in its certified bracket [lower, upper]. It did not: the compact
+ * LP's objective and the matrix LP's value (clamped to bounds from its own, unrenormalised
+ * mixtures) sat a few ulps above upper on about a quarter of paper-sized games (12 targets,
+ * 6 subsystems, K = 5, B = 12; damages w (1 - e^{-r tau})). */
+static void test_value_lies_within_its_certificate(void **state) {
+  (void)state;
+  for (uint64_t seed = 1; seed <= 20; seed++) {
+    ng_game g;
+    ng_test_synthetic_game(&g, 12, 6, 5, 12, NG_IMPACT_SEPARABLE, seed);
+    for (int m = NG_METHOD_MATRIX_LP; m <= NG_METHOD_FICTITIOUS_PLAY; m++) {
+      ng_solver_params p;
+      ng_solver_params_init(&p);
+      p.method = (ng_method)m;
+      p.max_iterations = 2000;
+      ng_solution s;
+      ng_error err;
+      ng_error_init(&err);
+      assert_int_equal(ng_solve(&g, &p, &s, &err), NG_OK);
+      assert_true(s.lower <= s.value && s.value <= s.upper);
+      if (m != NG_METHOD_FICTITIOUS_PLAY)
+        assert_true(s.exact);
+      ng_solution_free(&s);
+    }
+    ng_game_free(&g);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_matrix_lp_equals_compact_lp_on_random_separable_games),
@@ -551,6 +642,9 @@ int main(void) {
       cmocka_unit_test(test_generous_deadline_leaves_game_and_solution_unchanged),
       cmocka_unit_test(test_window_beyond_the_step_limit_is_refused_at_window_s),
       cmocka_unit_test(test_joint_fictitious_play_stopped_by_deadline_certifies_its_mixtures),
+      cmocka_unit_test(test_overflowed_payoff_scale_does_not_certify_a_wrong_answer),
+      cmocka_unit_test(test_nan_damage_never_yields_an_exact_answer),
+      cmocka_unit_test(test_value_lies_within_its_certificate),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
