@@ -1,5 +1,6 @@
-// daemon.test.mjs: the HTTP behaviour of nashgridd that needs no solver: routing, errors, bodies,
-// CORS, request ids, health, metrics, the embedded OpenAPI document and graceful exit.
+// daemon.test.mjs: the HTTP behaviour of nashgridd that needs no solver: routing (HEAD, query
+// strings), errors, bodies (duplicate keys), CORS, request ids, health, metrics (series bounded
+// whatever paths clients invent), the embedded OpenAPI document and graceful exit.
 import assert from 'node:assert/strict';
 import { after, before, test } from 'node:test';
 
@@ -91,6 +92,19 @@ test('wrong method answers 405 with Allow', async () => {
   assert.equal(p.headers.get('allow'), 'GET, HEAD, OPTIONS');
   const del = await fetch(d.base + '/metrics', { method: 'DELETE' });
   assert.equal(del.status, 405);
+});
+
+test('HEAD and query strings reach their routes; trailing slashes do not', async () => {
+  const head = await fetch(`${d.base}/healthz`, { method: 'HEAD' });
+  assert.equal(head.status, 200);
+  assert.equal(head.headers.get('content-type'), 'application/json');
+  assert.equal(await head.text(), '');
+  assert.equal((await fetch(`${d.base}/v1/solve`, { method: 'HEAD' })).status, 405);
+  assert.equal((await fetch(`${d.base}/healthz?verbose=1`)).status, 200);
+  const q = await post(d.base, '/v1/matrix-games/solve?trace=1', { payoffs: [[3]] });
+  assert.equal(q.status, 200);
+  assert.equal(q.body.value, 3);
+  assert.equal((await fetch(`${d.base}/healthz/`)).status, 404);
 });
 
 test('CORS preflight allows the dashboard headers and exposes X-Request-Id', async () => {
@@ -195,6 +209,17 @@ test('malformed JSON answers 400 problem+json with line and column', async () =>
   assertProblem(await post(d.base, '/v1/solve', '{"a": 1, "a": 2}'), 400);
 });
 
+test('a duplicate key is a 400 at the pointer of the repeated member', async () => {
+  const r = await post(
+    d.base,
+    '/v1/solve',
+    '{"network": {"example": "city"}, "game": {"window_s": 1, "window_s": 2}}',
+  );
+  assert.equal(r.status, 400);
+  assert.equal(r.body.errors[0].pointer, '/game/window_s');
+  assert.match(r.body.detail, /duplicate/);
+});
+
 test('a non-JSON content type answers 415', async () => {
   const r = await post(d.base, '/v1/solve', '<xml/>', { 'Content-Type': 'application/xml' });
   assertProblem(r, 415);
@@ -214,4 +239,18 @@ test('metrics count requests by route and status', async () => {
   assert.ok(m['nashgrid_http_requests_total{route="unmatched",status="404"}'] >= 1);
   assert.equal(m.nashgrid_solves_in_flight, 0);
   assert.match(r.text, /# TYPE nashgrid_solve_duration_seconds histogram/);
+});
+
+test('invented paths add no metric series: they all count under route "unmatched"', async () => {
+  for (let i = 0; i < 40; i++) await fetch(`${d.base}/probe-${i}-${'x'.repeat(i)}`);
+  await fetch(`${d.base}/v1/examples/${'%C3%A9'.repeat(10)}`);
+  const text = (await get(d.base, '/metrics')).text;
+  const routes = new Set(
+    [...text.matchAll(/nashgrid_http_requests_total\{route="([^"]*)"/g)].map((m) => m[1]),
+  );
+  for (const r of routes) assert.ok(!r.startsWith('/probe'), `route label ${r}`);
+  assert.ok(routes.has('unmatched'));
+  assert.ok(routes.size <= 13, [...routes].join(' '));
+  const m = parseMetrics(text);
+  assert.ok(m, 'metrics parse');
 });

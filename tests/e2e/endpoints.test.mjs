@@ -1,11 +1,12 @@
 // endpoints.test.mjs: the happy path of every model endpoint on the embedded city examples, with
 // values checked against independent references: the certificate brackets, probability sums,
-// budgets, one /v1/solve per sweep value, and the CLI's answer for the same body.
+// budgets, one /v1/solve per sweep value, and the CLI's answer for the same body; a descriptor
+// network solved against its closed form, and refused at /game/window_s once its damages overflow.
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
 import { after, before, test } from 'node:test';
 
-import { NASHGRID, get, post, startDaemon } from './harness.mjs';
+import { NASHGRID, UNSTABLE, get, post, startDaemon } from './harness.mjs';
 
 let d;
 before(async () => {
@@ -108,4 +109,21 @@ test('simulate gives aligned time series of the cost deviation', async () => {
   assert.equal(r.body.cost_deviation.length, t.length);
   for (const v of r.body.cost_deviation) assert.ok(Number.isFinite(v));
   for (const s of r.body.states) assert.equal(s.values.length, t.length);
+});
+
+test('damages that overflow a double are a 422 at /game/window_s, not a value of 0', async () => {
+  const ok = await post(d.base, '/v1/solve', {
+    network: { descriptor: UNSTABLE },
+    game: { window_s: 10, connections: 2 },
+  });
+  assert.equal(ok.status, 200);
+  // x1' = x1 + 1 from rest over tau = 10 (one connection): D = e^10 - 1 - 10; x2 gives 1 - (1 - e^-10).
+  const d1 = Math.exp(10) - 11, d2 = 10 - (1 - Math.exp(-10));
+  assert.ok(Math.abs(ok.body.value - (d1 + d2)) <= 1e-9 * (d1 + d2), `value ${ok.body.value}`);
+  const r = await post(d.base, '/v1/solve', {
+    network: { descriptor: UNSTABLE },
+    game: { window_s: 710, connections: 2 },
+  });
+  assert.equal(r.status, 422, JSON.stringify(r.body));
+  assert.equal(r.body.errors[0].pointer, '/game/window_s');
 });

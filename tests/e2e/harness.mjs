@@ -234,3 +234,29 @@ export async function waitMetrics(d, pred, what, timeoutMs = 20000) {
     await sleep(10);
   }
 }
+
+// The node of an OpenAPI document (doc, as served at /openapi.json) that schema stands for: local
+// $refs ('#/components/...') followed until a node that is not a reference.
+export function derefSchema(doc, schema) {
+  while (schema && schema.$ref) {
+    schema = schema.$ref
+      .replace(/^#\//, '')
+      .split('/')
+      .reduce((node, key) => node[key], doc);
+  }
+  return schema;
+}
+
+// A descriptor network with one unstable state (x1' = x1 + v, power) and one stable one
+// (x2' = -x2 + v, gas): its damages overflow a double for windows beyond about 709 s.
+export const UNSTABLE = Object.freeze({
+  states: [
+    { name: 'x1', subsystem: 'E1', infrastructure: 'power', cost_weight: 1 },
+    { name: 'x2', subsystem: 'G1', infrastructure: 'gas', cost_weight: 1 },
+  ],
+  E: [1, 1],
+  A: [
+    [1, 0],
+    [0, -1],
+  ],
+});

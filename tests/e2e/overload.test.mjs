@@ -1,11 +1,13 @@
 // overload.test.mjs: nashgridd at and past its capacity: more concurrent solves than workers
 // (503 with Retry-After, every request answered), SIGTERM with solves running and queued (all
-// finish), and a matrix LP that runs out of time falling back to fictitious play, reported.
+// finish, /readyz answering draining meanwhile), and a matrix LP that runs out of time falling
+// back to fictitious play, reported.
 import assert from 'node:assert/strict';
+import net from 'node:net';
 import { test } from 'node:test';
 
 import {
-  BIG_BODIES, CITY, MATRIX, get, post, randomMatrix, startDaemon, waitMetrics,
+  BIG_BODIES, CITY, MATRIX, derefSchema, get, post, randomMatrix, startDaemon, waitMetrics,
 } from './harness.mjs';
 
 test('more concurrent solves than workers: 503 with Retry-After, every request answered', async () => {
@@ -52,6 +54,70 @@ test('SIGTERM with solves running and queued: all of them finish, then exit 0', 
   }
   assert.equal(await exit, 0);
   assert.ok(d.logs.some((l) => l.event === 'stopped' && l.drained === true));
+});
+
+// Sends raw HTTP/1.1 requests on one kept-alive socket; resolves to the raw answers, split.
+function rawExchange(port, requests, gapMs) {
+  return new Promise((resolve, reject) => {
+    const sock = net.connect(port, '127.0.0.1');
+    let data = '';
+    const sent = [];
+    sock.on('data', (b) => {
+      data += b.toString('latin1');
+    });
+    // A socket left open past the test would hold the run open: destroyed after 8 s at most.
+    const timer = setTimeout(() => sock.destroy(), 8000);
+    sock.on('error', (e) => {
+      clearTimeout(timer);
+      reject(e);
+    });
+    sock.on('close', () => {
+      clearTimeout(timer);
+      resolve({ data, sent });
+    });
+    sock.on('connect', async () => {
+      for (const r of requests) {
+        if (typeof r === 'function') await r();
+        else {
+          sock.write(r);
+          sent.push(r);
+        }
+        await new Promise((res) => setTimeout(res, gapMs));
+      }
+    });
+  });
+}
+
+test('/readyz answers 503 {status: draining} on a kept-alive connection during shutdown', async () => {
+  const e = await startDaemon(['--workers', '1']);
+  const doc = (await get(e.base, '/openapi.json')).body;
+  const long = {
+    network: { example: 'city' },
+    solver: { method: 'fictitious-play', tolerance: 1e-15, max_iterations: 1000000000, time_limit_s: 1 },
+    report: { baselines: false },
+  };
+  const solving = post(e.base, '/v1/solve', long);
+  await new Promise((r) => setTimeout(r, 200));
+  const { data } = await rawExchange(
+    e.port,
+    [
+      'GET /readyz HTTP/1.1\r\nHost: x\r\n\r\n',
+      () => e.child.kill('SIGTERM'),
+      'GET /readyz HTTP/1.1\r\nHost: x\r\n\r\n',
+    ],
+    300,
+  );
+  const bodies = data.split(/HTTP\/1\.1 /).slice(1);
+  assert.equal(bodies.length, 2, data);
+  assert.match(bodies[0], /^200 /);
+  assert.match(bodies[1], /^503 /);
+  assert.match(bodies[1], /Retry-After: 1/i);
+  const body = JSON.parse(bodies[1].slice(bodies[1].indexOf('{')));
+  assert.deepEqual(body, { status: 'draining' });
+  const health = derefSchema(doc, doc.components.schemas.Health);
+  assert.ok(health.properties.status.enum.includes(body.status), 'the 503 body is a Health');
+  assert.equal((await solving).status, 200, 'the solve in flight finishes');
+  assert.equal(await e.stop(), 0);
 });
 
 test('a matrix LP that runs out of time falls back to fictitious play, and says so', async () => {

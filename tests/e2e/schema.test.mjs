@@ -1,11 +1,15 @@
 // schema.test.mjs: the contract checks themselves: they accept what conforms, refuse what does not,
-// and every request the project ships (examples/, accepted API cases) conforms to openapi.yaml.
+// and every request the project ships (examples/, accepted API cases) conforms to openapi.yaml;
+// and the contract held field by field: every member a daemon's answer carries is declared in the
+// schema it serves.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync, readdirSync } from 'node:fs';
 import path from 'node:path';
 
-import { REPO_ROOT as root, ROUTE_OF as routeOf } from './harness.mjs';
+import {
+  REPO_ROOT as root, ROUTE_OF as routeOf, derefSchema, get, post, startDaemon,
+} from './harness.mjs';
 import { checkAnswer, checkRequest } from './schema.mjs';
 
 test('a conforming matrix-game answer passes and broken ones are caught', () => {
@@ -54,4 +58,86 @@ test('every API case the service accepts (200) conforms to the request schema', 
     checked++;
   }
   assert.ok(checked >= 20, `only ${checked} accepted cases found`);
+});
+
+// Paths of members value carries that schema (a node of the served document doc) does not
+// declare: objects with `properties` (and no additionalProperties schema) must not hold anything
+// else; arrays and oneOf alternatives are followed (the alternative with the fewest undeclared
+// members counts).
+function undeclared(doc, schema, value, path = '') {
+  schema = derefSchema(doc, schema);
+  if (!schema || value === null || typeof value !== 'object') return [];
+  if (schema.oneOf || schema.anyOf) {
+    const found = (schema.oneOf || schema.anyOf).map((s) => undeclared(doc, s, value, path));
+    return found.reduce((a, b) => (b.length < a.length ? b : a));
+  }
+  if (Array.isArray(value))
+    return schema.items
+      ? value.flatMap((v, i) => undeclared(doc, schema.items, v, `${path}/${i}`))
+      : [];
+  const out = [];
+  for (const [key, v] of Object.entries(value)) {
+    const p = `${path}/${key}`;
+    if (schema.properties && key in schema.properties)
+      out.push(...undeclared(doc, schema.properties[key], v, p));
+    else if (schema.additionalProperties && typeof schema.additionalProperties === 'object')
+      out.push(...undeclared(doc, schema.additionalProperties, v, p));
+    else if (schema.properties) out.push(p);
+  }
+  for (const key of schema.required || []) if (!(key in value)) out.push(`${path}/${key} (required, missing)`);
+  return out;
+}
+
+// The schema of the answer of (path, method) with that status in the served document doc.
+function schemaOf(doc, path, method, status) {
+  const op = doc.paths[path][method];
+  const r = derefSchema(doc, op.responses[String(status)]);
+  return Object.values(r.content)[0].schema;
+}
+
+test('every member of every answer is declared in the served OpenAPI schema', async () => {
+  const d = await startDaemon(['--workers', '2']);
+  try {
+    const doc = (await get(d.base, '/openapi.json')).body;
+    const city = (await get(d.base, '/v1/examples/solve-city')).body;
+    const simulate = (await get(d.base, '/v1/examples/simulate-city')).body;
+    const network = { example: 'city' };
+    const nfg =
+      'NFG 1 R "pennies" { "Row" "Column" } { { "heads" "tails" } { "heads" "tails" } }\n1 -1 -1 1 -1 1 1 -1\n';
+    const cases = [
+      ['/version', 'get', await get(d.base, '/version')],
+      ['/healthz', 'get', await get(d.base, '/healthz')],
+      ['/readyz', 'get', await get(d.base, '/readyz')],
+      ['/v1/examples', 'get', await get(d.base, '/v1/examples')],
+      ['/v1/solve', 'post', await post(d.base, '/v1/solve', city)],
+      ['/v1/matrix-games/solve', 'post', await post(d.base, '/v1/matrix-games/solve', { nfg })],
+      ['/v1/models/assemble', 'post', await post(d.base, '/v1/models/assemble', { network })],
+      [
+        '/v1/simulate',
+        'post',
+        await post(d.base, '/v1/simulate', { ...simulate, step_s: undefined, samples: 5 }),
+      ],
+      [
+        '/v1/sweeps',
+        'post',
+        await post(d.base, '/v1/sweeps', {
+          base: city,
+          vary: { field: 'game.max_attacked_states', values: [1, 2] },
+        }),
+      ],
+    ];
+    for (const [path, method, r] of cases) {
+      assert.equal(r.status, 200, `${path}: ${JSON.stringify(r.body).slice(0, 300)}`);
+      assert.deepEqual(undeclared(doc, schemaOf(doc, path, method, 200), r.body), [],
+        `${path} answers members its schema lacks`);
+    }
+    // The optional members the contract names are really sent where they apply.
+    const solve = cases[4][2].body;
+    assert.equal(typeof solve.value_percent, 'number');
+    assert.equal(solve.game.targets, 12);
+    assert.deepEqual(cases[5][2].body.row_labels, ['heads', 'tails']);
+    assert.equal(cases[8][2].body.results[1].value_of_field, 2);
+  } finally {
+    assert.equal(await d.stop(), 0, 'nashgridd exits 0 on SIGTERM');
+  }
 });

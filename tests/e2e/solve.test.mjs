@@ -1,12 +1,12 @@
 // solve.test.mjs: solves through the worker pool, using matrix games with known values: answers,
-// the CLI printing the daemon's answer, health while a long solve runs, overload (503) and
-// SIGTERM with a solve in flight.
+// the CLI printing the daemon's answer and its exit codes, health while a long solve runs,
+// overload (503) and SIGTERM with a solve in flight.
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
 import { test } from 'node:test';
 
 import {
-  BIG_BODIES, MATRIX, NASHGRID, get, parseMetrics, post, randomMatrix, startDaemon,
+  BIG_BODIES, MATRIX, NASHGRID, UNSTABLE, get, parseMetrics, post, randomMatrix, startDaemon,
 } from './harness.mjs';
 
 // Large enough that one solve takes a good fraction of a second on this machine.
@@ -79,6 +79,22 @@ test('nashgrid matrix prints exactly the daemon answer, exit 0 / 2', async () =>
   } finally {
     assert.equal(await d.stop(), 0);
   }
+});
+
+test('the CLI exits 0 on an answer, 2 on a refused request or usage, 1 on an unreadable file', () => {
+  const run = (args, input) => spawnSync(NASHGRID, args, { input, encoding: 'utf8' });
+  const good = run(['matrix', '-'], '{"payoffs": [[2, 0], [0, 1]]}');
+  assert.equal(good.status, 0);
+  assert.ok(Math.abs(JSON.parse(good.stdout).value - 2 / 3) < 1e-12);
+  const dup = run(['solve', '-'], '{"network": {"example": "city"}, "game": {"K": 1, "K": 2}}');
+  assert.equal(dup.status, 2);
+  assert.equal(JSON.parse(dup.stdout).errors[0].pointer, '/game/K');
+  assert.match(dup.stderr, /^nashgrid: 400: \/game\/K: /);
+  const overflow = run(['solve', '-'], JSON.stringify({ network: { descriptor: UNSTABLE }, game: { window_s: 710, connections: 2 } }));
+  assert.equal(overflow.status, 2);
+  assert.equal(run(['solve', '/nonexistent/request.json']).status, 1);
+  assert.equal(run(['frobnicate', '-']).status, 2);
+  assert.equal(run([]).status, 2);
 });
 
 test('health and metrics answer while a long solve runs', async () => {
