@@ -1,10 +1,14 @@
 # api/: problem details and decoding helpers, the .nfg reader, and the data-driven case runner.
 ng_add_unit_test(test_problem test_problem.c LIBS ng_api)
 ng_add_unit_test(test_nfg test_nfg.c LIBS ng_api)
+# The JSON merge patch (RFC 7396) with which a case patches its base's request.
+ng_add_unit_test(test_merge_patch test_merge_patch.c merge_patch.c LIBS PkgConfig::JANSSON)
+target_compile_definitions(test_merge_patch
+                           PRIVATE NG_RFC7396_EXAMPLES="${CMAKE_CURRENT_SOURCE_DIR}/rfc7396-examples.json")
 
 # api_cases runs every tests/api/cases/*.json against the handlers of api.h (ordinary
 # references: a missing handler is a link error; a case naming an unknown endpoint fails).
-add_executable(api_cases run_cases.c)
+add_executable(api_cases run_cases.c merge_patch.c)
 target_link_libraries(api_cases PRIVATE ng_api PkgConfig::CMOCKA PkgConfig::JANSSON)
 ng_target_defaults(api_cases)
 add_test(NAME api_cases COMMAND api_cases ${CMAKE_CURRENT_SOURCE_DIR}/cases)
