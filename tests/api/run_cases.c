@@ -8,6 +8,19 @@
  *          "description": "..." (ignored)}.
  * "request" is handed to the handler as parsed; "request_text" goes through ng_api_handle_body
  * (strict parsing). For "examples", request {"name": "city"} gets one example, none the list.
+ *
+ * Instead of "request", a case may name a base: {"base": "<name>", "patch": {...}, ...}. Its
+ * request is the request of the case <name>.json in the same folder (itself resolved the same
+ * way, bases at most CASE_BASE_DEPTH deep), with "patch" applied as a JSON merge patch (RFC 7396,
+ * merge_patch.h): a member replaces the base's, objects merge member by member, null removes a
+ * member, and an array is replaced whole (to change one entry, state the array). Only the request
+ * is inherited; status, expect and pointer are the case's own, and the endpoints may differ. A
+ * base is a case, not an examples/ file: examples/city.json is a network, not a request, and the
+ * example requests name the embedded city ({"example": "city"}), whose components no patch can
+ * reach. Editing a case changes the requests of the cases based on it. tests/e2e/harness.mjs
+ * (loadCases) and tests/fuzz/corpus.cmake resolve bases alike, so the e2e tests and the fuzzing
+ * seeds see the complete requests.
+ *
  * In "expect", objects match members present in the answer recursively, arrays match element by
  * element with equal length, numbers match to |a - e| <= t |e| + 1e-15, and an object whose keys
  * all start with "$" is a matcher: $contains (substring), $approx + tolerance, $range [lo, hi],
@@ -26,6 +39,7 @@
 #include <cmocka.h>
 
 #include "api.h"
+#include "merge_patch.h"
 
 /* GET /v1/examples[/{name}] as a request handler: {"name": n} or nothing. */
 static void examples_handler(json_t *request, const ng_api_config *cfg, ng_api_response *out) {
@@ -230,6 +244,64 @@ static bool check_problem(json_t *body, int status, mismatch *m) {
   return true;
 }
 
+/* How deep bases may chain (a case's base's base ...); deeper is taken for a loop. */
+#define CASE_BASE_DEPTH 8
+
+/* The request of case c, read from the file at path: its "request" (a new reference; NULL when it
+ * has none), or for a case with a "base" the request of <base>.json in path's folder, resolved
+ * the same way at depth + 1, with the case's "patch" merged in. Returns false, with the reason in
+ * why (why_size bytes), for a base that is not a plain file name, cannot be read or is nested
+ * beyond CASE_BASE_DEPTH, for a case with a base and a request or without a patch, and when
+ * memory runs out. */
+static bool case_request(const char *path, json_t *c, int depth, json_t **request, char *why,
+                         size_t why_size) {
+  *request = NULL;
+  json_t *base = json_object_get(c, "base"), *patch = json_object_get(c, "patch");
+  if (!base) {
+    *request = json_incref(json_object_get(c, "request"));
+    return true;
+  }
+  const char *name = json_string_value(base);
+  if (!name || !name[0] || name[0] == '.' || strchr(name, '/') || strlen(name) > 200) {
+    snprintf(why, why_size, "\"base\" must name a case file of the same folder, without .json");
+    return false;
+  }
+  if (json_object_get(c, "request") || json_object_get(c, "request_text") || !patch) {
+    snprintf(why, why_size, "a case with a base has a \"patch\" and no request");
+    return false;
+  }
+  if (depth >= CASE_BASE_DEPTH) {
+    snprintf(why, why_size, "bases nested deeper than %d (a loop?) at %s", CASE_BASE_DEPTH, name);
+    return false;
+  }
+  const char *slash = strrchr(path, '/');
+  int dir_len = slash ? (int)(slash - path) : 1;
+  char base_path[4096];
+  int n = snprintf(base_path, sizeof base_path, "%.*s/%s.json", dir_len, slash ? path : ".", name);
+  if (n < 0 || (size_t)n >= sizeof base_path) {
+    snprintf(why, why_size, "the path of base %s is too long", name);
+    return false;
+  }
+  json_error_t jerr;
+  json_t *bc = json_load_file(base_path, JSON_REJECT_DUPLICATES, &jerr);
+  if (!bc) {
+    if (jerr.line > 0)
+      snprintf(why, why_size, "base %s: line %d: %s", name, jerr.line, jerr.text);
+    else
+      snprintf(why, why_size, "base %s: %s", name, jerr.text);
+    return false;
+  }
+  json_t *base_request = NULL;
+  bool ok = case_request(base_path, bc, depth + 1, &base_request, why, why_size);
+  if (ok && !(*request = ng_test_merge_patch(base_request, patch))) {
+    snprintf(why, why_size, "out of memory patching base %s", name);
+    ok = false;
+  }
+  json_decref(base_request);
+  json_decref(bc);
+  return ok;
+}
+
 static void run_case(void **state) {
   const test_case *tc = *state;
   json_error_t jerr;
@@ -253,8 +325,16 @@ static void run_case(void **state) {
   json_t *text = json_object_get(c, "request_text");
   if (json_is_string(text))
     ng_api_handle_body(handler, json_string_value(text), json_string_length(text), &cfg, &out);
-  else
-    handler(json_object_get(c, "request"), &cfg, &out);
+  else {
+    json_t *request;
+    char why[512];
+    if (!case_request(tc->path, c, 0, &request, why, sizeof why)) {
+      json_decref(c);
+      fail_msg("%s: %s", tc->name, why);
+    }
+    handler(request, &cfg, &out);
+    json_decref(request);
+  }
 
   int status = (int)json_integer_value(json_object_get(c, "status"));
   double tol = json_is_number(json_object_get(c, "tolerance"))
