@@ -4,6 +4,7 @@
 import assert from 'node:assert/strict';
 import { spawn } from 'node:child_process';
 import { once } from 'node:events';
+import { readFileSync, readdirSync } from 'node:fs';
 import http from 'node:http';
 import https from 'node:https';
 import path from 'node:path';
@@ -260,3 +261,50 @@ export const UNSTABLE = Object.freeze({
     [0, -1],
   ],
 });
+
+// RFC 7396 JSON merge patch, as tests/api/merge_patch.c applies it: a patch that is not an object
+// replaces the target; an object patch merges into the target (a non-object target counts as {})
+// member by member, null removing a member. Neither argument changes and the result shares
+// nothing with them; a replaced member keeps its place, new members come last.
+export function mergePatch(target, patch) {
+  const isObject = (v) => v !== null && typeof v === 'object' && !Array.isArray(v);
+  if (!isObject(patch)) return structuredClone(patch);
+  const out = isObject(target) ? structuredClone(target) : {};
+  for (const [key, value] of Object.entries(patch)) {
+    if (value === null) delete out[key];
+    else {
+      const merged = mergePatch(Object.hasOwn(out, key) ? out[key] : undefined, value);
+      // defineProperty, not assignment: a member named __proto__ stays a member.
+      Object.defineProperty(out, key, { value: merged, enumerable: true, writable: true, configurable: true });
+    }
+  }
+  return out;
+}
+
+// How deep case bases may chain (CASE_BASE_DEPTH of tests/api/run_cases.c).
+const CASE_BASE_DEPTH = 8;
+
+// The data-driven API cases (tests/api/cases/*.json) sorted by file name, each {name, ...case}
+// with its request resolved as tests/api/run_cases.c resolves it: a case with "base" gets the
+// request of that case (resolved alike) with its "patch" merged in (mergePatch). Throws on a
+// base that is not a plain case name, is missing or nests deeper than CASE_BASE_DEPTH.
+export function loadCases() {
+  const dir = path.join(REPO_ROOT, 'tests', 'api', 'cases');
+  const read = (name) => JSON.parse(readFileSync(path.join(dir, `${name}.json`), 'utf8'));
+  const requestOf = (c, depth) => {
+    if (c.base === undefined) return c.request;
+    if (typeof c.base !== 'string' || !/^[^./][^/]*$/.test(c.base))
+      throw new Error(`"base" must name a case file of the same folder: ${c.base}`);
+    if (c.request !== undefined || c.request_text !== undefined || c.patch === undefined)
+      throw new Error(`a case with base ${c.base} has a "patch" and no request`);
+    if (depth >= CASE_BASE_DEPTH) throw new Error(`bases nested deeper than ${CASE_BASE_DEPTH} at ${c.base}`);
+    return mergePatch(requestOf(read(c.base), depth + 1), c.patch);
+  };
+  return readdirSync(dir)
+    .filter((f) => f.endsWith('.json'))
+    .sort()
+    .map((f) => {
+      const c = read(f.slice(0, -5));
+      return { name: f, ...c, request: requestOf(c, 0) };
+    });
+}

@@ -4,11 +4,11 @@
 // schema it serves.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync, readdirSync } from 'node:fs';
+import { readFileSync } from 'node:fs';
 import path from 'node:path';
 
 import {
-  REPO_ROOT as root, ROUTE_OF as routeOf, derefSchema, get, post, startDaemon,
+  REPO_ROOT as root, ROUTE_OF as routeOf, derefSchema, get, loadCases, post, startDaemon,
 } from './harness.mjs';
 import { checkAnswer, checkRequest } from './schema.mjs';
 
@@ -49,12 +49,10 @@ test('the shipped example requests conform to the request schemas', () => {
 });
 
 test('every API case the service accepts (200) conforms to the request schema', () => {
-  const dir = path.join(root, 'tests', 'api', 'cases');
   let checked = 0;
-  for (const name of readdirSync(dir).sort()) {
-    const c = JSON.parse(readFileSync(path.join(dir, name), 'utf8'));
+  for (const c of loadCases()) {
     if (c.status !== 200 || !c.request || !(c.endpoint in routeOf)) continue;
-    assert.deepEqual(checkRequest('POST', routeOf[c.endpoint], c.request), [], name);
+    assert.deepEqual(checkRequest('POST', routeOf[c.endpoint], c.request), [], c.name);
     checked++;
   }
   assert.ok(checked >= 20, `only ${checked} accepted cases found`);
