@@ -18,6 +18,10 @@ if(NG_BUILD_TESTS)
   add_test(NAME fuzz_replay COMMAND fuzz_replay ${CMAKE_CURRENT_BINARY_DIR}/fuzz-corpus
                                     ${ng_fuzz_dir}/regressions)
   set_tests_properties(fuzz_replay PROPERTIES FIXTURES_REQUIRED ng_fuzz_corpus)
+  # The corpus builder's merge patch (merge_patch.cmake) against RFC 7396 Appendix A.
+  add_test(NAME fuzz_corpus_merge_patch
+           COMMAND ${CMAKE_COMMAND} -DNG_SOURCE_DIR=${PROJECT_SOURCE_DIR} -P
+                   ${ng_fuzz_dir}/merge_patch_test.cmake)
 endif()
 
 if(NOT NG_FUZZ)

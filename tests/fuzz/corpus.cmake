@@ -1,11 +1,13 @@
 # corpus.cmake: builds the fuzzing seed corpus and dictionary from examples/*.json and
 # tests/api/cases/*.json (run in script mode):
 #   cmake -DNG_SOURCE_DIR=<repo> -DNG_CORPUS_OUT=<dir> -P tests/fuzz/corpus.cmake
-# writes <dir>/<endpoint>/seed-<name>.json (one request body per case or example; for "examples"
-# the example name; for "nfg" the .nfg text of a matrix case) and <dir>/api.dict (JSON syntax, the
-# API's member names and short string values, .nfg keywords) for libFuzzer's -dict. Inputs
-# libFuzzer adds to <dir>/<endpoint>/ are kept.
+# writes <dir>/<endpoint>/seed-<name>.json (one complete request body per case or example, a
+# case's "base" and "patch" merged by merge_patch.cmake; for "examples" the example name; for
+# "nfg" the .nfg text of a matrix case) and <dir>/api.dict (JSON syntax, the API's member names and
+# short string values, .nfg keywords) for libFuzzer's -dict. Inputs libFuzzer adds to
+# <dir>/<endpoint>/ are kept.
 cmake_minimum_required(VERSION 3.20)
+include("${CMAKE_CURRENT_LIST_DIR}/merge_patch.cmake")
 if(NOT NG_SOURCE_DIR OR NOT NG_CORPUS_OUT)
   message(FATAL_ERROR "usage: cmake -DNG_SOURCE_DIR=<repo> -DNG_CORPUS_OUT=<dir> -P corpus.cmake")
 endif()
@@ -40,16 +42,10 @@ macro(ng_collect_tokens text)
   endforeach()
 endmacro()
 
-# A string read by string(JSON GET) back to a JSON string literal.
-function(ng_json_quote out value)
-  string(REPLACE "\\" "\\\\" value "${value}")
-  string(REPLACE "\"" "\\\"" value "${value}")
-  string(REPLACE "\n" "\\n" value "${value}")
-  set(${out} "\"${value}\"" PARENT_SCOPE)
-endfunction()
-
-# The data-driven API cases: "request_text" verbatim, else "request" as JSON text.
-file(GLOB case_files "${NG_SOURCE_DIR}/tests/api/cases/*.json")
+# The data-driven API cases: "request_text" verbatim, else the request as JSON text (for a case
+# with a "base", the base's request with the case's "patch" merged in: a complete request).
+set(cases_dir "${NG_SOURCE_DIR}/tests/api/cases")
+file(GLOB case_files "${cases_dir}/*.json")
 list(SORT case_files)
 foreach(f IN LISTS case_files)
   get_filename_component(name "${f}" NAME_WE)
@@ -60,8 +56,13 @@ foreach(f IN LISTS case_files)
     message(WARNING "corpus: ${f}: no known endpoint, skipped")
     continue()
   endif()
+  ng_case_request(request base_error "${text}" "${cases_dir}")
+  if(base_error)
+    message(WARNING "corpus: ${f}: ${base_error}, skipped")
+    continue()
+  endif()
   if(endpoint STREQUAL "examples")
-    string(JSON body ERROR_VARIABLE err GET "${text}" request name)
+    string(JSON body ERROR_VARIABLE err GET "${request}" name)
     if(NOT err)
       ng_seed(examples "${name}" "${body}")
     endif()
@@ -69,18 +70,14 @@ foreach(f IN LISTS case_files)
   endif()
   string(JSON body ERROR_VARIABLE err GET "${text}" request_text)
   if(err)
-    string(JSON type ERROR_VARIABLE err TYPE "${text}" request)
-    if(err)
+    if(request STREQUAL "")
       continue() # no body: nothing to seed
     endif()
-    string(JSON body GET "${text}" request)
-    if(type STREQUAL "STRING")
-      ng_json_quote(body "${body}")
-    endif()
+    set(body "${request}")
   endif()
   ng_seed(${endpoint} "${name}" "${body}")
-  if(endpoint STREQUAL "matrix")
-    string(JSON nfg ERROR_VARIABLE err GET "${text}" request nfg)
+  if(endpoint STREQUAL "matrix" AND NOT request STREQUAL "")
+    string(JSON nfg ERROR_VARIABLE err GET "${request}" nfg)
     if(NOT err)
       ng_seed(nfg "${name}" "${nfg}")
     endif()

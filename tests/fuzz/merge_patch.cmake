@@ -1,0 +1,118 @@
+# merge_patch.cmake: the data-driven API cases' "base" + "patch" for CMake scripts (included by
+# corpus.cmake), resolved as tests/api/run_cases.c resolves them: RFC 7396 JSON merge patch on
+# JSON texts (CMake's string(JSON), which writes object members in sorted order).
+
+# ng_json_quote(out value): a string read by string(JSON GET) back to a JSON string literal.
+function(ng_json_quote out value)
+  string(REPLACE "\\" "\\\\" value "${value}")
+  string(REPLACE "\"" "\\\"" value "${value}")
+  string(REPLACE "\n" "\\n" value "${value}")
+  string(REPLACE "\r" "\\r" value "${value}")
+  string(REPLACE "\t" "\\t" value "${value}")
+  set(${out} "\"${value}\"" PARENT_SCOPE)
+endfunction()
+
+# ng_json_text(out json [member...]): the JSON text of the value at member... in the JSON text
+# json, or of json itself (string(JSON GET) gives strings unquoted, booleans as ON/OFF, null as "").
+function(ng_json_text out json)
+  string(JSON type TYPE "${json}" ${ARGN})
+  if(NOT ARGN)
+    set(value "${json}")
+  else()
+    string(JSON value GET "${json}" ${ARGN})
+    if(type STREQUAL "STRING")
+      ng_json_quote(value "${value}")
+    elseif(type STREQUAL "BOOLEAN")
+      if(value)
+        set(value true)
+      else()
+        set(value false)
+      endif()
+    elseif(type STREQUAL "NULL")
+      set(value null)
+    endif()
+  endif()
+  set(${out} "${value}" PARENT_SCOPE)
+endfunction()
+
+# ng_merge_patch(out target patch): RFC 7396 MergePatch of the JSON texts target ("" for none) and
+# patch: a patch that is not an object replaces the target; an object patch turns a non-object
+# target into {}, removes the members it sets to null and merges the others (arrays whole).
+function(ng_merge_patch out target patch)
+  string(JSON patch_type TYPE "${patch}")
+  if(NOT patch_type STREQUAL "OBJECT")
+    set(${out} "${patch}" PARENT_SCOPE)
+    return()
+  endif()
+  set(target_type "")
+  if(NOT target STREQUAL "")
+    string(JSON target_type TYPE "${target}")
+  endif()
+  if(NOT target_type STREQUAL "OBJECT")
+    set(target "{}")
+  endif()
+  string(JSON n LENGTH "${patch}")
+  if(n GREATER 0)
+    math(EXPR last "${n} - 1")
+    foreach(i RANGE ${last})
+      string(JSON key MEMBER "${patch}" ${i})
+      string(JSON value_type TYPE "${patch}" "${key}")
+      if(value_type STREQUAL "NULL")
+        string(JSON target REMOVE "${target}" "${key}")
+        continue()
+      endif()
+      ng_json_text(value "${patch}" "${key}")
+      string(JSON member ERROR_VARIABLE absent GET "${target}" "${key}")
+      set(member "")
+      if(NOT absent)
+        ng_json_text(member "${target}" "${key}")
+      endif()
+      ng_merge_patch(merged "${member}" "${value}")
+      string(JSON target SET "${target}" "${key}" "${merged}")
+    endforeach()
+  endif()
+  set(${out} "${target}" PARENT_SCOPE)
+endfunction()
+
+# How deep case bases may chain (CASE_BASE_DEPTH of tests/api/run_cases.c).
+set(NG_CASE_BASE_DEPTH 8)
+
+# ng_case_request(out error case_text cases_dir [depth]): the request of the case whose file text
+# is case_text, as JSON text ("" when it has none): its "request", or for a case with "base" the
+# request of <cases_dir>/<base>.json (resolved alike) with the case's "patch" merged in. On a
+# base that is not a plain name, is missing or nests beyond NG_CASE_BASE_DEPTH, error says why
+# (else it is "").
+function(ng_case_request out error text dir)
+  set(depth 0)
+  if(ARGC GREATER 4)
+    set(depth ${ARGV4})
+  endif()
+  set(${out} "" PARENT_SCOPE)
+  set(${error} "" PARENT_SCOPE)
+  string(JSON base ERROR_VARIABLE no_base GET "${text}" base)
+  if(no_base)
+    string(JSON type ERROR_VARIABLE no_request TYPE "${text}" request)
+    if(NOT no_request)
+      ng_json_text(request "${text}" request)
+      set(${out} "${request}" PARENT_SCOPE)
+    endif()
+    return()
+  endif()
+  string(JSON patch_type ERROR_VARIABLE no_patch TYPE "${text}" patch)
+  if(NOT base MATCHES "^[^./][^/]*$" OR no_patch OR depth GREATER_EQUAL NG_CASE_BASE_DEPTH
+     OR NOT EXISTS "${dir}/${base}.json")
+    set(${error} "base \"${base}\": not a case of the folder with a patch, or nested too deep"
+        PARENT_SCOPE)
+    return()
+  endif()
+  file(READ "${dir}/${base}.json" base_text)
+  math(EXPR next "${depth} + 1")
+  ng_case_request(base_request base_error "${base_text}" "${dir}" ${next})
+  if(base_error)
+    set(${error} "${base_error}" PARENT_SCOPE)
+    return()
+  endif()
+  ng_json_text(patch "${text}" patch)
+  ng_merge_patch(request "${base_request}" "${patch}")
+  set(${out} "${request}" PARENT_SCOPE)
+endfunction()

@@ -1,0 +1,23 @@
+# merge_patch_test.cmake: ng_merge_patch (merge_patch.cmake) against the examples of RFC 7396
+# Appendix A (tests/api/rfc7396-examples.json), run in script mode:
+#   cmake -DNG_SOURCE_DIR=<repo> -P tests/fuzz/merge_patch_test.cmake
+cmake_minimum_required(VERSION 3.20)
+include("${CMAKE_CURRENT_LIST_DIR}/merge_patch.cmake")
+file(READ "${NG_SOURCE_DIR}/tests/api/rfc7396-examples.json" file_text)
+string(JSON n LENGTH "${file_text}" examples)
+if(NOT n EQUAL 15)
+  message(FATAL_ERROR "expected the 15 examples of RFC 7396 Appendix A, found ${n}")
+endif()
+math(EXPR last "${n} - 1")
+foreach(i RANGE ${last})
+  ng_json_text(original "${file_text}" examples ${i} original)
+  ng_json_text(patch "${file_text}" examples ${i} patch)
+  ng_json_text(result "${file_text}" examples ${i} result)
+  ng_merge_patch(merged "${original}" "${patch}")
+  string(JSON same EQUAL "${merged}" "${result}")
+  if(NOT same)
+    math(EXPR number "${i} + 1")
+    message(FATAL_ERROR "example ${number}: ${original} + ${patch} gave ${merged}, not ${result}")
+  endif()
+endforeach()
+message(STATUS "merge patch: the ${n} examples of RFC 7396 Appendix A hold")
