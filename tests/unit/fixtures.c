@@ -115,6 +115,16 @@ void ng_test_synthetic_game(ng_game *g, size_t n, size_t N, size_t K, long B, ng
   }
 }
 
+int ng_test_fictplay_implicit(const ng_game *g, long max_iterations, double payoff_scale,
+                              ng_solution *s, ng_fictplay_stats *st, ng_error *err) {
+  ng_fictplay_params fp;
+  ng_fictplay_params_init(&fp);
+  fp.max_iterations = max_iterations;
+  fp.payoff_scale = payoff_scale;
+  ng_error_init(err);
+  return ng_fictplay_implicit(g, &fp, s, st, err);
+}
+
 void ng_test_table_game_make(ng_test_table_game *f, uint64_t *rng,
                              const ng_test_table_recipe *recipe, size_t n, size_t N, long B, long q,
                              size_t K, bool signed_table) {

@@ -10,6 +10,7 @@
 #include "model/descriptor.h"
 #include "model/model.h"
 #include "rng.h"
+#include "solve/fictplay.h"
 
 /* A paper-sized random stable descriptor system and its analysed model. */
 typedef struct ng_test_model {
@@ -46,6 +47,11 @@ void ng_test_game_of_table(ng_game *g, size_t n, size_t N, size_t K, long B, con
  * NG_IMPACT_SIGNED a sign s_j = -1 with probability 0.3 (else 1). */
 void ng_test_synthetic_game(ng_game *g, size_t n, size_t N, size_t K, long B, ng_impact impact,
                             uint64_t seed);
+
+/* ng_fictplay_implicit on g with ng_fictplay_params_init's parameters but max_iterations and
+ * payoff_scale, err initialised first: returns its code, s and st as it leaves them. */
+int ng_test_fictplay_implicit(const ng_game *g, long max_iterations, double payoff_scale,
+                              ng_solution *s, ng_fictplay_stats *st, ng_error *err);
 
 #define NG_TEST_TABLE_MAX_TARGETS 48
 #define NG_TEST_TABLE_MAX_SUBSYSTEMS 16

@@ -185,15 +185,10 @@ static void test_defender_oracle_failure_is_an_error_in_fictitious_play(void **s
   ng_game g;
   ng_test_game_of_table(&g, 1, 1, 1, 1, damage);
   g.n_levels = 0;
-  ng_fictplay_params fp;
-  ng_fictplay_params_init(&fp);
-  fp.max_iterations = 5;
-  fp.payoff_scale = 1.0;
   ng_solution s;
   ng_fictplay_stats st;
   ng_error err;
-  ng_error_init(&err);
-  assert_int_equal(ng_fictplay_implicit(&g, &fp, &s, &st, &err), NG_ENOMEM);
+  assert_int_equal(ng_test_fictplay_implicit(&g, 5, 1.0, &s, &st, &err), NG_ENOMEM);
   assert_false(st.converged);
   assert_int_equal(s.n_attacks, 0);
   assert_int_equal(ng_solution_alloc(&s, 1, 1, 1, 1, 1), NG_OK);

@@ -586,15 +586,10 @@ static void test_nan_damage_never_yields_an_exact_answer(void **state) {
     assert_int_equal(s.n_attacks, 0);
     assert_false(s.exact);
   }
-  ng_fictplay_params fp;
-  ng_fictplay_params_init(&fp);
-  fp.max_iterations = 50;
-  fp.payoff_scale = 2.0;
   ng_fictplay_stats st;
   ng_solution s;
   ng_error err;
-  ng_error_init(&err);
-  assert_int_equal(ng_fictplay_implicit(&g, &fp, &s, &st, &err), NG_ETOOBIG);
+  assert_int_equal(ng_test_fictplay_implicit(&g, 50, 2.0, &s, &st, &err), NG_ETOOBIG);
   assert_false(st.converged);
   ng_game_free(&g);
 }
