@@ -59,13 +59,12 @@ static void test_merge_patch_result_shares_nothing_with_its_inputs(void **state)
   (void)state;
   json_t *target = parse("{\"a\": {\"b\": 1}, \"k\": [1]}");
   json_t *patch = parse("{\"c\": {\"d\": 2}, \"a\": {\"e\": 3}}");
+  json_t *target_ref = json_deep_copy(target), *patch_ref = json_deep_copy(patch);
   json_t *result = ng_test_merge_patch(target, patch);
   assert_non_null(result);
   json_object_set_new(json_object_get(result, "a"), "b", json_integer(9));
   json_object_set_new(json_object_get(result, "c"), "d", json_integer(9));
   json_array_append_new(json_object_get(result, "k"), json_integer(9));
-  json_t *target_ref = parse("{\"a\": {\"b\": 1}, \"k\": [1]}");
-  json_t *patch_ref = parse("{\"c\": {\"d\": 2}, \"a\": {\"e\": 3}}");
   assert_json_equal(target, target_ref, 0);
   assert_json_equal(patch, patch_ref, 0);
   json_decref(target_ref);
