@@ -38,7 +38,24 @@ void ng_test_model_random(ng_test_model *f, uint64_t seed) {
   assert_true(f->m.stable);
 }
 
-/* Frees what ng_test_model_random allocated. */
+void ng_test_model_scalar_pair(ng_test_model *f, double a) {
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_descriptor_alloc(&f->d, 2, 2, &err), NG_OK);
+  for (size_t i = 0; i < 2; i++) {
+    snprintf(f->d.states[i].name, NG_NAME_MAX, "x%zu", i);
+    snprintf(f->d.subsystems[i].name, NG_NAME_MAX, "s%zu", i);
+    f->d.states[i].subsystem = i;
+    f->d.states[i].cost_weight = 1.0;
+    f->d.states[i].attackable = true;
+    f->d.E[i] = 1.0;
+  }
+  f->d.A[0] = a;
+  f->d.A[3] = -1.0;
+  assert_int_equal(ng_model_init(&f->m, &f->d, &err), NG_OK);
+}
+
+/* Frees what ng_test_model_random or ng_test_model_scalar_pair allocated. */
 void ng_test_model_free(ng_test_model *f) {
   ng_model_free(&f->m);
   ng_descriptor_free(&f->d);
@@ -78,6 +95,13 @@ void ng_test_game_skeleton(ng_game *g, size_t n, size_t N, size_t K, long B, lon
     g->defended[i] = true;
 }
 
+void ng_test_game_of_table(ng_game *g, size_t n, size_t N, size_t K, long B, const double *damage) {
+  ng_test_game_skeleton(g, n, N, K, B, 1, NG_IMPACT_SEPARABLE);
+  g->damage = calloc(n * g->n_levels, sizeof *g->damage);
+  assert_non_null(g->damage);
+  memcpy(g->damage, damage, n * g->n_levels * sizeof *damage);
+}
+
 void ng_test_synthetic_game(ng_game *g, size_t n, size_t N, size_t K, long B, ng_impact impact,
                             uint64_t seed) {
   ng_test_game_skeleton(g, n, N, K, B, 1, impact);
@@ -89,6 +113,16 @@ void ng_test_synthetic_game(ng_game *g, size_t n, size_t N, size_t K, long B, ng
     for (size_t l = 0; l < g->n_levels; l++) /* 1 - exp(-rate tau), tau = T / (l + 1) */
       g->damage[j * g->n_levels + l] = sign * w * (1.0 - exp(-rate * 5.0 / (double)(l + 1)));
   }
+}
+
+int ng_test_fictplay_implicit(const ng_game *g, long max_iterations, double payoff_scale,
+                              ng_solution *s, ng_fictplay_stats *st, ng_error *err) {
+  ng_fictplay_params fp;
+  ng_fictplay_params_init(&fp);
+  fp.max_iterations = max_iterations;
+  fp.payoff_scale = payoff_scale;
+  ng_error_init(err);
+  return ng_fictplay_implicit(g, &fp, s, st, err);
 }
 
 void ng_test_table_game_make(ng_test_table_game *f, uint64_t *rng,
