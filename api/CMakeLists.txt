@@ -17,7 +17,8 @@ add_library(
   nfg.c
   assemble.c
   simulate.c)
-target_include_directories(ng_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Includes are qualified by folder ("api/solve.h"), as core's are by library ("model/damage.h").
+target_include_directories(ng_api PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ng_api PUBLIC ng_solve ng_io PkgConfig::JANSSON)
 ng_target_defaults(ng_api)
 

@@ -1,11 +1,11 @@
 /* api.c: configuration defaults, strict body parsing and response ownership for all endpoints. */
-#include "api.h"
+#include "api/api.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "problem.h"
+#include "api/problem.h"
 
 /* Deepest nesting the duplicate-key locator follows; deeper keys are reported at the body. */
 #define DUP_DEPTH_MAX 64

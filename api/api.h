@@ -1,4 +1,7 @@
-/* api.h: the JSON endpoints of nashgrid, shared by the daemon (server/) and the CLI (cli/). */
+/* api.h: what every JSON endpoint of nashgrid shares (limits, the response, the handler type and
+ * strict body parsing), for the daemon (server/) and the CLI (cli/). Each endpoint has its own
+ * header: api/solve.h, api/sweeps.h, api/matrix.h, api/assemble.h, api/simulate.h,
+ * api/examples.h. */
 #ifndef NG_API_H
 #define NG_API_H
 
@@ -36,23 +39,6 @@ typedef void (*ng_api_handler)(json_t *request, const ng_api_config *cfg, ng_api
  * line and column in the detail, and a repeated key also with the pointer of that member. */
 void ng_api_handle_body(ng_api_handler handler, const char *body, size_t len,
                         const ng_api_config *cfg, ng_api_response *out);
-
-/* The endpoints. */
-void ng_api_solve(json_t *request, const ng_api_config *cfg,
-                  ng_api_response *out); /* POST /v1/solve */
-void ng_api_matrix_solve(json_t *request, const ng_api_config *cfg,
-                         ng_api_response *out); /* POST /v1/matrix-games/solve */
-void ng_api_assemble(json_t *request, const ng_api_config *cfg,
-                     ng_api_response *out); /* POST /v1/models/assemble */
-void ng_api_simulate(json_t *request, const ng_api_config *cfg,
-                     ng_api_response *out); /* POST /v1/simulate */
-void ng_api_sweeps(json_t *request, const ng_api_config *cfg,
-                   ng_api_response *out); /* POST /v1/sweeps */
-
-/* GET /v1/examples: {examples: [{name, description}]}. */
-void ng_api_examples_list(ng_api_response *out);
-/* GET /v1/examples/{name}: the example request, or 404 problem. */
-void ng_api_example_get(const char *name, ng_api_response *out);
 
 /* Frees out->body and empties out. */
 void ng_api_response_clear(ng_api_response *out);

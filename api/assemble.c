@@ -1,10 +1,11 @@
 /* assemble.c: POST /v1/models/assemble, a network to its descriptor model with diagnostics. */
+#include "api/assemble.h"
+
 #include <string.h>
 
-#include "api.h"
+#include "api/model_json.h"
+#include "api/problem.h"
 #include "model/model.h"
-#include "model_json.h"
-#include "problem.h"
 
 /* {name, infrastructure} of each subsystem, a new reference or NULL. */
 static json_t *encode_subsystems(const ng_descriptor *d) {

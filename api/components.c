@@ -1,5 +1,5 @@
 /* components.c: strict decoding of network.components into core/network structs and assembly. */
-#include "components.h"
+#include "api/components.h"
 
 #include <float.h>
 #include <stdint.h>
@@ -7,8 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "api/model_json.h"
 #include "model/network.h"
-#include "model_json.h"
 
 /* Most entries any one component list may have (the assembled model is bounded separately). */
 #define NG_COMPONENTS_MAX_LIST 100000

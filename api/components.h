@@ -6,8 +6,8 @@
 
 #include <jansson.h>
 
+#include "api/problem.h"
 #include "model/descriptor.h"
-#include "problem.h"
 
 /* Decodes the components object at pointer ptr (for example "/network/components"), assembles it
  * (core/network: linearisation, steady state when junction heads are missing) into out. On success

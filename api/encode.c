@@ -1,5 +1,5 @@
 /* encode.c: JSON encoders of solve answers shared by /v1/solve and /v1/sweeps. */
-#include "encode.h"
+#include "api/encode.h"
 
 #include <math.h>
 #include <stdlib.h>

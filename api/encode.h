@@ -1,14 +1,13 @@
-/* encode.h: shared encoders of solve answers (counts, strategies, certificate, baselines) and the
- * /v1/solve pipeline that /v1/sweeps reuses. */
+/* encode.h: shared encoders of solve answers (counts, strategies, certificate, baselines). */
 #ifndef NG_ENCODE_H
 #define NG_ENCODE_H
 
 #include <jansson.h>
 
-#include "api.h"
+#include "api/api.h"
+#include "api/problem.h"
 #include "game/game.h"
 #include "model/descriptor.h"
-#include "problem.h"
 #include "solve/baseline.h"
 #include "solve/solve.h"
 
@@ -31,10 +30,5 @@ json_t *ng_api_encode_defender(const ng_descriptor *d, const ng_game *g, const n
 /* {attacker_equilibrium, attacker_best_response, best_response_states: [names]}. New or NULL. */
 json_t *ng_api_encode_equal_baseline(const ng_descriptor *d, const ng_game *g,
                                      const ng_equal_baseline *b);
-
-/* The whole /v1/solve computation on a parsed request (borrowed): decoding and validation,
- * model analysis, game, solve, baselines and encoding. Returns the answer (new reference) or NULL
- * after adding problems (pointers into request) to p. */
-json_t *ng_api_solve_request(ng_problem *p, json_t *request, const ng_api_config *cfg);
 
 #endif

@@ -1,8 +1,18 @@
-/* examples.h: the embedded example networks and requests (the paper-like city is the default). */
-#ifndef NG_EXAMPLES_H
-#define NG_EXAMPLES_H
+/* examples.h: GET /v1/examples[/{name}], the embedded example networks and requests (the
+ * paper-like city is the default network). */
+#ifndef NG_API_EXAMPLES_H
+#define NG_API_EXAMPLES_H
 
 #include <jansson.h>
+
+#include "api/api.h"
+
+/* GET /v1/examples: {examples: [{name, description, [endpoint]}]}. */
+void ng_api_examples_list(ng_api_response *out);
+
+/* GET /v1/examples/{name}: the example request, or a 404 problem. name is any NUL-terminated
+ * bytes (the daemon's path segment; not necessarily UTF-8: the detail repairs it). */
+void ng_api_example_get(const char *name, ng_api_response *out);
 
 /* The network object of a named example ({"components": {...}}), a new reference, or NULL when
  * there is no such example. "city" always exists. */

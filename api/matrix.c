@@ -1,5 +1,7 @@
 /* matrix.c: POST /v1/matrix-games/solve, a payoff matrix or a Gambit .nfg file to its equilibrium.
  */
+#include "api/matrix.h"
+
 #include <float.h>
 #include <math.h>
 #include <stdint.h>
@@ -7,9 +9,8 @@
 #include <string.h>
 #include <time.h>
 
-#include "api.h"
-#include "nfg.h"
-#include "problem.h"
+#include "api/nfg.h"
+#include "api/problem.h"
 #include "solve/lp.h"
 
 /* A decoded request: the matrix (owned) with optional labels (owned by nfg) and the LP options. */

@@ -1,6 +1,6 @@
 /* model_json.c: the request's "network" (descriptor, components or example) to a model, and back.
  */
-#include "model_json.h"
+#include "api/model_json.h"
 
 #include <float.h>
 #include <math.h>
@@ -8,8 +8,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "components.h"
-#include "examples.h"
+#include "api/components.h"
+#include "api/examples.h"
 
 /* A JSON number, or null for a non-finite x (JSON has no infinities). */
 static json_t *num(double x) {

@@ -6,9 +6,9 @@
 
 #include <jansson.h>
 
+#include "api/problem.h"
 #include "model/descriptor.h"
 #include "model/model.h"
-#include "problem.h"
 
 /* What came with a decoded network besides the model. */
 typedef struct ng_network_info {

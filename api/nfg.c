@@ -1,5 +1,5 @@
 /* nfg.c: a reader of Gambit's strategic-form (.nfg) files for two-player zero-sum games. */
-#include "nfg.h"
+#include "api/nfg.h"
 
 #include <ctype.h>
 #include <errno.h>

@@ -11,7 +11,7 @@
  *   504 tag:nashgrid,2026:problem/deadline-exceeded  the solve ran out of time with no answer.
  * Core errors map to the slugs singular-model (NG_ESINGULAR), limit-exceeded (NG_ETOOBIG),
  * unsupported (NG_EUNSUPPORTED), not-found (NG_ENOTFOUND), numerical-failure (NG_ENUMERIC). */
-#include "problem.h"
+#include "api/problem.h"
 
 #include <float.h>
 #include <limits.h>

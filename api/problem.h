@@ -7,7 +7,7 @@
 
 #include <jansson.h>
 
-#include "api.h"
+#include "api/api.h"
 #include "base/error.h"
 
 /* A problem under construction: the first status set wins; errors accumulate (capped at 32). */

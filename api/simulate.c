@@ -1,16 +1,17 @@
 /* simulate.c: POST /v1/simulate, time series of an attack without detection (paper Fig. 2). */
+#include "api/simulate.h"
+
 #include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "api.h"
-#include "game/enumerate.h"
+#include "api/model_json.h"
+#include "api/problem.h"
+#include "base/clock.h"
 #include "model/model.h"
 #include "model/response.h"
-#include "model_json.h"
-#include "problem.h"
 
 /* Most time samples one request may ask for. */
 #define NG_SIMULATE_MAX_SAMPLES 100000

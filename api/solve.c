@@ -1,5 +1,5 @@
 /* solve.c: POST /v1/solve: request validation, the game, its exact solution and the answer. */
-#include "encode.h"
+#include "api/solve.h"
 
 #include <float.h>
 #include <limits.h>
@@ -8,8 +8,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "api/encode.h"
+#include "api/model_json.h"
 #include "game/enumerate.h"
-#include "model_json.h"
 
 /* Largest K a request may ask for (the equal-allocation report lists at most 64 states). */
 #define NG_API_MAX_K 64

@@ -1,10 +1,13 @@
 /* sweeps.c: POST /v1/sweeps: one base solve request, one varied field, one solve per value. */
+#include "api/sweeps.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
-#include "encode.h"
-#include "game/enumerate.h"
+#include "api/problem.h"
+#include "api/solve.h"
+#include "base/clock.h"
 
 /* Longest dotted path of vary.field and its number of segments. */
 #define SWEEP_FIELD_MAX 200

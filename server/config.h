@@ -5,7 +5,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 
-#include "api.h"
+#include "api/api.h"
 #include "log.h"
 
 /* Longest file path a setting may name, terminating NUL included. */

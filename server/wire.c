@@ -5,7 +5,13 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "problem.h"
+#include "api/assemble.h"
+#include "api/examples.h"
+#include "api/matrix.h"
+#include "api/problem.h"
+#include "api/simulate.h"
+#include "api/solve.h"
+#include "api/sweeps.h"
 
 /* Every handler is an ordinary reference: a build that lacks one fails to link. */
 static const ng_wire_endpoint endpoints[] = {

@@ -6,7 +6,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 
-#include "api.h"
+#include "api/api.h"
 
 /* A POST endpoint: its CLI command, its HTTP path and its api/ handler (never NULL). */
 typedef struct ng_wire_endpoint {

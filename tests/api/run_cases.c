@@ -25,7 +25,12 @@
 
 #include <cmocka.h>
 
-#include "api.h"
+#include "api/assemble.h"
+#include "api/examples.h"
+#include "api/matrix.h"
+#include "api/simulate.h"
+#include "api/solve.h"
+#include "api/sweeps.h"
 
 /* GET /v1/examples[/{name}] as a request handler: {"name": n} or nothing. */
 static void examples_handler(json_t *request, const ng_api_config *cfg, ng_api_response *out) {

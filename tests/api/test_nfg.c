@@ -8,8 +8,8 @@
 
 #include <cmocka.h>
 
-#include "api.h"
-#include "nfg.h"
+#include "api/matrix.h"
+#include "api/nfg.h"
 
 static int parse(const char *text, ng_nfg_game *g, ng_error *err) {
   ng_error_init(err);

@@ -9,7 +9,7 @@
 
 #include <cmocka.h>
 
-#include "problem.h"
+#include "api/problem.h"
 
 static json_t *parse(const char *text) {
   json_error_t e;

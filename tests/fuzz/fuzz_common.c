@@ -7,6 +7,13 @@
 
 #include <jansson.h>
 
+#include "api/assemble.h"
+#include "api/examples.h"
+#include "api/matrix.h"
+#include "api/simulate.h"
+#include "api/solve.h"
+#include "api/sweeps.h"
+
 void ng_fuzz_config_init(ng_api_config *cfg) {
   ng_api_config_init(cfg);
   cfg->matrix_limit_bytes = (size_t)1 << 20;

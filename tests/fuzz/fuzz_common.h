@@ -7,7 +7,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "api.h"
+#include "api/api.h"
 
 /* Limits that keep every input cheap: 1 MiB matrices, 0.05 s solver time limits, 4 sweep values. */
 void ng_fuzz_config_init(ng_api_config *cfg);

@@ -10,9 +10,9 @@
 
 #include <cmocka.h>
 
-#include "api.h"
-#include "components.h"
-#include "examples.h"
+#include "api/components.h"
+#include "api/examples.h"
+#include "api/simulate.h"
 #include "model/model.h"
 #include "model/network.h"
 #include "model/response.h"
