@@ -1,5 +1,5 @@
-# ng_api: JSON <-> core structs (jansson), one module per endpoint, shared by the daemon and the
-# CLI.
+# ng_api: JSON <-> core structs (jansson), one module per endpoint, and the wire layer (the endpoint
+# table and the one serialisation of answers), shared by the daemon, the CLI and the tests.
 add_library(
   ng_api STATIC
   # shared decoding and encoding: problem details, descriptor models, networks, numbers
@@ -16,7 +16,9 @@ add_library(
   matrix.c
   nfg.c
   assemble.c
-  simulate.c)
+  simulate.c
+  # the endpoint table: wire.c names every handler, so an endpoint missing here is a link error
+  wire.c)
 # Includes are qualified by folder ("api/solve.h"), as core's are by library ("model/damage.h").
 target_include_directories(ng_api PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ng_api PUBLIC ng_solve ng_io PkgConfig::JANSSON)

@@ -1,7 +1,7 @@
 /* api.h: what every JSON endpoint of nashgrid shares (limits, the response, the handler type and
  * strict body parsing), for the daemon (server/) and the CLI (cli/). Each endpoint has its own
  * header: api/solve.h, api/sweeps.h, api/matrix.h, api/assemble.h, api/simulate.h,
- * api/examples.h. */
+ * api/examples.h; api/wire.h is the table of them all. */
 #ifndef NG_API_H
 #define NG_API_H
 

@@ -98,3 +98,12 @@ void ng_api_example_get(const char *name, ng_api_response *out) {
   out->status = 200;
   out->problem = false;
 }
+
+void ng_api_examples(json_t *request, const ng_api_config *cfg, ng_api_response *out) {
+  (void)cfg;
+  const char *name = json_string_value(json_object_get(request, "name"));
+  if (name)
+    ng_api_example_get(name, out);
+  else
+    ng_api_examples_list(out);
+}

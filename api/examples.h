@@ -14,6 +14,11 @@ void ng_api_examples_list(ng_api_response *out);
  * bytes (the daemon's path segment; not necessarily UTF-8: the detail repairs it). */
 void ng_api_example_get(const char *name, ng_api_response *out);
 
+/* GET /v1/examples[/{name}] as a handler (api/wire.h's table): request is the path parameter,
+ * {"name": n} answering as ng_api_example_get(n); NULL, or an object without a string "name",
+ * answers the list. cfg is not used. */
+void ng_api_examples(json_t *request, const ng_api_config *cfg, ng_api_response *out);
+
 /* The network object of a named example ({"components": {...}}), a new reference, or NULL when
  * there is no such example. "city" always exists. */
 json_t *ng_api_example_network(const char *name);

@@ -6,7 +6,7 @@
 #include <string.h>
 
 #include "api/api.h"
-#include "wire.h"
+#include "api/wire.h"
 
 #ifndef NG_VERSION
 #define NG_VERSION "unknown"

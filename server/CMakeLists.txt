@@ -1,14 +1,8 @@
-# nashgridd: the HTTP daemon. ng_wire (endpoint table and serialisation) is shared with the CLI.
-
-# wire.c names every api/ handler, so an endpoint missing from ng_api is a link error.
-add_library(ng_wire STATIC wire.c)
-target_include_directories(ng_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ng_wire PUBLIC ng_api PkgConfig::JANSSON)
+# nashgridd: the HTTP daemon, routing by the endpoint table of api/wire.h (shared with the CLI).
 
 # GnuTLS checks the HTTPS certificate and key at start-up and speaks TLS for --healthcheck
 # (libmicrohttpd itself serves TLS through it).
 pkg_check_modules(GNUTLS REQUIRED IMPORTED_TARGET gnutls)
-ng_target_defaults(ng_wire)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 # The OpenAPI contract, converted to JSON at build time and embedded (served at /openapi.json).
@@ -37,6 +31,6 @@ add_executable(
   healthcheck.c
   threads.c
   ${NG_OPENAPI_C})
-target_link_libraries(nashgridd PRIVATE ng_wire PkgConfig::MHD PkgConfig::GNUTLS Threads::Threads)
+target_link_libraries(nashgridd PRIVATE ng_api PkgConfig::MHD PkgConfig::GNUTLS Threads::Threads)
 target_compile_definitions(nashgridd PRIVATE NG_VERSION="${PROJECT_VERSION}")
 ng_target_defaults(nashgridd)

@@ -20,10 +20,10 @@
 #include <jansson.h>
 #include <microhttpd.h>
 
+#include "api/wire.h"
 #include "log.h"
 #include "metrics.h"
 #include "tls.h"
-#include "wire.h"
 
 #ifndef NG_VERSION
 #define NG_VERSION "unknown"
@@ -33,15 +33,11 @@
 extern const char ng_openapi_json[];
 extern const size_t ng_openapi_json_len;
 
-/* Routes, also the metrics labels. The first five are the POST endpoints in wire order. */
+/* Routes, also the metrics labels: the endpoints of the wire table first (route i is
+ * ng_wire_endpoints()[i], labelled by its path), then the one named example (labelled by the item
+ * path of NG_WIRE_EXAMPLES) and the routes only the daemon serves. */
 enum {
-  R_SOLVE,
-  R_MATRIX,
-  R_ASSEMBLE,
-  R_SIMULATE,
-  R_SWEEPS,
-  R_EXAMPLES,
-  R_EXAMPLE,
+  R_EXAMPLE = NG_WIRE_COUNT,
   R_HEALTHZ,
   R_READYZ,
   R_METRICS,
@@ -50,22 +46,12 @@ enum {
   R_UNMATCHED,
   R_COUNT
 };
-static const char *const route_labels[R_COUNT] = {"/v1/solve",
-                                                  "/v1/matrix-games/solve",
-                                                  "/v1/models/assemble",
-                                                  "/v1/simulate",
-                                                  "/v1/sweeps",
-                                                  "/v1/examples",
-                                                  "/v1/examples/{name}",
-                                                  "/healthz",
-                                                  "/readyz",
-                                                  "/metrics",
-                                                  "/openapi.json",
-                                                  "/version",
-                                                  "unmatched"};
+static const char *const daemon_labels[R_COUNT - R_HEALTHZ] = {
+    "/healthz", "/readyz", "/metrics", "/openapi.json", "/version", "unmatched"};
+/* Filled by init_route_labels (the same values every time) before any request. */
+static const char *route_labels[R_COUNT];
 #define ALLOW_POST "POST, OPTIONS"
 #define ALLOW_GET "GET, HEAD, OPTIONS"
-#define EXAMPLE_PREFIX "/v1/examples/"
 #define RETRY_AFTER_S "1"
 /* A body that outgrows the limit is discarded up to this many times the limit before the
  * connection is dropped: enough to answer 413 to an honest client, bounded for a hostile one. */
@@ -136,25 +122,35 @@ static void ascii_copy(char *dst, size_t size, const char *src) {
   dst[i] = '\0';
 }
 
-static size_t route_of(const char *url, bool *is_post) {
-  *is_post = false;
-  const ng_wire_endpoint *e = ng_wire_find_path(url);
-  if (e) {
-    size_t count;
-    *is_post = true;
+static void init_route_labels(void) {
+  size_t count;
+  const ng_wire_endpoint *table = ng_wire_endpoints(&count);
+  for (size_t r = 0; r < NG_WIRE_COUNT; r++)
+    route_labels[r] = table[r].path;
+  route_labels[R_EXAMPLE] = table[NG_WIRE_EXAMPLES].item_path;
+  for (size_t r = R_HEALTHZ; r < R_COUNT; r++)
+    route_labels[r] = daemon_labels[r - R_HEALTHZ];
+}
+
+/* Whether route is an endpoint of the wire table that takes its request as a POST body. */
+static bool route_is_post(size_t route) {
+  size_t count;
+  return route < NG_WIRE_COUNT && strcmp(ng_wire_endpoints(&count)[route].method, "POST") == 0;
+}
+
+/* The route of a URL path: a wire endpoint by its path, the named example by its item path, the
+ * daemon's own routes by theirs, else R_UNMATCHED. */
+static size_t route_of(const char *url) {
+  size_t count;
+  const char *item;
+  const ng_wire_endpoint *e = ng_wire_find_path(url, &item);
+  if (e && !item)
     return (size_t)(e - ng_wire_endpoints(&count));
-  }
-  static const struct {
-    const char *path;
-    size_t route;
-  } gets[] = {{"/v1/examples", R_EXAMPLES}, {"/healthz", R_HEALTHZ},      {"/readyz", R_READYZ},
-              {"/metrics", R_METRICS},      {"/openapi.json", R_OPENAPI}, {"/version", R_VERSION}};
-  for (size_t i = 0; i < sizeof gets / sizeof gets[0]; i++)
-    if (strcmp(url, gets[i].path) == 0)
-      return gets[i].route;
-  size_t plen = strlen(EXAMPLE_PREFIX);
-  if (strncmp(url, EXAMPLE_PREFIX, plen) == 0 && url[plen] && !strchr(url + plen, '/'))
-    return R_EXAMPLE;
+  if (e)
+    return e - ng_wire_endpoints(&count) == NG_WIRE_EXAMPLES ? R_EXAMPLE : R_UNMATCHED;
+  for (size_t r = R_HEALTHZ; r < R_UNMATCHED; r++)
+    if (strcmp(url, daemon_labels[r - R_HEALTHZ]) == 0)
+      return r;
   return R_UNMATCHED;
 }
 
@@ -283,10 +279,12 @@ static enum MHD_Result answer_get(request *req, const char *url) {
     return respond_json(req, 200,
                         json_pack("{s:s, s:s, s:s, s:s}", "name", "nashgrid", "version", NG_VERSION,
                                   "libmicrohttpd", MHD_get_version(), "jansson", JANSSON_VERSION));
-  case R_EXAMPLES:
+  case NG_WIRE_EXAMPLES:
   case R_EXAMPLE: {
     ng_api_response resp;
-    ng_wire_examples(req->route == R_EXAMPLES ? NULL : url + strlen(EXAMPLE_PREFIX), &resp);
+    const char *name;
+    ng_wire_find_path(url, &name);
+    ng_wire_examples(name, &resp);
     return respond_api(req, &resp, NULL, NULL);
   }
   default:
@@ -297,7 +295,7 @@ static enum MHD_Result answer_get(request *req, const char *url) {
 /* Answers a request that carries no body to solve, once it has been received completely (so the
  * connection stays alive): 404, CORS preflight, 405 and the GET routes. */
 static enum MHD_Result answer_now(request *req, const char *url, const char *method) {
-  bool is_post = req->route < R_EXAMPLES;
+  bool is_post = route_is_post(req->route);
   bool is_options = strcmp(method, MHD_HTTP_METHOD_OPTIONS) == 0;
   if (req->route == R_UNMATCHED) {
     char shown[121], detail[160];
@@ -368,8 +366,8 @@ static enum MHD_Result respond_unauthorized(request *req, ng_auth_result why) {
  * prepares to read it; every other request is answered by answer_now once received. */
 static enum MHD_Result begin(request *req, const char *url, const char *method) {
   ng_http *http = req->http;
-  bool is_post = false;
-  req->route = route_of(url, &is_post);
+  req->route = route_of(url);
+  bool is_post = route_is_post(req->route);
   if (needs_token(http, req->route, method)) {
     const char *given =
         MHD_lookup_connection_value(req->conn, MHD_HEADER_KIND, MHD_HTTP_HEADER_AUTHORIZATION);
@@ -582,6 +580,7 @@ ng_http *ng_http_start(const ng_server_config *cfg, const ng_auth *auth, ng_pool
   atomic_init(&http->stopping, false);
   atomic_init(&http->active, 0);
   atomic_init(&http->id_counter, 0u);
+  init_route_labels();
   ng_metrics_init(route_labels, R_COUNT);
   struct MHD_OptionItem options[8] = {
       {MHD_OPTION_EXTERNAL_LOGGER, (intptr_t)on_mhd_log, http},

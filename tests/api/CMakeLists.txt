@@ -1,9 +1,11 @@
-# api/: problem details and decoding helpers, the .nfg reader, and the data-driven case runner.
+# api/: problem details and decoding helpers, the .nfg reader, the endpoint table, and the
+# data-driven case runner.
 ng_add_unit_test(test_problem test_problem.c LIBS ng_api)
 ng_add_unit_test(test_nfg test_nfg.c LIBS ng_api)
+ng_add_unit_test(test_wire test_wire.c LIBS ng_api)
 
-# api_cases runs every tests/api/cases/*.json against the handlers of api.h (ordinary
-# references: a missing handler is a link error; a case naming an unknown endpoint fails).
+# api_cases runs every tests/api/cases/*.json against the handlers of the endpoint table
+# (api/wire.h: a case names its endpoint as the table does; an unknown name fails the case).
 add_executable(api_cases run_cases.c)
 target_link_libraries(api_cases PRIVATE ng_api PkgConfig::CMOCKA PkgConfig::JANSSON)
 ng_target_defaults(api_cases)

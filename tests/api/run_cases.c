@@ -25,37 +25,13 @@
 
 #include <cmocka.h>
 
-#include "api/assemble.h"
-#include "api/examples.h"
-#include "api/matrix.h"
-#include "api/simulate.h"
-#include "api/solve.h"
-#include "api/sweeps.h"
+#include "api/wire.h"
 
-/* GET /v1/examples[/{name}] as a request handler: {"name": n} or nothing. */
-static void examples_handler(json_t *request, const ng_api_config *cfg, ng_api_response *out) {
-  (void)cfg;
-  const char *name = json_string_value(json_object_get(request, "name"));
-  if (name)
-    ng_api_example_get(name, out);
-  else
-    ng_api_examples_list(out);
-}
-
+/* The handler of the endpoint named endpoint in the table of api/wire.h (for "examples", the
+ * request is {"name": n} or nothing), or NULL. */
 static ng_api_handler handler_of(const char *endpoint) {
-  if (strcmp(endpoint, "solve") == 0)
-    return ng_api_solve;
-  if (strcmp(endpoint, "sweeps") == 0)
-    return ng_api_sweeps;
-  if (strcmp(endpoint, "matrix") == 0)
-    return ng_api_matrix_solve;
-  if (strcmp(endpoint, "assemble") == 0)
-    return ng_api_assemble;
-  if (strcmp(endpoint, "simulate") == 0)
-    return ng_api_simulate;
-  if (strcmp(endpoint, "examples") == 0)
-    return examples_handler;
-  return NULL;
+  const ng_wire_endpoint *e = ng_wire_find(endpoint);
+  return e ? e->handler : NULL;
 }
 
 typedef struct test_case {
