@@ -1,6 +1,8 @@
-/* main.c: the nashgrid CLI: runs one API endpoint on a file or stdin and prints the JSON body the
- * daemon would answer, with exit status 0 (2xx), 2 (4xx) or 1 (anything else). */
+/* main.c: the nashgrid CLI: runs one API endpoint of the table of api/wire.h on a file or stdin
+ * and prints the JSON body the daemon would answer, with exit status 0 (2xx), 2 (4xx) or 1
+ * (anything else). */
 #include <errno.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,13 +17,23 @@
 /* Largest input read; beyond it the CLI refuses rather than exhausting memory. */
 #define INPUT_LIMIT ((size_t)1 << 30)
 
+/* The usage, one line per endpoint of the table: a POST endpoint reads its body from FILE or
+ * stdin; the examples take the NAME of one of them, or none for the list. */
 static void usage(FILE *f) {
-  fputs("usage: nashgrid solve FILE|-       POST /v1/solve\n"
-        "       nashgrid matrix FILE|-      POST /v1/matrix-games/solve\n"
-        "       nashgrid assemble FILE|-    POST /v1/models/assemble\n"
-        "       nashgrid simulate FILE|-    POST /v1/simulate\n"
-        "       nashgrid sweep FILE|-       POST /v1/sweeps\n"
-        "       nashgrid example [NAME]     GET /v1/examples[/NAME]\n"
+  size_t count;
+  const ng_wire_endpoint *table = ng_wire_endpoints(&count);
+  for (size_t i = 0; i < count; i++) {
+    const ng_wire_endpoint *e = &table[i];
+    bool post = strcmp(e->method, "POST") == 0;
+    char command[64];
+    snprintf(command, sizeof command, "%s %s", e->name, post ? "FILE|-" : "[NAME]");
+    fprintf(f, "%s nashgrid %-18s %s %s%s", i == 0 ? "usage:" : "      ", command, e->method,
+            e->path, post ? "" : "[/NAME]");
+    if (e->alias)
+      fprintf(f, " (alias: %s)", e->alias);
+    fputc('\n', f);
+  }
+  fputs("       nashgrid endpoints          the endpoints above as JSON\n"
         "       nashgrid --help | --version\n"
         "Prints the JSON answer on stdout; exit 0 on success, 2 when the request is refused\n"
         "(the problem is printed, with a one-line reason on stderr), 1 on other failures.\n",
@@ -119,12 +131,18 @@ int main(int argc, char **argv) {
     return 0;
   }
   ng_api_response resp = {0, false, NULL};
-  if (argc >= 2 && strcmp(argv[1], "example") == 0 && argc <= 3) {
+  if (argc == 2 && strcmp(argv[1], "endpoints") == 0) {
+    ng_wire_table(&resp);
+    return emit(&resp);
+  }
+  size_t count;
+  const ng_wire_endpoint *table = ng_wire_endpoints(&count);
+  const ng_wire_endpoint *e = argc >= 2 ? ng_wire_find_command(argv[1]) : NULL;
+  if (e == &table[NG_WIRE_EXAMPLES] && argc <= 3) {
     ng_wire_examples(argc == 3 ? argv[2] : NULL, &resp);
     return emit(&resp);
   }
-  const ng_wire_endpoint *e = argc == 3 ? ng_wire_find_command(argv[1]) : NULL;
-  if (!e) {
+  if (!e || strcmp(e->method, "POST") != 0 || argc != 3) {
     usage(stderr);
     return 2;
   }

@@ -2,7 +2,7 @@
 // first log line, waits for /healthz, and stops it with SIGTERM (checking exit code 0, and that
 // no sanitizer report, leaks included, appeared on its stderr).
 import assert from 'node:assert/strict';
-import { spawn } from 'node:child_process';
+import { execFileSync, spawn } from 'node:child_process';
 import { once } from 'node:events';
 import http from 'node:http';
 import https from 'node:https';
@@ -16,14 +16,13 @@ export const NASHGRIDD = process.env.NASHGRIDD;
 export const NASHGRID = process.env.NASHGRID;
 // The repository root (README.md, examples/, tests/api/cases/).
 export const REPO_ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
-// The route of each endpoint named by the data-driven API cases (tests/api/cases/*.json).
-export const ROUTE_OF = Object.freeze({
-  solve: '/v1/solve',
-  matrix: '/v1/matrix-games/solve',
-  assemble: '/v1/models/assemble',
-  simulate: '/v1/simulate',
-  sweeps: '/v1/sweeps',
-});
+// The route of each POST endpoint by the name the data-driven API cases (tests/api/cases/*.json)
+// give it, from the one endpoint table of the C side (api/wire.c) as `nashgrid endpoints` prints it.
+if (!NASHGRID) throw new Error('set NASHGRID to the nashgrid binary (CTest does)');
+export const ROUTE_OF = Object.freeze(Object.fromEntries(
+  JSON.parse(execFileSync(NASHGRID, ['endpoints'], { encoding: 'utf8' })).endpoints
+    .filter((e) => e.method === 'POST')
+    .map((e) => [e.name, e.path])));
 export const MATRIX = ROUTE_OF.matrix;
 // The daemon flag letting the long matrix solves' bodies (a few MiB) through.
 export const BIG_BODIES = Object.freeze(['--max-body', String(8 << 20)]);
