@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "api/problem.h"
+#include "solve/lp.h"
 
 /* Deepest nesting the duplicate-key locator follows; deeper keys are reported at the body. */
 #define DUP_DEPTH_MAX 64
@@ -127,4 +128,8 @@ void ng_api_response_clear(ng_api_response *out) {
   out->body = NULL;
   out->status = 0;
   out->problem = false;
+}
+
+void ng_api_thread_release(void) {
+  ng_lp_thread_release();
 }

@@ -40,6 +40,11 @@ typedef void (*ng_api_handler)(json_t *request, const ng_api_config *cfg, ng_api
 void ng_api_handle_body(ng_api_handler handler, const char *body, size_t len,
                         const ng_api_config *cfg, ng_api_response *out);
 
+/* Frees what the calling thread's requests left in the thread-local state of the solver libraries
+ * (GLPK's environment), through core/ (ng_lp_thread_release). Safe when the thread never solved.
+ * Call as a worker thread ends. */
+void ng_api_thread_release(void);
+
 /* Frees out->body and empties out. */
 void ng_api_response_clear(ng_api_response *out);
 

@@ -29,7 +29,6 @@ add_executable(
   log.c
   signals.c
   healthcheck.c
-  threads.c
   ${NG_OPENAPI_C})
 target_link_libraries(nashgridd PRIVATE ng_api PkgConfig::MHD PkgConfig::GNUTLS Threads::Threads)
 target_compile_definitions(nashgridd PRIVATE NG_VERSION="${PROJECT_VERSION}")

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "api/api.h"
 #include "auth.h"
 #include "config.h"
 #include "healthcheck.h"
@@ -11,7 +12,6 @@
 #include "log.h"
 #include "pool.h"
 #include "signals.h"
-#include "threads.h"
 
 #ifndef NG_VERSION
 #define NG_VERSION "unknown"
@@ -47,7 +47,7 @@ int main(int argc, char **argv) {
     ng_log_event(NG_LOG_ERROR, "startup_failed", json_pack("{s:s}", "reason", "sigaction"));
     return 1;
   }
-  ng_pool *pool = ng_pool_create(cfg.workers, cfg.queue, ng_threads_release);
+  ng_pool *pool = ng_pool_create(cfg.workers, cfg.queue, ng_api_thread_release);
   if (!pool) {
     ng_log_event(NG_LOG_ERROR, "startup_failed", json_pack("{s:s}", "reason", "worker threads"));
     return 1;
