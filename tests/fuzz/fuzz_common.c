@@ -7,12 +7,9 @@
 
 #include <jansson.h>
 
-#include "api/assemble.h"
 #include "api/examples.h"
 #include "api/matrix.h"
-#include "api/simulate.h"
-#include "api/solve.h"
-#include "api/sweeps.h"
+#include "api/wire.h"
 
 void ng_fuzz_config_init(ng_api_config *cfg) {
   ng_api_config_init(cfg);
@@ -22,20 +19,9 @@ void ng_fuzz_config_init(ng_api_config *cfg) {
   cfg->max_sweep_values = 4;
 }
 
-typedef struct endpoint_entry {
-  const char *name;
-  ng_api_handler handler; /* NULL for "examples" and "nfg", which take other than a body */
-} endpoint_entry;
-
-static const endpoint_entry endpoints[] = {
-    {"solve", ng_api_solve},
-    {"matrix", ng_api_matrix_solve},
-    {"assemble", ng_api_assemble},
-    {"simulate", ng_api_simulate},
-    {"sweeps", ng_api_sweeps},
-    {"examples", NULL},
-    {"nfg", NULL},
-};
+/* The harnesses' own endpoint beside those of the table (api/wire.h): .nfg text for the matrix
+ * endpoint. */
+#define NFG "nfg"
 
 /* POST /v1/matrix-games/solve with {"nfg": text}: the .nfg reader on raw text. Text that is not
  * UTF-8 cannot be a JSON string and is not run (false); false also when memory runs out. */
@@ -52,15 +38,8 @@ static bool call_nfg(const uint8_t *data, size_t size, const ng_api_config *cfg,
   return true;
 }
 
-static const endpoint_entry *find(const char *name) {
-  for (size_t i = 0; name && i < sizeof endpoints / sizeof endpoints[0]; i++)
-    if (strcmp(endpoints[i].name, name) == 0)
-      return &endpoints[i];
-  return NULL;
-}
-
 bool ng_fuzz_endpoint_known(const char *endpoint) {
-  return find(endpoint) != NULL;
+  return ng_wire_find(endpoint) || (endpoint && strcmp(endpoint, NFG) == 0);
 }
 
 bool ng_fuzz_call(const char *endpoint, const uint8_t *data, size_t size, const ng_api_config *cfg,
@@ -68,15 +47,15 @@ bool ng_fuzz_call(const char *endpoint, const uint8_t *data, size_t size, const 
   out->status = 0;
   out->problem = false;
   out->body = NULL;
-  const endpoint_entry *e = find(endpoint);
+  if (endpoint && strcmp(endpoint, NFG) == 0)
+    return call_nfg(data, size, cfg, out);
+  const ng_wire_endpoint *e = ng_wire_find(endpoint);
   if (!e)
     return false;
-  if (e->handler) {
+  if (strcmp(e->method, "POST") == 0) {
     ng_api_handle_body(e->handler, (const char *)data, size, cfg, out);
     return true;
   }
-  if (strcmp(e->name, "nfg") == 0)
-    return call_nfg(data, size, cfg, out);
   if (size == 0) {
     ng_api_examples_list(out);
     return true;
