@@ -316,6 +316,8 @@ bool ng_api_decode_components(ng_problem *p, json_t *components, const char *ptr
   static const char *const allowed[] = {"power", "gas", "water", "nominal_cost", NULL};
   ng_network net;
   memset(&net, 0, sizeof net);
+  ng_network_diag diag;
+  memset(&diag, 0, sizeof diag);
   memset(out, 0, sizeof *out);
   if (diagnostics)
     *diagnostics = NULL;
@@ -346,38 +348,35 @@ bool ng_api_decode_components(ng_problem *p, json_t *components, const char *ptr
   ok = ng_dec_number(p, components, ptr, "nominal_cost", false, DBL_MIN, DBL_MAX, 0,
                      &net.nominal_cost) &&
        ok;
-  if (!ok) {
-    network_release(&net);
-    return false;
-  }
+  if (!ok)
+    goto fail;
   size_t states = 2 * net.n_generators + net.n_buses + net.n_gas_nodes + net.n_water_nodes;
   if (states > NG_API_MAX_STATES) {
     ng_problem_add(p, 422, ptr, "the network would have up to %zu states; at most %d are accepted",
                    states, NG_API_MAX_STATES);
-    network_release(&net);
-    return false;
+    goto fail;
   }
-  ng_network_diag diag;
   ng_error err;
   ng_error_init(&err);
-  int rc = ng_network_assemble(&net, out, &diag, &err);
-  double nominal = net.nominal_cost;
-  network_release(&net);
-  if (rc != NG_OK) {
+  if (ng_network_assemble(&net, out, &diag, &err) != NG_OK) {
     ng_problem_from_error(p, &err, ptr);
-    return false;
+    goto fail;
   }
   if (diagnostics) {
     *diagnostics = encode_diag(&diag);
     if (!*diagnostics) {
-      ng_network_diag_free(&diag);
-      ng_descriptor_free(out);
       ng_problem_add(p, 500, ptr, "out of memory encoding the diagnostics");
-      return false;
+      goto fail;
     }
   }
-  ng_network_diag_free(&diag);
   if (nominal_cost)
-    *nominal_cost = nominal;
+    *nominal_cost = net.nominal_cost;
+  network_release(&net);
+  ng_network_diag_free(&diag);
   return true;
+fail:
+  network_release(&net);
+  ng_network_diag_free(&diag);
+  ng_descriptor_free(out);
+  return false;
 }

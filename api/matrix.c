@@ -181,6 +181,15 @@ static json_t *encode_answer(const matrix_request *r, const ng_matrix_solution *
   return body;
 }
 
+/* Releases what a request and its solution own. */
+static void matrix_release(matrix_request *r, ng_matrix_solution *s) {
+  ng_matrix_solution_free(s);
+  if (r->from_nfg)
+    ng_nfg_game_free(&r->nfg);
+  else
+    free(r->payoff);
+}
+
 void ng_api_matrix_solve(json_t *request, const ng_api_config *cfg, ng_api_response *out) {
   double t0 = now_ms();
   out->status = 0;
@@ -192,24 +201,23 @@ void ng_api_matrix_solve(json_t *request, const ng_api_config *cfg, ng_api_respo
   memset(&r, 0, sizeof r);
   ng_matrix_solution s;
   memset(&s, 0, sizeof s);
-  if (decode_request(&p, request, cfg, &r)) {
-    ng_error err;
-    ng_error_init(&err);
-    if (ng_lp_matrix_game(r.payoff, r.rows, r.cols, &r.lp, &s, &err) != NG_OK) {
-      ng_problem_from_error(&p, &err, err.code == NG_EINVAL && !r.from_nfg ? "/payoffs" : "");
-    } else {
-      out->body = encode_answer(&r, &s, now_ms() - t0);
-      if (!out->body)
-        ng_problem_add(&p, 500, "", "out of memory encoding the answer");
-      else
-        out->status = 200;
-    }
+  if (!decode_request(&p, request, cfg, &r))
+    goto fail;
+  ng_error err;
+  ng_error_init(&err);
+  if (ng_lp_matrix_game(r.payoff, r.rows, r.cols, &r.lp, &s, &err) != NG_OK) {
+    ng_problem_from_error(&p, &err, err.code == NG_EINVAL && !r.from_nfg ? "/payoffs" : "");
+    goto fail;
   }
-  if (ng_problem_failed(&p))
-    ng_problem_respond(&p, out);
-  ng_matrix_solution_free(&s);
-  if (r.from_nfg)
-    ng_nfg_game_free(&r.nfg);
-  else
-    free(r.payoff);
+  out->body = encode_answer(&r, &s, now_ms() - t0);
+  if (!out->body) {
+    ng_problem_add(&p, 500, "", "out of memory encoding the answer");
+    goto fail;
+  }
+  out->status = 200;
+  matrix_release(&r, &s);
+  return;
+fail:
+  ng_problem_respond(&p, out);
+  matrix_release(&r, &s);
 }

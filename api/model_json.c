@@ -142,6 +142,7 @@ static bool dec_descriptor(ng_problem *p, json_t *obj, const char *ptr, ng_descr
     return false;
   }
   out->n_subsystems = 0;
+  /* every entry of E and A is checked, so that all bad entries are reported at once */
   for (size_t i = 0; i < n; i++) {
     ok = dec_entry(p, E, i, ep, &out->E[i]) && ok;
     ng_ptr_index(rp, sizeof rp, ap, i);
@@ -149,23 +150,24 @@ static bool dec_descriptor(ng_problem *p, json_t *obj, const char *ptr, ng_descr
     for (size_t j = 0; j < n; j++)
       ok = dec_entry(p, row, j, rp, &out->A[i * n + j]) && ok;
   }
-  for (size_t i = 0; i < n && ok; i++) {
+  if (!ok)
+    goto fail;
+  for (size_t i = 0; i < n; i++) {
     char stp[NG_POINTER_MAX + 32];
     ng_ptr_index(stp, sizeof stp, sp, i);
     int attackable;
-    if (!dec_state(p, json_array_get(states, i), stp, out, i, &attackable)) {
-      ok = false;
-      break;
-    }
+    if (!dec_state(p, json_array_get(states, i), stp, out, i, &attackable))
+      goto fail;
     out->states[i].attackable = attackable < 0 ? out->E[i] != 0.0 : attackable == 1;
   }
-  if (ok && ng_descriptor_validate(out, &err) != NG_OK) {
+  if (ng_descriptor_validate(out, &err) != NG_OK) {
     ng_problem_from_error(p, &err, ptr);
-    ok = false;
+    goto fail;
   }
-  if (!ok)
-    ng_descriptor_free(out);
-  return ok;
+  return true;
+fail:
+  ng_descriptor_free(out);
+  return false;
 }
 
 bool ng_api_decode_network(ng_problem *p, json_t *network, const char *ptr, ng_descriptor *out,
@@ -195,12 +197,8 @@ bool ng_api_decode_network(ng_problem *p, json_t *network, const char *ptr, ng_d
   }
   if ((v = json_object_get(network, "components"))) {
     ng_ptr_key(info->source, sizeof info->source, ptr, "components");
-    if (!ng_api_decode_components(p, v, info->source, out, &info->diagnostics,
-                                  &info->nominal_cost)) {
-      ng_descriptor_free(out);
-      return false;
-    }
-    return true;
+    return ng_api_decode_components(p, v, info->source, out, &info->diagnostics,
+                                    &info->nominal_cost);
   }
   const char *name;
   if (!ng_dec_string(p, network, ptr, "example", true, NULL, &name))
@@ -212,16 +210,12 @@ bool ng_api_decode_network(ng_problem *p, json_t *network, const char *ptr, ng_d
                    name);
     return false;
   }
+  /* ng_api_decode_components leaves out empty when it fails */
   json_t *comp = json_object_get(example, "components");
-  bool ok = false;
-  if (!comp) {
+  bool ok = comp && ng_api_decode_components(p, comp, info->source, out, &info->diagnostics,
+                                             &info->nominal_cost);
+  if (!comp)
     ng_problem_add(p, 500, info->source, "example \"%s\" has no components", name);
-  } else if (ng_api_decode_components(p, comp, info->source, out, &info->diagnostics,
-                                      &info->nominal_cost)) {
-    ok = true;
-  } else {
-    ng_descriptor_free(out);
-  }
   json_decref(example);
   return ok;
 }

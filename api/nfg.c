@@ -147,11 +147,12 @@ static int lex_text(lexer *lx) {
   getc_(lx); /* the opening quote */
   buf b = {0};
   bool ok = true;
+  int rc;
   while (ok) {
     int c = getc_(lx);
     if (c == -1) {
-      free(b.p);
-      return lex_fail(lx, NG_EINVAL, "unterminated label (missing closing '\"')");
+      rc = lex_fail(lx, NG_EINVAL, "unterminated label (missing closing '\"')");
+      goto fail;
     }
     if (c == '"')
       break;
@@ -162,12 +163,15 @@ static int lex_text(lexer *lx) {
   if (ok && !b.p) /* the empty label */
     ok = (b.p = calloc(1, 1)) != NULL;
   if (!ok) {
-    free(b.p);
-    return ng_error_set(lx->err, NG_ENOMEM, NULL, "out of memory reading a label");
+    rc = ng_error_set(lx->err, NG_ENOMEM, NULL, "out of memory reading a label");
+    goto fail;
   }
   lx->text = b.p;
   lx->kind = T_TEXT;
   return NG_OK;
+fail:
+  free(b.p);
+  return rc;
 }
 
 /* Advances to the next token; its kind is lx->kind. */
