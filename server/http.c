@@ -122,6 +122,8 @@ static void ascii_copy(char *dst, size_t size, const char *src) {
   dst[i] = '\0';
 }
 
+/* Fills route_labels: the paths of the wire table, the item path of the examples, then the
+ * daemon's own routes. */
 static void init_route_labels(void) {
   size_t count;
   const ng_wire_endpoint *table = ng_wire_endpoints(&count);
