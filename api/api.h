@@ -1,4 +1,7 @@
-/* api.h: the JSON endpoints of nashgrid, shared by the daemon (server/) and the CLI (cli/). */
+/* api.h: what every JSON endpoint of nashgrid shares (limits, the response, the handler type and
+ * strict body parsing), for the daemon (server/) and the CLI (cli/). Each endpoint has its own
+ * header: api/solve.h, api/sweeps.h, api/matrix.h, api/assemble.h, api/simulate.h,
+ * api/examples.h; api/wire.h is the table of them all. */
 #ifndef NG_API_H
 #define NG_API_H
 
@@ -37,22 +40,10 @@ typedef void (*ng_api_handler)(json_t *request, const ng_api_config *cfg, ng_api
 void ng_api_handle_body(ng_api_handler handler, const char *body, size_t len,
                         const ng_api_config *cfg, ng_api_response *out);
 
-/* The endpoints. */
-void ng_api_solve(json_t *request, const ng_api_config *cfg,
-                  ng_api_response *out); /* POST /v1/solve */
-void ng_api_matrix_solve(json_t *request, const ng_api_config *cfg,
-                         ng_api_response *out); /* POST /v1/matrix-games/solve */
-void ng_api_assemble(json_t *request, const ng_api_config *cfg,
-                     ng_api_response *out); /* POST /v1/models/assemble */
-void ng_api_simulate(json_t *request, const ng_api_config *cfg,
-                     ng_api_response *out); /* POST /v1/simulate */
-void ng_api_sweeps(json_t *request, const ng_api_config *cfg,
-                   ng_api_response *out); /* POST /v1/sweeps */
-
-/* GET /v1/examples: {examples: [{name, description}]}. */
-void ng_api_examples_list(ng_api_response *out);
-/* GET /v1/examples/{name}: the example request, or 404 problem. */
-void ng_api_example_get(const char *name, ng_api_response *out);
+/* Frees what the calling thread's requests left in the thread-local state of the solver libraries
+ * (GLPK's environment), through core/ (ng_lp_thread_release). Safe when the thread never solved.
+ * Call as a worker thread ends. */
+void ng_api_thread_release(void);
 
 /* Frees out->body and empties out. */
 void ng_api_response_clear(ng_api_response *out);
