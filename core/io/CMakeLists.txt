@@ -4,4 +4,4 @@ add_library(ng_io STATIC text.c)
 target_link_libraries(ng_io PUBLIC ng_model)
 ng_target_defaults(ng_io)
 # MATPOWER and Matgas case files: one scanner of their MATLAB subset (mfile), one reader each.
-target_sources(ng_io PRIVATE mfile.c ids.c matpower.c)
+target_sources(ng_io PRIVATE mfile.c ids.c matpower.c matgas.c)
