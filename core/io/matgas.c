@@ -239,6 +239,26 @@ static int read_column(reader *r, ng_matgas_kind k, const ng_mfile_value *v, siz
   return NG_OK;
 }
 
+static int cmp_names(const void *a, const void *b) {
+  return strcmp(*(const char *const *)a, *(const char *const *)b);
+}
+
+/* *repeat = a column name that t has twice, NULL when none; sorts, so n log n. */
+static int repeated_name(const ng_matgas_table *t, const char **repeat) {
+  const char **names = ng_calloc(t->ncols, sizeof *names);
+  if (!names)
+    return NG_ENOMEM;
+  for (size_t j = 0; j < t->ncols; j++)
+    names[j] = t->cols[j].name;
+  qsort(names, t->ncols, sizeof *names, cmp_names);
+  *repeat = NULL;
+  for (size_t j = 1; j < t->ncols && !*repeat; j++)
+    if (strcmp(names[j - 1], names[j]) == 0)
+      *repeat = names[j];
+  free(names);
+  return NG_OK;
+}
+
 /* Appends the columns of v to table t (of kind k): the table itself, or an extension of it. */
 static int append_columns(reader *r, ng_matgas_kind k, ng_matgas_table *t,
                           const ng_mfile_value *v) {
@@ -254,21 +274,26 @@ static int append_columns(reader *r, ng_matgas_kind k, ng_matgas_table *t,
                   "%s has more columns than GasModels' defaults for %s; the others are named "
                   "col_<k>",
                   v->name, schemas[k].name);
+  size_t base = t->ncols;
   for (size_t j = 0; j < v->cols; j++) {
     ng_matgas_column *col = &t->cols[t->ncols];
     memset(col, 0, sizeof *col);
     if (!(col->name = column_name(k, v, j)))
       return oom(r);
     t->ncols++; /* owned by t from here on */
-    for (size_t q = 0; q + 1 < t->ncols; q++)
-      if (strcmp(t->cols[q].name, col->name) == 0)
-        return ng_mfile_fail(r->err, v->column_names_line,
-                             "%s adds column %s, which mgc.%s has already", v->name, col->name,
-                             schemas[k].name);
     int rc = read_column(r, k, v, j, col);
     if (rc != NG_OK)
       return rc;
   }
+  if (base == 0)
+    return NG_OK; /* the names of one %column_names% line are unique (ng_mfile_parse) */
+  const char *repeat = NULL;
+  if (repeated_name(t, &repeat) != NG_OK)
+    return oom(r);
+  if (repeat)
+    return ng_mfile_fail(r->err, v->column_names_line,
+                         "%s adds column %s, which mgc.%s has already", v->name, repeat,
+                         schemas[k].name);
   return NG_OK;
 }
 
