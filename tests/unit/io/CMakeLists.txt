@@ -2,7 +2,7 @@
 ng_add_unit_test(test_text test_text.c LIBS ng_io)
 # MATPOWER and Matgas: the scanner on small texts, the readers on the files of tests/data/networks.
 ng_add_unit_test(test_mfile test_mfile.c LIBS ng_io)
-foreach(t test_matpower)
+foreach(t test_matpower test_matgas)
   ng_add_unit_test(${t} ${t}.c datafile.c LIBS ng_io)
   target_compile_definitions(${t} PRIVATE NG_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/networks")
 endforeach()

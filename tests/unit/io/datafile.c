@@ -3,6 +3,7 @@
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #ifndef NG_TEST_DATA_DIR
 #error "NG_TEST_DATA_DIR must name tests/data/networks"
@@ -29,4 +30,34 @@ char *ng_test_read_data(const char *relpath, size_t *len) {
   }
   fclose(f);
   return buf;
+}
+
+char *ng_test_edit_data(const char *relpath, long line, const char *repl, long cut_lines,
+                        size_t *len) {
+  size_t n;
+  char *text = ng_test_read_data(relpath, &n);
+  char *out = text ? malloc(n + (repl ? strlen(repl) : 0) + 2) : NULL;
+  if (!out) {
+    free(text);
+    return NULL;
+  }
+  size_t k = 0;
+  long at = 1;
+  for (size_t i = 0; i < n && !(cut_lines > 0 && at > cut_lines); at++) {
+    const char *nl = memchr(text + i, '\n', n - i);
+    size_t end = nl ? (size_t)(nl - text) + 1 : n;
+    if (at != line) {
+      memcpy(out + k, text + i, end - i);
+      k += end - i;
+    } else if (repl) {
+      memcpy(out + k, repl, strlen(repl));
+      k += strlen(repl);
+      out[k++] = '\n';
+    }
+    i = end;
+  }
+  out[k] = '\0';
+  free(text);
+  *len = k;
+  return out;
 }

@@ -8,4 +8,9 @@
  * message on stderr when the file cannot be read. Free with free(). */
 char *ng_test_read_data(const char *relpath, size_t *len);
 
+/* The file with its line `line` (1-based) replaced by repl plus a newline, or removed when repl
+ * is NULL; when cut_lines > 0, only its first cut_lines lines. NULL when it cannot be read. */
+char *ng_test_edit_data(const char *relpath, long line, const char *repl, long cut_lines,
+                        size_t *len);
+
 #endif

@@ -257,45 +257,12 @@ static void test_matpower_reads_belgian_case14_and_ignores_ne_branch(void **stat
   unload(&l);
 }
 
-/* case9.m with line `line` replaced by repl (or removed when repl is NULL), or cut after the
- * first cut_lines lines when cut_lines > 0. */
-static char *case9_edit(long line, const char *repl, long cut_lines, size_t *len) {
-  size_t n;
-  char *text = ng_test_read_data("power/case9.m", &n);
-  assert_non_null(text);
-  char *out = malloc(n + (repl ? strlen(repl) : 0) + 2);
-  assert_non_null(out);
-  size_t k = 0;
-  long at = 1;
-  for (size_t i = 0; i < n;) {
-    const char *nl = memchr(text + i, '\n', n - i);
-    size_t end = nl ? (size_t)(nl - text) + 1 : n;
-    if (cut_lines > 0 && at > cut_lines)
-      break;
-    if (at == line) {
-      if (repl) {
-        strcpy(out + k, repl);
-        k += strlen(repl);
-        out[k++] = '\n';
-      }
-    } else {
-      memcpy(out + k, text + i, end - i);
-      k += end - i;
-    }
-    i = end;
-    at++;
-  }
-  out[k] = '\0';
-  free(text);
-  *len = k;
-  return out;
-}
-
 /* Parses an edit of case9 that must fail at line expect_line with a message holding what. */
 static void expect_case9_error(long line, const char *repl, long cut, long expect_line,
                                const char *what) {
   size_t len;
-  char *text = case9_edit(line, repl, cut, &len);
+  char *text = ng_test_edit_data("power/case9.m", line, repl, cut, &len);
+  assert_non_null(text);
   loaded l;
   int rc = parse_text(text, len, &l);
   free(text);
