@@ -43,3 +43,17 @@ foreach(endpoint IN LISTS NG_FUZZ_ENDPOINTS)
   ng_target_defaults(fuzz_${endpoint})
   add_dependencies(ng_fuzzers fuzz_${endpoint})
 endforeach()
+
+# The readers of network files (core/io): fuzz_mfile, fuzz_matpower and fuzz_matgas take the file
+# text; seeds are the files of tests/data/networks, tokens in tests/fuzz/mfile.dict.
+target_compile_options(ng_io PRIVATE -fsanitize=fuzzer-no-link)
+foreach(reader mfile matpower matgas)
+  string(TOUPPER ${reader} reader_upper)
+  add_executable(fuzz_${reader} fuzz_reader.c)
+  target_compile_definitions(fuzz_${reader} PRIVATE NG_FUZZ_READER_${reader_upper})
+  target_compile_options(fuzz_${reader} PRIVATE -fsanitize=fuzzer)
+  target_link_options(fuzz_${reader} PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(fuzz_${reader} PRIVATE ng_io)
+  ng_target_defaults(fuzz_${reader})
+  add_dependencies(ng_fuzzers fuzz_${reader})
+endforeach()
