@@ -35,3 +35,11 @@ add_custom_target(
   DEPENDS nashgridd
   USES_TERMINAL
   VERBATIM)
+
+# core/io: parse times of case_ACTIVSg2000.m and gaslib-582-G.m (tests/data/networks).
+add_executable(bench_readers io/bench_readers.c ${PROJECT_SOURCE_DIR}/tests/unit/io/datafile.c)
+target_link_libraries(bench_readers PRIVATE ng_io)
+target_include_directories(bench_readers PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/io)
+target_compile_definitions(bench_readers
+                           PRIVATE NG_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/networks")
+ng_target_defaults(bench_readers)
