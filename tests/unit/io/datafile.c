@@ -61,3 +61,10 @@ char *ng_test_edit_data(const char *relpath, long line, const char *repl, long c
   *len = k;
   return out;
 }
+
+bool ng_test_warned(const ng_io_warnings *w, long line, const char *what) {
+  for (size_t i = 0; i < w->n; i++)
+    if (w->items[i].line == line && strstr(w->items[i].message, what))
+      return true;
+  return false;
+}

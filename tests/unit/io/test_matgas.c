@@ -42,13 +42,6 @@ static void unload(loaded *l) {
   ng_io_warnings_free(&l->w);
 }
 
-static bool warned(const loaded *l, long line, const char *what) {
-  for (size_t i = 0; i < l->w.n; i++)
-    if (l->w.items[i].line == line && strstr(l->w.items[i].message, what))
-      return true;
-  return false;
-}
-
 static const ng_matgas_table *table(const loaded *l, ng_matgas_kind k) {
   return &l->c.table[k];
 }
@@ -325,9 +318,9 @@ static void test_matgas_reads_belgian_and_warns_of_network_expansion(void **stat
   assert_int_equal(p->id[22], 111);
   assert_int_equal(p->fr_junction[22], 81);
   assert_true(ng_matgas_number(p, 22, "diameter") == 0.3955);
-  assert_true(warned(&l, 135, "mgc.ne_pipe ignored: network expansion"));
-  assert_true(warned(&l, 164, "mgc.ne_compressor ignored"));
-  assert_true(warned(&l, 169, "mgc.price_zone ignored (1 x 10 matrix)"));
+  assert_true(ng_test_warned(&l.w, 135, "mgc.ne_pipe ignored: network expansion"));
+  assert_true(ng_test_warned(&l.w, 164, "mgc.ne_compressor ignored"));
+  assert_true(ng_test_warned(&l.w, 169, "mgc.price_zone ignored (1 x 10 matrix)"));
   assert_int_equal(l.w.n, 3);
   unload(&l);
 }
@@ -427,8 +420,8 @@ static void test_matgas_column_names_order_and_unknown_columns_are_honoured(void
   const ng_matgas_table *lr = table(&l, NG_MATGAS_LOSS_RESISTOR);
   assert_true(ng_matgas_number(lr, 0, "p_loss") == 1e5);
   assert_true(ng_matgas_number(lr, 0, "col_6") == 42.0);
-  assert_true(warned(&l, 10, "more columns than GasModels' defaults"));
-  assert_true(warned(&l, 13, "mgc.temp ignored"));
+  assert_true(ng_test_warned(&l.w, 10, "more columns than GasModels' defaults"));
+  assert_true(ng_test_warned(&l.w, 13, "mgc.temp ignored"));
   unload(&l);
   /* references checked in every table, missing reference columns refused */
   assert_int_equal(parse_small("mgc.storage = [\n1 5\n];\n", &l), NG_EINVAL);

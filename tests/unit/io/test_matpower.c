@@ -43,14 +43,6 @@ static void unload(loaded *l) {
   ng_io_warnings_free(&l->w);
 }
 
-/* True when some warning is at line and mentions what. */
-static bool warned(const loaded *l, long line, const char *what) {
-  for (size_t i = 0; i < l->w.n; i++)
-    if (l->w.items[i].line == line && strstr(l->w.items[i].message, what))
-      return true;
-  return false;
-}
-
 static void test_matpower_reads_case9_counts_and_branch_reactances(void **state) {
   (void)state;
   loaded l;
@@ -203,7 +195,7 @@ static void test_matpower_reads_activsg2000_with_fuels_in_bounded_time(void **st
   assert_string_equal(c->gen[0].fuel, "wind");
   assert_string_equal(c->bus[1999].name, "BRYAN 1 2"); /* line 9459 */
   assert_int_equal(ng_matpower_bus_index(c, 8160), 1999);
-  assert_true(warned(&l, 6363, "mpc.gentype ignored"));
+  assert_true(ng_test_warned(&l.w, 6363, "mpc.gentype ignored"));
   assert_int_equal(l.w.n, 1);
   unload(&l);
 }
@@ -236,7 +228,7 @@ static void test_matpower_reads_northeast_ep36_and_warns_of_its_extra_tables(voi
   const char *names[] = {"power_opf_weight", "gas_price_weight", "gen_gas",      "gen_name",
                          "branch_name",      "bus_geo",          "branch_length"};
   for (size_t i = 0; i < 7; i++)
-    assert_true(warned(&l, lines[i], names[i]));
+    assert_true(ng_test_warned(&l.w, lines[i], names[i]));
   assert_int_equal(l.w.n, 7);
   unload(&l);
 }
@@ -252,7 +244,7 @@ static void test_matpower_reads_belgian_case14_and_ignores_ne_branch(void **stat
   assert_true(l.c.gen[4].qg == 17.4);
   assert_int_equal(l.c.gen[4].line, 49);
   assert_string_equal(l.c.bus[13].name, "Bus 14    LV");
-  assert_true(warned(&l, 109, "mpc.ne_branch ignored (20 x 14 matrix)"));
+  assert_true(ng_test_warned(&l.w, 109, "mpc.ne_branch ignored (20 x 14 matrix)"));
   assert_int_equal(l.w.n, 1);
   unload(&l);
 }
@@ -362,8 +354,8 @@ static void test_matpower_optional_tables_and_their_checks(void **state) {
   assert_int_equal(l.c.gencost[0].model, NG_MATPOWER_PIECEWISE_LINEAR);
   assert_int_equal(l.c.gencost[0].ncost, 3);
   assert_true(l.c.gencost[0].coef[4] == 250.0 && l.c.gencost[0].coef[5] == 6000.0);
-  assert_true(warned(&l, 16, "reactive power costs"));
-  assert_true(warned(&l, 18, "mpc.areas ignored"));
+  assert_true(ng_test_warned(&l.w, 16, "reactive power costs"));
+  assert_true(ng_test_warned(&l.w, 18, "mpc.areas ignored"));
   unload(&l);
   assert_int_equal(parse_mini("mpc.gencost = [\n1 0 0 2 100 0 50 10;\n];\n", &l), NG_EINVAL);
   assert_int_equal(l.err.line, 15);
@@ -378,7 +370,7 @@ static void test_matpower_optional_tables_and_their_checks(void **state) {
   unload(&l);
   assert_int_equal(parse_mini("mpc.genfuel = {'coal'};\nbaseMVA = 3;\n", &l), NG_OK);
   assert_string_equal(l.c.gen[0].fuel, "coal");
-  assert_true(warned(&l, 15, "baseMVA ignored: not a field of mpc"));
+  assert_true(ng_test_warned(&l.w, 15, "baseMVA ignored: not a field of mpc"));
   unload(&l);
 }
 
