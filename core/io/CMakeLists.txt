@@ -6,3 +6,5 @@ ng_target_defaults(ng_io)
 # The PSS/E .dyr reader, and graph partitioning with METIS.
 target_sources(ng_io PRIVATE dyr.c partition.c)
 target_link_libraries(ng_io PRIVATE ng_metis)
+# MATPOWER and Matgas case files: one scanner of their MATLAB subset (mfile), one reader each.
+target_sources(ng_io PRIVATE mfile.c ids.c matpower.c matgas.c)
