@@ -3,3 +3,4 @@
 add_library(ng_io STATIC text.c)
 target_link_libraries(ng_io PUBLIC ng_model)
 ng_target_defaults(ng_io)
+target_sources(ng_io PRIVATE epanet.c)
