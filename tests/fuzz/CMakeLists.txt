@@ -43,3 +43,13 @@ foreach(endpoint IN LISTS NG_FUZZ_ENDPOINTS)
   ng_target_defaults(fuzz_${endpoint})
   add_dependencies(ng_fuzzers fuzz_${endpoint})
 endforeach()
+
+# The EPANET .inp reader (core/io/epanet.c): any bytes in, the struct's invariants checked
+# (tests/fuzz/epanet.dict is its dictionary; tests/data/networks/water/*.inp its seeds).
+target_compile_options(ng_io PRIVATE -fsanitize=fuzzer-no-link)
+add_executable(fuzz_epanet fuzz_epanet.c)
+target_compile_options(fuzz_epanet PRIVATE -fsanitize=fuzzer)
+target_link_options(fuzz_epanet PRIVATE -fsanitize=fuzzer)
+target_link_libraries(fuzz_epanet PRIVATE ng_io)
+ng_target_defaults(fuzz_epanet)
+add_dependencies(ng_fuzzers fuzz_epanet)
