@@ -1739,6 +1739,8 @@ int ng_epanet_read(ng_epanet_network *net, const char *text, size_t len, ng_io_w
   defaults(net);
   if (!text && len > 0)
     return ng_error_set(err, NG_EINVAL, "", "no text");
+  if (!text)
+    text = ""; /* no arithmetic on a null pointer */
   reader r;
   memset(&r, 0, sizeof r);
   r.net = net;
@@ -1858,48 +1860,49 @@ int ng_epanet_state_at_zero(const ng_epanet_network *net, double *demand_m3s,
 /* ---------------------------------------------------------------------------------------------
  * Lookups */
 
-bool ng_epanet_find_node(const ng_epanet_network *net, const char *id, ng_epanet_node_ref *out) {
-  if (!net || !id)
-    return false;
-  for (size_t i = 0; i < net->n_junctions; i++)
-    if (strcmp(net->junctions[i].id, id) == 0) {
-      *out = (ng_epanet_node_ref){NG_EPANET_JUNCTION, i};
-      return true;
-    }
-  for (size_t i = 0; i < net->n_reservoirs; i++)
-    if (strcmp(net->reservoirs[i].id, id) == 0) {
-      *out = (ng_epanet_node_ref){NG_EPANET_RESERVOIR, i};
-      return true;
-    }
-  for (size_t i = 0; i < net->n_tanks; i++)
-    if (strcmp(net->tanks[i].id, id) == 0) {
-      *out = (ng_epanet_node_ref){NG_EPANET_TANK, i};
+/* The index of the element whose id (at offset `at` of each size-byte element) is id. */
+static bool find_id(const void *items, size_t n, size_t size, size_t at, const char *id,
+                    size_t *index) {
+  for (size_t i = 0; i < n; i++)
+    if (strcmp((const char *)items + i * size + at, id) == 0) {
+      *index = i;
       return true;
     }
   return false;
+}
+
+bool ng_epanet_find_node(const ng_epanet_network *net, const char *id, ng_epanet_node_ref *out) {
+  if (!net || !id)
+    return false;
+  size_t i;
+  if (find_id(net->junctions, net->n_junctions, sizeof *net->junctions,
+              offsetof(ng_epanet_junction, id), id, &i))
+    *out = (ng_epanet_node_ref){NG_EPANET_JUNCTION, i};
+  else if (find_id(net->reservoirs, net->n_reservoirs, sizeof *net->reservoirs,
+                   offsetof(ng_epanet_reservoir, id), id, &i))
+    *out = (ng_epanet_node_ref){NG_EPANET_RESERVOIR, i};
+  else if (find_id(net->tanks, net->n_tanks, sizeof *net->tanks, offsetof(ng_epanet_tank, id), id,
+                   &i))
+    *out = (ng_epanet_node_ref){NG_EPANET_TANK, i};
+  else
+    return false;
+  return true;
 }
 
 bool ng_epanet_find_link(const ng_epanet_network *net, const char *id, ng_epanet_link_kind *kind,
                          size_t *index) {
   if (!net || !id)
     return false;
-  for (size_t i = 0; i < net->n_pipes; i++)
-    if (strcmp(net->pipes[i].id, id) == 0) {
-      *kind = NG_EPANET_PIPE;
-      *index = i;
-      return true;
-    }
-  for (size_t i = 0; i < net->n_pumps; i++)
-    if (strcmp(net->pumps[i].id, id) == 0) {
-      *kind = NG_EPANET_PUMP;
-      *index = i;
-      return true;
-    }
-  for (size_t i = 0; i < net->n_valves; i++)
-    if (strcmp(net->valves[i].id, id) == 0) {
-      *kind = NG_EPANET_VALVE;
-      *index = i;
-      return true;
-    }
-  return false;
+  if (find_id(net->pipes, net->n_pipes, sizeof *net->pipes, offsetof(ng_epanet_pipe, id), id,
+              index))
+    *kind = NG_EPANET_PIPE;
+  else if (find_id(net->pumps, net->n_pumps, sizeof *net->pumps, offsetof(ng_epanet_pump, id), id,
+                   index))
+    *kind = NG_EPANET_PUMP;
+  else if (find_id(net->valves, net->n_valves, sizeof *net->valves, offsetof(ng_epanet_valve, id),
+                   id, index))
+    *kind = NG_EPANET_VALVE;
+  else
+    return false;
+  return true;
 }

@@ -149,8 +149,8 @@ typedef struct ng_epanet_tank {
   double elevation_m;                            /* bottom */
   double init_level_m, min_level_m, max_level_m; /* above the bottom */
   double diameter_m;
-  double min_volume_m3;
-  long volume_curve; /* -1 when none */
+  double min_volume_m3; /* as in the file; 0: EPANET takes the volume below the minimum level */
+  long volume_curve;    /* -1 when none */
   bool has_xy;
   double x, y;
   long line;
@@ -284,10 +284,13 @@ typedef struct ng_epanet_network {
  * ...), an id longer than NG_EPANET_ID_MAX, a duplicate id (the later line), a link joining a
  * node to itself, an unknown node, link, pattern or curve (the line naming it; the earliest such
  * line), a pump with neither HEAD nor POWER, a PRV, PSV or FCV next to a tank or reservoir, a
- * [STATUS] change of a check valve, curve x values that do not increase, and a network without
- * a reservoir or tank. NG_ENOMEM when memory runs out. Time and memory are linear in len up to
- * a log factor (ids are sorted, never compared pairwise); warnings are bounded by ng_io_warn.
- * warnings may be NULL. Returns NG_OK or the error code. */
+ * [STATUS] change of a check valve or setting of a GPV, a [STATUS] range of links ("1 9 OPEN":
+ * not supported), curve x values that do not increase, a tank whose initial level is outside
+ * [min, max], whose diameter is 0 or whose levels leave its volume curve, a junction joined by
+ * no link, and a network without a reservoir or tank (line 0: the file as a whole). NG_ENOMEM when
+ * memory runs out. Time and memory are linear in len up to a log factor (ids are sorted, never
+ * compared pairwise); warnings are bounded by ng_io_warn. warnings may be NULL. Returns NG_OK or
+ * the error code. */
 int ng_epanet_read(ng_epanet_network *net, const char *text, size_t len, ng_io_warnings *warnings,
                    ng_error *err);
 
@@ -302,8 +305,9 @@ size_t ng_epanet_pattern_period(const ng_epanet_network *net, long t_s, size_t n
  * over junction i's categories of base x the multiplier of its pattern at t = 0 (the default
  * pattern for a category that names none; 1 when there is no default pattern either) x the
  * demand multiplier; reservoir_head_m[i] (n_reservoirs entries) is the reservoir's head times
- * its head pattern's multiplier at t = 0. Either array may be NULL. Exact in floating point as
- * EPANET sums (category order). Returns NG_OK; NG_EINVAL when net is NULL. */
+ * its head pattern's multiplier at t = 0. Either array may be NULL. Summed in category order as
+ * EPANET sums; agrees with the toolkit's demands and heads to rounding (within 1e-12 relative on
+ * Net1 and Net3). Returns NG_OK; NG_EINVAL when net is NULL. */
 int ng_epanet_state_at_zero(const ng_epanet_network *net, double *demand_m3s,
                             double *reservoir_head_m, ng_error *err);
 

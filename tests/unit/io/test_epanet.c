@@ -299,7 +299,7 @@ static void check_against_toolkit(const char *inp, const char *fixture) {
   json_array_foreach(nodes, i, node) {
     const char *id = json_string_value(json_object_get(node, "id"));
     const char *type = json_string_value(json_object_get(node, "type"));
-    double elevation = json_real_value(json_object_get(node, "elevation_m"));
+    double elevation = json_number_value(json_object_get(node, "elevation_m"));
     ng_epanet_node_ref ref;
     assert_true(ng_epanet_find_node(&net, id, &ref));
     if (strcmp(type, "junction") == 0) {
@@ -313,7 +313,7 @@ static void check_against_toolkit(const char *inp, const char *fixture) {
       seen_j++;
     } else if (strcmp(type, "reservoir") == 0) {
       assert_int_equal(ref.kind, NG_EPANET_RESERVOIR);
-      assert_close(head[ref.index], json_real_value(json_object_get(node, "head_m")));
+      assert_close(head[ref.index], json_number_value(json_object_get(node, "head_m")));
       seen_r++;
     } else {
       assert_string_equal(type, "tank");
@@ -715,6 +715,24 @@ static void test_epanet_reads_crlf_quotes_keyword_prefixes_and_no_final_newline(
   ng_epanet_free(&net);
 }
 
+static void test_epanet_reads_sections_in_any_order(void **state) {
+  (void)state;
+  /* [STATUS] before the pipe it closes, [PIPES] before its nodes, [OPTIONS] first: references
+   * resolve once the file is read, and the units apply to values read before them */
+  const char *text = "[OPTIONS]\nUNITS CFS\n"
+                     "[STATUS]\nP CLOSED\n"
+                     "[PIPES]\nP R J 100 6 100\n"
+                     "[JUNCTIONS]\nJ 10 2\n"
+                     "[RESERVOIRS]\nR 50\n";
+  ng_epanet_network net;
+  read_ok(text, &net);
+  assert_int_equal(net.pipes[0].status, NG_EPANET_CLOSED);
+  assert_int_equal(net.pipes[0].node1.kind, NG_EPANET_RESERVOIR);
+  assert_close(net.pipes[0].diameter_m, 0.1524);   /* 6 in */
+  assert_close(net.demands[0].base_m3s, 0.056634); /* 2 cfs x 0.028317 */
+  ng_epanet_free(&net);
+}
+
 /* ---------------------------------------------------------------------------------------------
  * Hostile inputs */
 
@@ -863,6 +881,7 @@ int main(void) {
       cmocka_unit_test(test_epanet_missing_default_pattern_means_constant_demand),
       cmocka_unit_test(test_epanet_warns_once_for_skipped_sections_that_change_hydraulics),
       cmocka_unit_test(test_epanet_reads_crlf_quotes_keyword_prefixes_and_no_final_newline),
+      cmocka_unit_test(test_epanet_reads_sections_in_any_order),
       cmocka_unit_test(test_epanet_hostile_inputs_fail_at_their_line),
       cmocka_unit_test(test_epanet_a_million_tokens_on_one_line_fail_fast),
       cmocka_unit_test(test_epanet_many_ids_read_in_near_linear_time),
