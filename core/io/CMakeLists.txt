@@ -11,3 +11,4 @@ target_sources(ng_io PRIVATE mfile.c ids.c matpower.c matgas.c)
 # The translation of the files into a component network (io/import.h): power.
 target_sources(ng_io PRIVATE power.c)
 target_link_libraries(ng_io PUBLIC PkgConfig::LAPACKE)
+target_sources(ng_io PRIVATE epanet.c)
