@@ -9,6 +9,6 @@ target_link_libraries(ng_io PRIVATE ng_metis)
 # MATPOWER and Matgas case files: one scanner of their MATLAB subset (mfile), one reader each.
 target_sources(ng_io PRIVATE mfile.c ids.c matpower.c matgas.c)
 # The translation of the files into a component network (io/import.h): power.
-target_sources(ng_io PRIVATE power.c)
+target_sources(ng_io PRIVATE power.c links.c)
 target_link_libraries(ng_io PUBLIC PkgConfig::LAPACKE)
 target_sources(ng_io PRIVATE epanet.c)

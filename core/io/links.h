@@ -10,6 +10,7 @@
 #include <stddef.h>
 
 #include "base/error.h"
+#include "io/epanet.h"
 #include "io/import.h"
 #include "io/matgas.h"
 #include "io/matpower.h"
@@ -19,23 +20,23 @@
 /* One link. key is the entry's name in its table ("1"), used in pointers
  * ("/links/it/dep/delivery_gen/1"); ids are the files' own, as strings. */
 typedef enum ng_link_kind {
-  NG_LINK_DELIVERY_GEN = 0, /* a gas delivery fuels a generator (heat-rate curve) */
-  NG_LINK_PUMP_LOAD = 1,    /* a water pump is an electric load (a MATPOWER load) */
-  NG_LINK_GEN_COOLING = 2,  /* a generator draws cooling water at a water node */
-  NG_LINK_TREATMENT = 3,    /* a treatment plant at a water node is an electric load at a bus */
+  NG_LINK_DELIVERY_GEN = 0,  /* a gas delivery fuels a generator (heat-rate curve) */
+  NG_LINK_PUMP_LOAD = 1,     /* a water pump is an electric load (a MATPOWER load) */
+  NG_LINK_GEN_COOLING = 2,   /* a generator draws cooling water at a water node */
+  NG_LINK_TREATMENT = 3,     /* a treatment plant at a water node is an electric load at a bus */
   NG_LINK_COMPRESSOR_BUS = 4 /* an electrically driven compressor is a load at a bus */
 } ng_link_kind;
 
 typedef struct ng_link {
   ng_link_kind kind;
   char key[NG_LINK_ID_MAX];
-  bool active;              /* status 1 (0: the link is listed but out of service) */
-  char a[NG_LINK_ID_MAX];   /* delivery, pump, gen, water node, compressor */
-  char b[NG_LINK_ID_MAX];   /* gen, load, water node, bus, bus */
-  double heat_rate[3];      /* delivery_gen: quadratic, linear, constant terms, J/s of P in MW */
-  double withdrawal_m3s;    /* gen_cooling, treatment_plant: water drawn at the operating point */
-  double power_mw;          /* treatment_plant: its electric load at the operating point */
-  double efficiency;        /* compressor_bus and pump_load: drive efficiency (0: default) */
+  bool active;            /* status 1 (0: the link is listed but out of service) */
+  char a[NG_LINK_ID_MAX]; /* delivery, pump, gen, water node, compressor */
+  char b[NG_LINK_ID_MAX]; /* gen, load, water node, bus, bus */
+  double heat_rate[3];    /* delivery_gen: quadratic, linear, constant terms, J/s of P in MW */
+  double withdrawal_m3s;  /* gen_cooling, treatment_plant: water drawn at the operating point */
+  double power_mw;        /* treatment_plant: its electric load at the operating point */
+  double efficiency;      /* compressor_bus and pump_load: drive efficiency (0: default) */
 } ng_link;
 
 typedef struct ng_links {
@@ -50,9 +51,10 @@ typedef struct ng_links {
  * PowerModels number: the k-th bus with PD or QD non-zero). Each coupling coefficient goes into
  * im->derived with its rule. Errors: NG_ENOTFOUND (pointer "/links/it/dep/<table>/<key>/...")
  * for an id no file has, NG_EINVAL for a link needing a missing network or a coefficient that
- * is not finite, NG_ENOMEM. mp, mg may be NULL when the request has no such file. */
+ * is not finite, NG_ENOMEM. mp, mg, en may be NULL when the request has no such file. */
 int ng_import_links(ng_import *im, const ng_links *links, const ng_matpower_case *mp,
-                    const ng_matgas_case *mg, const ng_import_params *p, ng_error *err);
+                    const ng_matgas_case *mg, const ng_epanet_network *en,
+                    const ng_import_params *p, ng_error *err);
 
 void ng_links_free(ng_links *l);
 

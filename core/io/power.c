@@ -129,9 +129,12 @@ static void subsystem_name(char *out, size_t size, const ng_matpower_bus *b,
 static int add_buses(ng_import *im, const ng_matpower_case *mp, const ng_import_params *p,
                      const long *part, size_t *bus_comp, ng_error *err) {
   char ptr[NG_POINTER_MAX], id[32];
+  size_t loads = 0;
   for (size_t i = 0; i < mp->n_bus; i++) {
     const ng_matpower_bus *b = &mp->bus[i];
     bus_comp[i] = SIZE_MAX;
+    bool has_load = b->pd != 0.0 || b->qd != 0.0;
+    loads += has_load;
     if (!bus_in_service(b))
       continue;
     size_t k;
@@ -145,6 +148,13 @@ static int add_buses(ng_import *im, const ng_matpower_case *mp, const ng_import_
     snprintf(id, sizeof id, "%ld", b->id);
     if (ng_import_source_add(im, err, ptr, "power", "bus", id, b->line) != NG_OK)
       return NG_ENOMEM;
+    /* PowerModels numbers the loads 1, 2, ... over the buses with PD or QD, in bus order: the
+     * linking document's pump_load names them so. */
+    if (has_load) {
+      snprintf(id, sizeof id, "%zu", loads);
+      if (ng_import_source_add(im, err, ptr, "power", "load", id, b->line) != NG_OK)
+        return NG_ENOMEM;
+    }
   }
   return NG_OK;
 }

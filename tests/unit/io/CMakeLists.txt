@@ -19,3 +19,6 @@ add_test(NAME io_epanet_reference_fixtures
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/data/networks/water/reference/check.sh
                  ${PROJECT_SOURCE_DIR}/tests/data/networks/water ${CMAKE_BINARY_DIR}/npm-epanet)
 set_tests_properties(io_epanet_reference_fixtures PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+# The translations into component networks, on the files of tests/data.
+ng_add_unit_test(test_power test_power.c datafile.c LIBS ng_io)
+target_compile_definitions(test_power PRIVATE NG_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")

@@ -1,0 +1,325 @@
+/* links.c: the interdependency links applied to the couplings of an imported component network
+ * (docs/modelling.md §2.5). */
+#include "io/links.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PTR(buf, ...) snprintf(buf, sizeof buf, __VA_ARGS__)
+
+void ng_links_free(ng_links *l) {
+  if (!l)
+    return;
+  free(l->items);
+  memset(l, 0, sizeof *l);
+}
+
+static const char *table_of(ng_link_kind k) {
+  switch (k) {
+  case NG_LINK_DELIVERY_GEN:
+    return "dep/delivery_gen";
+  case NG_LINK_PUMP_LOAD:
+    return "dep/pump_load";
+  case NG_LINK_GEN_COOLING:
+    return "nashgrid/gen_cooling";
+  case NG_LINK_TREATMENT:
+    return "nashgrid/treatment_plant";
+  case NG_LINK_COMPRESSOR_BUS:
+    return "nashgrid/compressor_bus";
+  }
+  return "?";
+}
+
+/* The component pointer ("/gas/nodes/4") that im->sources records for (file, table, id), or
+ * NULL. */
+static const char *component_of(const ng_import *im, const char *file, const char *table,
+                                const char *id) {
+  for (size_t i = 0; i < im->n_sources; i++) {
+    const ng_import_source *s = &im->sources[i];
+    if (strcmp(s->file, file) == 0 && strcmp(s->table, table) == 0 && strcmp(s->id, id) == 0)
+      return s->component;
+  }
+  return NULL;
+}
+
+/* The index k of a component pointer "<prefix><k>" (prefix "/power/generators/"), or -1. */
+static long index_in(const char *component, const char *prefix) {
+  size_t n = strlen(prefix);
+  if (!component || strncmp(component, prefix, n) != 0)
+    return -1;
+  char *end;
+  long k = strtol(component + n, &end, 10);
+  return *end == '\0' && k >= 0 ? k : -1;
+}
+
+static double pu_base(const ng_matpower_case *mp) {
+  return mp ? mp->base_mva : 100.0;
+}
+
+static const ng_import_node_value *value_of(const ng_import_node_value *v, size_t n,
+                                            const char *id) {
+  for (size_t i = 0; i < n; i++)
+    if (strcmp(v[i].id, id) == 0)
+      return &v[i];
+  return NULL;
+}
+
+/* Fills base with the link's pointer in the request ("/links/it/dep/delivery_gen/1"). */
+static void link_ptr(char *buf, size_t size, const ng_link *l) {
+  snprintf(buf, size, "/links/it/%s/%s", table_of(l->kind), l->key);
+}
+
+/* The generator of an mpc.gen row id ("54"), or an error at ptr/gen. */
+static long generator_of(const ng_import *im, const ng_link *l, const char *id, const char *ptr,
+                         const char *member, ng_error *err) {
+  long g = index_in(component_of(im, "power", "gen", id), "/power/generators/");
+  if (g < 0)
+    ng_error_set(err, NG_ENOTFOUND, ptr,
+                 "%s \"%s\" of link %s is no in-service generator of the power file (mpc.gen row)",
+                 member, id, l->key);
+  return g;
+}
+
+/* Elevation (m) of an EPANET junction or tank with that id, or NAN (a reservoir or unknown). */
+static double water_elevation(const ng_epanet_network *en, const char *id) {
+  if (!en)
+    return NAN;
+  for (size_t i = 0; i < en->n_junctions; i++)
+    if (strcmp(en->junctions[i].id, id) == 0)
+      return en->junctions[i].elevation_m;
+  for (size_t i = 0; i < en->n_tanks; i++)
+    if (strcmp(en->tanks[i].id, id) == 0)
+      return en->tanks[i].elevation_m;
+  return NAN;
+}
+
+/* The water node of an EPANET id and its linearised draw: a withdrawal w0 (m^3/s) through an
+ * orifice, q = k sqrt(h - z), so dq/dh = w0 / (2 (h0 - z)) (m^2/s). */
+static int water_draw(const ng_import *im, const ng_epanet_network *en, const ng_link *l,
+                      const char *ptr, long *node, double *intake, ng_error *err) {
+  const char *comp = component_of(im, "water", "JUNCTIONS", l->a);
+  if (!comp)
+    comp = component_of(im, "water", "TANKS", l->a);
+  *node = index_in(comp, "/water/nodes/");
+  const ng_import_node_value *h = value_of(im->water_heads, im->n_water_heads, l->a);
+  double z = water_elevation(en, l->a);
+  if (*node < 0 || !h || isnan(z))
+    return ng_error_set(err, NG_ENOTFOUND, ptr,
+                        "node \"%s\" of link %s is no junction or tank of the water file", l->a,
+                        l->key);
+  if (!(h->value - z > 0.0))
+    return ng_error_set(err, NG_EINVAL, ptr,
+                        "node \"%s\" of link %s has no pressure at the operating point (head %g "
+                        "m at elevation %g m): it cannot supply a withdrawal",
+                        l->a, l->key, h->value, z);
+  if (!(l->withdrawal_m3s > 0.0) || !isfinite(l->withdrawal_m3s))
+    return ng_error_set(err, NG_EINVAL, ptr, "withdrawal_m3s of link %s must be positive", l->key);
+  *intake = l->withdrawal_m3s / (2.0 * (h->value - z));
+  return NG_OK;
+}
+
+/* A gas delivery fuels generator gen: the delivery's withdrawal at the operating point, shared
+ * among the generators it fuels in proportion to their heat-rate energy E(PG), is drawn in
+ * proportion to the junction's pressure (intake = f / p0), and the mechanical power follows the
+ * fuel through the curve's incremental rate (heat_rate = E(PG) / (f E'(PG)), MW per kg/s, in pu).
+ */
+static int apply_delivery_gen(ng_import *im, const ng_links *links, const ng_link *l,
+                              const ng_matpower_case *mp, const ng_matgas_case *mg, ng_error *err) {
+  char ptr[NG_POINTER_MAX], at[NG_POINTER_MAX + 16];
+  link_ptr(ptr, sizeof ptr, l);
+  if (!mp || !mg)
+    return ng_error_set(err, NG_EINVAL, ptr,
+                        "link %s joins a gas delivery and a generator: it needs both the power "
+                        "and the gas file",
+                        l->key);
+  PTR(at, "%s/gen/id", ptr);
+  long g = generator_of(im, l, l->b, at, "generator", err);
+  if (g < 0)
+    return err->code;
+  PTR(at, "%s/delivery/id", ptr);
+  long node = index_in(component_of(im, "gas", "delivery", l->a), "/gas/nodes/");
+  long row = -1;
+  char *end;
+  long did = strtol(l->a, &end, 10);
+  const ng_matgas_table *t = &mg->table[NG_MATGAS_DELIVERY];
+  for (size_t r = 0; *end == '\0' && r < t->rows; r++)
+    if (t->id[r] == did)
+      row = (long)r;
+  if (node < 0 || row < 0)
+    return ng_error_set(err, NG_ENOTFOUND, at, "delivery \"%s\" is not in the gas file", l->a);
+  char jid[32];
+  snprintf(jid, sizeof jid, "%ld", t->junction[row]);
+  const ng_import_node_value *p0 = value_of(im->gas_pressures, im->n_gas_pressures, jid);
+  double f = ng_matgas_number(t, (size_t)row, "withdrawal_nominal");
+  if (mg->is_per_unit == 1 && mg->base_flow > 0.0)
+    f *= mg->base_flow;
+  /* The delivery's flow is shared by the generators it fuels, by their heat-rate energy. */
+  const ng_matpower_gen *gen = NULL;
+  long grow = strtol(l->b, &end, 10);
+  if (*end == '\0' && grow >= 1 && (size_t)grow <= mp->n_gen)
+    gen = &mp->gen[grow - 1];
+  double P = gen ? gen->pg : 0.0;
+  double E = l->heat_rate[0] * P * P + l->heat_rate[1] * P + l->heat_rate[2];
+  double dE = 2.0 * l->heat_rate[0] * P + l->heat_rate[1];
+  double total = 0.0;
+  for (size_t k = 0; k < links->n; k++) {
+    const ng_link *o = &links->items[k];
+    if (o->kind != NG_LINK_DELIVERY_GEN || !o->active || strcmp(o->a, l->a) != 0)
+      continue;
+    long orow = strtol(o->b, &end, 10);
+    double Po = *end == '\0' && orow >= 1 && (size_t)orow <= mp->n_gen ? mp->gen[orow - 1].pg : 0;
+    total += o->heat_rate[0] * Po * Po + o->heat_rate[1] * Po + o->heat_rate[2];
+  }
+  if (!p0 || !(p0->value > 0.0) || !(f > 0.0) || !(E > 0.0) || !(dE > 0.0) || !(total > 0.0))
+    return ng_error_set(err, NG_EINVAL, ptr,
+                        "link %s cannot be linearised: it needs a positive delivery withdrawal "
+                        "(%g kg/s), junction pressure and heat-rate energy and slope at PG = %g MW",
+                        l->key, f, P);
+  double share = f * E / total;
+  ng_net_generator *ng = &im->net.generators[g];
+  ng->has_gas = true;
+  snprintf(ng->gas_node, sizeof ng->gas_node, "%s", im->net.gas_nodes[node].id);
+  ng->gas_intake = share / p0->value;
+  ng->gas_heat_rate = E / (share * dE) / pu_base(mp);
+  char gp[NG_POINTER_MAX];
+  PTR(gp, "/power/generators/%ld/gas/intake", g);
+  int rc = ng_import_derive(im, err, gp, ng->gas_intake,
+                            "fuel %g kg/s (delivery %s's withdrawal %g kg/s shared by heat-rate "
+                            "energy) drawn in proportion to the pressure %g Pa; kg/s per Pa",
+                            share, l->a, f, p0->value);
+  PTR(gp, "/power/generators/%ld/gas/heat_rate", g);
+  if (rc == NG_OK)
+    rc = ng_import_derive(im, err, gp, ng->gas_heat_rate,
+                          "E(PG) / (fuel E'(PG)) / baseMVA with E = %g P^2 + %g P + %g J/s at PG "
+                          "= %g MW; pu per kg/s",
+                          l->heat_rate[0], l->heat_rate[1], l->heat_rate[2], P);
+  return rc;
+}
+
+/* A generator draws cooling water: its output follows the water it gets (power_per_flow =
+ * PG / w0, in pu per m^3/s). */
+static int apply_gen_cooling(ng_import *im, const ng_link *l, const ng_matpower_case *mp,
+                             const ng_epanet_network *en, ng_error *err) {
+  char ptr[NG_POINTER_MAX], at[NG_POINTER_MAX + 16];
+  link_ptr(ptr, sizeof ptr, l);
+  if (!mp || !en)
+    return ng_error_set(err, NG_EINVAL, ptr,
+                        "link %s joins a generator and a water node: it needs both the power and "
+                        "the water file",
+                        l->key);
+  PTR(at, "%s/gen/id", ptr);
+  long g = generator_of(im, l, l->b, at, "generator", err);
+  if (g < 0)
+    return err->code;
+  PTR(at, "%s/node/id", ptr);
+  long node;
+  double intake;
+  int rc = water_draw(im, en, l, at, &node, &intake, err);
+  if (rc != NG_OK)
+    return rc;
+  char *end;
+  long grow = strtol(l->b, &end, 10);
+  double P = mp->gen[grow - 1].pg;
+  ng_net_generator *ng = &im->net.generators[g];
+  ng->has_water = true;
+  snprintf(ng->water_node, sizeof ng->water_node, "%s", im->net.water_nodes[node].id);
+  ng->water_intake = intake;
+  ng->water_power_per_flow = P / l->withdrawal_m3s / pu_base(mp);
+  char gp[NG_POINTER_MAX];
+  PTR(gp, "/power/generators/%ld/water/intake", g);
+  rc = ng_import_derive(im, err, gp, intake,
+                        "withdrawal %g m^3/s through an orifice, dq/dh = w0 / (2 (h0 - z)); "
+                        "m^3/s per m",
+                        l->withdrawal_m3s);
+  PTR(gp, "/power/generators/%ld/water/power_per_flow", g);
+  if (rc == NG_OK)
+    rc = ng_import_derive(im, err, gp, ng->water_power_per_flow,
+                          "output in proportion to its cooling water: PG / w0 = %g MW / %g m^3/s "
+                          "/ baseMVA; pu per m^3/s",
+                          P, l->withdrawal_m3s);
+  return rc;
+}
+
+/* A treatment plant: an orifice draw at its water node and a load in proportion to the water
+ * it treats (power_per_flow = power / w0, pu per m^3/s) at its bus. */
+static int apply_treatment(ng_import *im, const ng_link *l, const ng_matpower_case *mp,
+                           const ng_epanet_network *en, ng_error *err) {
+  char ptr[NG_POINTER_MAX], at[NG_POINTER_MAX + 16];
+  link_ptr(ptr, sizeof ptr, l);
+  if (!mp || !en)
+    return ng_error_set(err, NG_EINVAL, ptr,
+                        "link %s joins a water node and a bus: it needs both the power and the "
+                        "water file",
+                        l->key);
+  PTR(at, "%s/bus/id", ptr);
+  long bus = index_in(component_of(im, "power", "bus", l->b), "/power/buses/");
+  if (bus < 0)
+    return ng_error_set(err, NG_ENOTFOUND, at, "bus \"%s\" of link %s is no in-service bus", l->b,
+                        l->key);
+  PTR(at, "%s/node/id", ptr);
+  long node;
+  double intake;
+  int rc = water_draw(im, en, l, at, &node, &intake, err);
+  if (rc != NG_OK)
+    return rc;
+  if (!(l->power_mw >= 0.0) || !isfinite(l->power_mw))
+    return ng_error_set(err, NG_EINVAL, ptr, "power_mw of link %s must be >= 0", l->key);
+  size_t k;
+  ng_net_plant *pl = ng_import_add_plant(im, err, &k);
+  if (!pl)
+    return NG_ENOMEM;
+  snprintf(pl->id, sizeof pl->id, "plant-%.40s", l->key);
+  snprintf(pl->node, sizeof pl->node, "%s", im->net.water_nodes[node].id);
+  snprintf(pl->bus, sizeof pl->bus, "%s", im->net.buses[bus].id);
+  pl->intake = intake;
+  pl->power_per_flow = l->power_mw / l->withdrawal_m3s / pu_base(mp);
+  char pp[NG_POINTER_MAX];
+  PTR(pp, "/water/treatment_plants/%zu/intake", k);
+  rc = ng_import_derive(im, err, pp, intake,
+                        "withdrawal %g m^3/s through an orifice, dq/dh = w0 / (2 (h0 - z)); "
+                        "m^3/s per m",
+                        l->withdrawal_m3s);
+  PTR(pp, "/water/treatment_plants/%zu/power_per_flow", k);
+  if (rc == NG_OK)
+    rc = ng_import_derive(im, err, pp, pl->power_per_flow,
+                          "load in proportion to the water treated: %g MW / %g m^3/s / baseMVA; "
+                          "pu per m^3/s",
+                          l->power_mw, l->withdrawal_m3s);
+  PTR(pp, "/water/treatment_plants/%zu", k);
+  if (rc == NG_OK)
+    rc = ng_import_source_add(im, err, pp, "links", "treatment_plant", l->key, 0);
+  return rc;
+}
+
+int ng_import_links(ng_import *im, const ng_links *links, const ng_matpower_case *mp,
+                    const ng_matgas_case *mg, const ng_epanet_network *en,
+                    const ng_import_params *p, ng_error *err) {
+  (void)p;
+  int rc = NG_OK;
+  for (size_t i = 0; i < links->n && rc == NG_OK; i++) {
+    const ng_link *l = &links->items[i];
+    if (!l->active)
+      continue;
+    char ptr[NG_POINTER_MAX];
+    link_ptr(ptr, sizeof ptr, l);
+    switch (l->kind) {
+    case NG_LINK_DELIVERY_GEN:
+      rc = apply_delivery_gen(im, links, l, mp, mg, err);
+      break;
+    case NG_LINK_GEN_COOLING:
+      rc = apply_gen_cooling(im, l, mp, en, err);
+      break;
+    case NG_LINK_TREATMENT:
+      rc = apply_treatment(im, l, mp, en, err);
+      break;
+    case NG_LINK_PUMP_LOAD:
+    case NG_LINK_COMPRESSOR_BUS:
+      rc = ng_error_set(err, NG_EUNSUPPORTED, ptr, "links of %s are not applied yet",
+                        table_of(l->kind));
+      break;
+    }
+  }
+  return rc;
+}
