@@ -17,6 +17,7 @@ add_library(
   nfg.c
   assemble.c
   simulate.c
+  import.c
   # the endpoint table: wire.c names every handler, so an endpoint missing here is a link error
   wire.c)
 # Includes are qualified by folder ("api/solve.h"), as core's are by library ("model/damage.h").

@@ -311,13 +311,49 @@ static json_t *encode_diag(const ng_network_diag *diag) {
                    diag->newton_residual);
 }
 
+size_t ng_api_network_states(const ng_network *net) {
+  return 2 * net->n_generators + net->n_buses + net->n_gas_nodes + net->n_water_nodes;
+}
+
+bool ng_api_assemble_components(ng_problem *p, const ng_network *net, const char *ptr,
+                                ng_descriptor *out, json_t **diagnostics) {
+  ng_network_diag diag;
+  memset(&diag, 0, sizeof diag);
+  memset(out, 0, sizeof *out);
+  if (diagnostics)
+    *diagnostics = NULL;
+  size_t states = ng_api_network_states(net);
+  if (states > NG_API_MAX_STATES) {
+    ng_problem_add(p, 422, ptr, "the network would have up to %zu states; at most %d are accepted",
+                   states, NG_API_MAX_STATES);
+    goto fail;
+  }
+  ng_error err;
+  ng_error_init(&err);
+  if (ng_network_assemble(net, out, &diag, &err) != NG_OK) {
+    ng_problem_from_error(p, &err, ptr);
+    goto fail;
+  }
+  if (diagnostics) {
+    *diagnostics = encode_diag(&diag);
+    if (!*diagnostics) {
+      ng_problem_add(p, 500, ptr, "out of memory encoding the diagnostics");
+      goto fail;
+    }
+  }
+  ng_network_diag_free(&diag);
+  return true;
+fail:
+  ng_network_diag_free(&diag);
+  ng_descriptor_free(out);
+  return false;
+}
+
 bool ng_api_decode_components(ng_problem *p, json_t *components, const char *ptr,
                               ng_descriptor *out, json_t **diagnostics, double *nominal_cost) {
   static const char *const allowed[] = {"power", "gas", "water", "nominal_cost", NULL};
   ng_network net;
   memset(&net, 0, sizeof net);
-  ng_network_diag diag;
-  memset(&diag, 0, sizeof diag);
   memset(out, 0, sizeof *out);
   if (diagnostics)
     *diagnostics = NULL;
@@ -350,33 +386,157 @@ bool ng_api_decode_components(ng_problem *p, json_t *components, const char *ptr
        ok;
   if (!ok)
     goto fail;
-  size_t states = 2 * net.n_generators + net.n_buses + net.n_gas_nodes + net.n_water_nodes;
-  if (states > NG_API_MAX_STATES) {
-    ng_problem_add(p, 422, ptr, "the network would have up to %zu states; at most %d are accepted",
-                   states, NG_API_MAX_STATES);
+  if (!ng_api_assemble_components(p, &net, ptr, out, diagnostics))
     goto fail;
-  }
-  ng_error err;
-  ng_error_init(&err);
-  if (ng_network_assemble(&net, out, &diag, &err) != NG_OK) {
-    ng_problem_from_error(p, &err, ptr);
-    goto fail;
-  }
-  if (diagnostics) {
-    *diagnostics = encode_diag(&diag);
-    if (!*diagnostics) {
-      ng_problem_add(p, 500, ptr, "out of memory encoding the diagnostics");
-      goto fail;
-    }
-  }
   if (nominal_cost)
     *nominal_cost = net.nominal_cost;
   network_release(&net);
-  ng_network_diag_free(&diag);
   return true;
 fail:
   network_release(&net);
-  ng_network_diag_free(&diag);
   ng_descriptor_free(out);
   return false;
+}
+
+/* Appends the new value v to arr; false (v released) when either is NULL or appending fails. */
+static bool push(json_t *arr, json_t *v) {
+  if (!arr || !v || json_array_append_new(arr, v) != 0) {
+    if (v && arr)
+      json_decref(v);
+    return false;
+  }
+  return true;
+}
+
+static json_t *encode_nodes(const ng_net_node *nodes, size_t n, ng_infra infra) {
+  json_t *arr = json_array();
+  for (size_t i = 0; arr && i < n; i++) {
+    const ng_net_node *v = &nodes[i];
+    json_t *o = json_pack("{s:s, s:s, s:s}", "id", v->id, "kind", kind_name(infra, v->kind),
+                          "subsystem", v->subsystem);
+    if (o && v->has_head)
+      json_object_set_new(o, "head", json_real(v->head));
+    if (o && v->has_capacity)
+      json_object_set_new(o, "capacity", json_real(v->capacity));
+    if (o && v->demand != 0.0)
+      json_object_set_new(o, "demand", json_real(v->demand));
+    if (!push(arr, o)) {
+      json_decref(arr);
+      return NULL;
+    }
+  }
+  return arr;
+}
+
+static json_t *encode_pipes(const ng_net_pipe *pipes, size_t n, bool water) {
+  json_t *arr = json_array();
+  for (size_t i = 0; arr && i < n; i++) {
+    json_t *o = json_pack("{s:s, s:s, s:f}", "from", pipes[i].from, "to", pipes[i].to,
+                          "coefficient", pipes[i].coefficient);
+    if (o && water)
+      json_object_set_new(o, "exponent", json_real(pipes[i].exponent));
+    if (!push(arr, o)) {
+      json_decref(arr);
+      return NULL;
+    }
+  }
+  return arr;
+}
+
+static json_t *encode_power(const ng_network *net) {
+  json_t *buses = json_array(), *gens = json_array(), *lines = json_array(), *ties = json_array();
+  bool ok = buses && gens && lines && ties;
+  for (size_t i = 0; ok && i < net->n_buses; i++)
+    ok = push(buses, json_pack("{s:s, s:s}", "id", net->buses[i].id, "subsystem",
+                               net->buses[i].subsystem));
+  for (size_t i = 0; ok && i < net->n_generators; i++) {
+    const ng_net_generator *g = &net->generators[i];
+    json_t *o = json_pack("{s:s, s:s, s:f, s:f, s:f, s:f, s:f}", "id", g->id, "bus", g->bus,
+                          "inertia", g->inertia, "damping", g->damping, "reactance", g->reactance,
+                          "cost_angle", g->cost_angle, "cost_speed", g->cost_speed);
+    if (o && g->has_gas)
+      json_object_set_new(o, "gas",
+                          json_pack("{s:s, s:f, s:f}", "node", g->gas_node, "intake", g->gas_intake,
+                                    "heat_rate", g->gas_heat_rate));
+    if (o && g->has_water)
+      json_object_set_new(o, "water",
+                          json_pack("{s:s, s:f, s:f}", "node", g->water_node, "intake",
+                                    g->water_intake, "power_per_flow", g->water_power_per_flow));
+    ok = push(gens, o);
+  }
+  for (size_t i = 0; ok && i < net->n_lines; i++)
+    ok = push(lines, json_pack("{s:s, s:s, s:f}", "from", net->lines[i].from, "to",
+                               net->lines[i].to, "susceptance", net->lines[i].susceptance));
+  for (size_t i = 0; ok && i < net->n_ties; i++)
+    ok = push(ties, json_pack("{s:s, s:f}", "bus", net->ties[i].bus, "susceptance",
+                              net->ties[i].susceptance));
+  json_t *power = ok ? json_pack("{s:O, s:O}", "buses", buses, "generators", gens) : NULL;
+  if (power && net->n_lines)
+    json_object_set(power, "lines", lines);
+  if (power && net->n_ties)
+    json_object_set(power, "grid_ties", ties);
+  json_decref(buses);
+  json_decref(gens);
+  json_decref(lines);
+  json_decref(ties);
+  return power;
+}
+
+static json_t *encode_compressors(const ng_network *net) {
+  json_t *arr = json_array();
+  for (size_t i = 0; arr && i < net->n_compressors; i++) {
+    const ng_net_compressor *c = &net->compressors[i];
+    json_t *o =
+        json_pack("{s:s, s:s, s:f, s:f, s:f, s:f, s:s}", "from", c->from, "to", c->to, "power",
+                  c->power, "k1", c->k1, "k2", c->k2, "alpha", c->alpha, "bus", c->bus);
+    if (o && c->has_power_per_flow)
+      json_object_set_new(o, "power_per_flow", json_real(c->power_per_flow));
+    if (!push(arr, o)) {
+      json_decref(arr);
+      return NULL;
+    }
+  }
+  return arr;
+}
+
+static json_t *encode_plants(const ng_network *net) {
+  json_t *arr = json_array();
+  for (size_t i = 0; arr && i < net->n_plants; i++) {
+    const ng_net_plant *t = &net->plants[i];
+    if (!push(arr, json_pack("{s:s, s:s, s:f, s:s, s:f}", "id", t->id, "node", t->node, "intake",
+                             t->intake, "bus", t->bus, "power_per_flow", t->power_per_flow))) {
+      json_decref(arr);
+      return NULL;
+    }
+  }
+  return arr;
+}
+
+json_t *ng_api_encode_components(const ng_network *net) {
+  json_t *out = json_object();
+  json_t *power = encode_power(net);
+  bool ok = out && power && json_object_set_new(out, "power", power) == 0;
+  if (ok && net->n_gas_nodes) {
+    json_t *gas = json_pack("{s:o, s:o}", "nodes",
+                            encode_nodes(net->gas_nodes, net->n_gas_nodes, NG_INFRA_GAS), "pipes",
+                            encode_pipes(net->gas_pipes, net->n_gas_pipes, false));
+    if (gas && net->n_compressors)
+      json_object_set_new(gas, "compressors", encode_compressors(net));
+    ok = gas && json_object_set_new(out, "gas", gas) == 0;
+  }
+  if (ok && net->n_water_nodes) {
+    json_t *water = json_pack("{s:o, s:o}", "nodes",
+                              encode_nodes(net->water_nodes, net->n_water_nodes, NG_INFRA_WATER),
+                              "pipes", encode_pipes(net->water_pipes, net->n_water_pipes, true));
+    if (water && net->n_plants)
+      json_object_set_new(water, "treatment_plants", encode_plants(net));
+    ok = water && json_object_set_new(out, "water", water) == 0;
+  }
+  if (ok && net->nominal_cost > 0)
+    ok = json_object_set_new(out, "nominal_cost", json_real(net->nominal_cost)) == 0;
+  if (!ok) {
+    json_decref(out);
+    return NULL;
+  }
+  return out;
 }

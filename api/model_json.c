@@ -10,6 +10,7 @@
 
 #include "api/components.h"
 #include "api/examples.h"
+#include "api/import.h"
 
 /* A JSON number, or null for a non-finite x (JSON has no infinities). */
 static json_t *num(double x) {
@@ -172,7 +173,7 @@ fail:
 
 bool ng_api_decode_network(ng_problem *p, json_t *network, const char *ptr, ng_descriptor *out,
                            ng_network_info *info) {
-  static const char *const allowed[] = {"descriptor", "components", "example", NULL};
+  static const char *const allowed[] = {"descriptor", "components", "example", "import", NULL};
   memset(out, 0, sizeof *out);
   info->nominal_cost = 0;
   info->diagnostics = NULL;
@@ -185,7 +186,8 @@ bool ng_api_decode_network(ng_problem *p, json_t *network, const char *ptr, ng_d
     given += json_object_get(network, allowed[i]) != NULL;
   if (given != 1) {
     ng_problem_add(p, 400, ptr,
-                   "give exactly one of \"descriptor\", \"components\" or \"example\" (got %d)",
+                   "give exactly one of \"descriptor\", \"components\", \"example\" or "
+                   "\"import\" (got %d)",
                    given);
     return false;
   }
@@ -199,6 +201,15 @@ bool ng_api_decode_network(ng_problem *p, json_t *network, const char *ptr, ng_d
     ng_ptr_key(info->source, sizeof info->source, ptr, "components");
     return ng_api_decode_components(p, v, info->source, out, &info->diagnostics,
                                     &info->nominal_cost);
+  }
+  if ((v = json_object_get(network, "import"))) {
+    ng_ptr_key(info->source, sizeof info->source, ptr, "import");
+    ng_import im;
+    bool ok = ng_api_import_decode(p, v, info->source, 0, &im) &&
+              ng_api_assemble_components(p, &im.net, info->source, out, &info->diagnostics);
+    info->nominal_cost = im.net.nominal_cost;
+    ng_import_free(&im);
+    return ok;
   }
   const char *name;
   if (!ng_dec_string(p, network, ptr, "example", true, NULL, &name))

@@ -214,7 +214,15 @@ void ng_problem_from_error(ng_problem *p, const ng_error *err, const char *prefi
   char pointer[NG_POINTER_MAX + 256];
   snprintf(pointer, sizeof pointer, "%s%s", prefix ? prefix : "", err->pointer);
   const char *message = err->message[0] ? err->message : ng_strerror(err->code);
-  ng_problem_add_typed(p, ng_problem_status_of(err->code), slug, pointer, "%s", message);
+  size_t before = p->errors ? json_array_size(p->errors) : 0;
+  if (err->line > 0)
+    ng_problem_add_typed(p, ng_problem_status_of(err->code), slug, pointer, "line %ld: %s",
+                         err->line, message);
+  else
+    ng_problem_add_typed(p, ng_problem_status_of(err->code), slug, pointer, "%s", message);
+  /* A text input to blame (a network file) also gets its line as a member of the error. */
+  if (err->line > 0 && p->errors && json_array_size(p->errors) > before)
+    json_object_set_new(json_array_get(p->errors, before), "line", json_integer(err->line));
 }
 
 void ng_problem_respond(ng_problem *p, ng_api_response *out) {

@@ -42,6 +42,8 @@ void ng_problem_add_typed(ng_problem *p, int status, const char *slug, const cha
     ;
 
 /* Adds a core ng_error under a pointer prefix (prefix + err->pointer); nothing when err is NG_OK.
+ * An error with a line (err->line > 0: a network file's line) says "line N: ..." and its entry
+ * of errors[] gains "line": N.
  * Status 422 for NG_EINVAL, NG_ESINGULAR, NG_ENOTFOUND, NG_ETOOBIG (its message names the limit)
  * and NG_EUNSUPPORTED; 504 for NG_ETIMEOUT; 500 for NG_ENOMEM, NG_ENUMERIC and unknown codes. */
 void ng_problem_from_error(ng_problem *p, const ng_error *err, const char *prefix);

@@ -7,6 +7,7 @@
 
 #include "api/assemble.h"
 #include "api/examples.h"
+#include "api/import.h"
 #include "api/matrix.h"
 #include "api/problem.h"
 #include "api/simulate.h"
@@ -23,6 +24,7 @@ static const ng_wire_endpoint endpoints[] = {
     [NG_WIRE_SWEEPS] = {"sweeps", "sweep", "POST", "/v1/sweeps", NULL, ng_api_sweeps},
     [NG_WIRE_EXAMPLES] = {"examples", "example", "GET", "/v1/examples", "/v1/examples/{name}",
                           ng_api_examples},
+    [NG_WIRE_IMPORT] = {"import", NULL, "POST", "/v1/models/import", NULL, ng_api_models_import},
 };
 _Static_assert(sizeof endpoints / sizeof endpoints[0] == NG_WIRE_COUNT,
                "one table entry per ng_wire_id");

@@ -21,6 +21,7 @@ typedef enum ng_wire_id {
   NG_WIRE_SIMULATE,
   NG_WIRE_SWEEPS,
   NG_WIRE_EXAMPLES,
+  NG_WIRE_IMPORT,
   NG_WIRE_COUNT
 } ng_wire_id;
 

@@ -3,11 +3,13 @@
 #include "io/import.h"
 
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "base/alloc.h"
+#include "io/partition.h"
 
 void ng_import_params_init(ng_import_params *p) {
   memset(p, 0, sizeof *p);
@@ -170,3 +172,81 @@ NG_IMPORT_ADDER(ng_net_node, ng_import_add_water_node, water_nodes, n_water_node
 NG_IMPORT_ADDER(ng_net_pipe, ng_import_add_water_pipe, water_pipes, n_water_pipes, cap_water_pipes,
                 "water pipes")
 NG_IMPORT_ADDER(ng_net_plant, ng_import_add_plant, plants, n_plants, cap_plants, "treatment plants")
+
+/* Index in im->net of the bus (power) or node with that id, or SIZE_MAX. */
+static size_t node_index(const ng_import *im, ng_infra infra, const char *id) {
+  const ng_network *net = &im->net;
+  if (infra == NG_INFRA_POWER) {
+    for (size_t i = 0; i < net->n_buses; i++)
+      if (strcmp(net->buses[i].id, id) == 0)
+        return i;
+    return SIZE_MAX;
+  }
+  const ng_net_node *nodes = infra == NG_INFRA_GAS ? net->gas_nodes : net->water_nodes;
+  size_t n = infra == NG_INFRA_GAS ? net->n_gas_nodes : net->n_water_nodes;
+  for (size_t i = 0; i < n; i++)
+    if (strcmp(nodes[i].id, id) == 0)
+      return i;
+  return SIZE_MAX;
+}
+
+int ng_import_partition(ng_import *im, ng_infra infra, size_t parts, ng_error *err) {
+  ng_network *net = &im->net;
+  size_t n = infra == NG_INFRA_POWER ? net->n_buses
+             : infra == NG_INFRA_GAS ? net->n_gas_nodes
+                                     : net->n_water_nodes;
+  if (n == 0)
+    return NG_OK;
+  if (parts > n)
+    return ng_error_set(err, NG_EINVAL, "/parts", "%zu parts asked of a %s network of %zu nodes",
+                        parts, ng_infra_name(infra), n);
+  size_t m = infra == NG_INFRA_POWER ? net->n_lines
+             : infra == NG_INFRA_GAS ? net->n_gas_pipes + net->n_compressors
+                                     : net->n_water_pipes;
+  size_t *edges = ng_calloc(2 * (m ? m : 1), sizeof *edges);
+  size_t *part = ng_calloc(n, sizeof *part);
+  int rc = NG_OK;
+  if (!edges || !part) {
+    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory partitioning %zu nodes", n);
+    goto done;
+  }
+  size_t k = 0;
+  for (size_t e = 0; e < m; e++) {
+    const char *from, *to;
+    if (infra == NG_INFRA_POWER) {
+      from = net->lines[e].from;
+      to = net->lines[e].to;
+    } else if (infra == NG_INFRA_GAS && e < net->n_gas_pipes) {
+      from = net->gas_pipes[e].from;
+      to = net->gas_pipes[e].to;
+    } else if (infra == NG_INFRA_GAS) {
+      from = net->compressors[e - net->n_gas_pipes].from;
+      to = net->compressors[e - net->n_gas_pipes].to;
+    } else {
+      from = net->water_pipes[e].from;
+      to = net->water_pipes[e].to;
+    }
+    size_t a = node_index(im, infra, from), b = node_index(im, infra, to);
+    if (a == SIZE_MAX || b == SIZE_MAX)
+      continue;
+    edges[2 * k] = a;
+    edges[2 * k + 1] = b;
+    k++;
+  }
+  ng_partition_params pp;
+  ng_partition_params_init(&pp);
+  long long cut;
+  rc = ng_partition_graph(n, edges, k, NULL, parts, &pp, part, &cut, err);
+  if (rc != NG_OK)
+    goto done;
+  for (size_t i = 0; i < n; i++) {
+    char *sub = infra == NG_INFRA_POWER ? net->buses[i].subsystem
+                : infra == NG_INFRA_GAS ? net->gas_nodes[i].subsystem
+                                        : net->water_nodes[i].subsystem;
+    snprintf(sub, NG_NAME_MAX, "%s-part-%zu", ng_infra_name(infra), part[i] + 1);
+  }
+done:
+  free(edges);
+  free(part);
+  return rc;
+}

@@ -139,6 +139,12 @@ int ng_import_warn(ng_import *im, ng_error *err, const char *file, long line, co
 int ng_import_take_warnings(ng_import *im, ng_error *err, const char *file,
                             const ng_io_warnings *w);
 
+/* Groups the nodes of one infrastructure of im->net (power: buses joined by lines; gas: nodes
+ * joined by pipes and compressors; water: nodes joined by pipes) into `parts` subsystems named
+ * "<infra>-part-<k>" with the fewest links cut (METIS, io/partition.h, a fixed seed). Errors:
+ * NG_EINVAL (pointer "/parts") for more parts than nodes, those of ng_partition_graph. */
+int ng_import_partition(ng_import *im, ng_infra infra, size_t parts, ng_error *err);
+
 /* Appends a zeroed component to one list of im->net and returns it (NULL and NG_ENOMEM in err
  * when out of memory); *index gets its position. */
 ng_net_bus *ng_import_add_bus(ng_import *im, ng_error *err, size_t *index);

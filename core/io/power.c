@@ -246,7 +246,7 @@ static int add_lines(ng_import *im, const ng_matpower_case *mp, const size_t *bu
     if (!branch_in_service(mp, l))
       continue;
     if (!(br->x != 0.0) || !isfinite(br->x))
-      return ng_error_set_line(err, NG_EINVAL, "/power", br->line,
+      return ng_error_set_line(err, NG_EINVAL, "/power/text", br->line,
                                "branch %ld-%ld has zero reactance: the DC model has no "
                                "susceptance for it",
                                br->f_bus, br->t_bus);
@@ -288,7 +288,7 @@ static int dc_power_flow(ng_import *im, const ng_matpower_case *mp, const size_t
   size_t nb = im->net.n_buses, cells;
   size_t ref = bus_comp[mp->ref_bus];
   if (ref == SIZE_MAX)
-    return ng_error_set_line(err, NG_EINVAL, "/power", mp->bus[mp->ref_bus].line,
+    return ng_error_set_line(err, NG_EINVAL, "/power/text", mp->bus[mp->ref_bus].line,
                              "the reference bus is out of service");
   if (!ng_size_mul(nb, nb, &cells))
     return ng_error_set(err, NG_ENOMEM, "/power", "too many buses for the DC power flow");

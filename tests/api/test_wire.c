@@ -100,7 +100,9 @@ static void test_wire_table_prints_names_aliases_methods_and_paths(void **state)
       "{\"name\":\"sweeps\",\"alias\":\"sweep\",\"method\":\"POST\",\"path\":\"/v1/sweeps\","
       "\"item_path\":null},"
       "{\"name\":\"examples\",\"alias\":\"example\",\"method\":\"GET\",\"path\":\"/v1/examples\","
-      "\"item_path\":\"/v1/examples/{name}\"}]}");
+      "\"item_path\":\"/v1/examples/{name}\"},"
+      "{\"name\":\"import\",\"alias\":null,\"method\":\"POST\",\"path\":\"/v1/models/import\","
+      "\"item_path\":null}]}");
   free(text);
   ng_api_response_clear(&out);
 }
