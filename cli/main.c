@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "api/api.h"
+#include "api/import.h"
 #include "api/wire.h"
 
 #ifndef NG_VERSION
@@ -33,11 +34,19 @@ static void usage(FILE *f) {
       fprintf(f, " (alias: %s)", e->alias);
     fputc('\n', f);
   }
-  fputs("       nashgrid endpoints          the endpoints above as JSON\n"
-        "       nashgrid --help | --version\n"
-        "Prints the JSON answer on stdout; exit 0 on success, 2 when the request is refused\n"
-        "(the problem is printed, with a one-line reason on stderr), 1 on other failures.\n",
-        f);
+  fputs(
+      "       nashgrid import --matpower F [--dyr F] [--matgas F] [--epanet F] [--links F]\n"
+      "                       [--subsystems INFRA=RULE]... [--full]\n"
+      "                                   the files translated (POST /v1/models/import): prints\n"
+      "                                   the network {\"components\": ...}, usable as a\n"
+      "                                   request's \"network\"; --full prints the whole answer.\n"
+      "                                   Any of --matpower, --matgas, --epanet; RULE is area,\n"
+      "                                   zone, one or parts:N (power=area by default)\n"
+      "       nashgrid endpoints          the endpoints above as JSON\n"
+      "       nashgrid --help | --version\n"
+      "Prints the JSON answer on stdout; exit 0 on success, 2 when the request is refused\n"
+      "(the problem is printed, with a one-line reason on stderr), 1 on other failures.\n",
+      f);
 }
 
 /* Reads all of path ("-" is stdin) into a malloc'ed buffer. Returns NULL with errno set (EFBIG
@@ -121,6 +130,121 @@ static int emit(ng_api_response *resp) {
   return status >= 400 && status < 500 ? 2 : 1;
 }
 
+/* Adds {"format": format, "text": <contents of path>} as member key of req; false with a message
+ * on stderr when the file cannot be read. */
+static bool add_file(json_t *req, const char *key, const char *format, const char *path) {
+  size_t len = 0;
+  char *text = read_all(path, &len);
+  if (!text) {
+    fprintf(stderr, "nashgrid: %s: %s\n", path, strerror(errno));
+    return false;
+  }
+  json_t *v = json_stringn(text, len);
+  free(text);
+  if (!v) {
+    fprintf(stderr, "nashgrid: %s: not UTF-8 text\n", path);
+    return false;
+  }
+  return json_object_set_new(req, key, json_pack("{s:s, s:o}", "format", format, "text", v)) == 0;
+}
+
+/* --subsystems INFRA=RULE into req's "subsystems": RULE is area, zone, one or parts:N. */
+static bool add_subsystems(json_t *req, const char *arg) {
+  const char *eq = strchr(arg, '=');
+  if (!eq || eq == arg) {
+    fprintf(stderr, "nashgrid: --subsystems wants INFRA=RULE (power=zone, gas=parts:4)\n");
+    return false;
+  }
+  char infra[16];
+  snprintf(infra, sizeof infra, "%.*s", (int)(eq - arg), arg);
+  json_t *subs = json_object_get(req, "subsystems");
+  if (!subs) {
+    subs = json_object();
+    json_object_set_new(req, "subsystems", subs);
+  }
+  const char *rule = eq + 1;
+  json_t *spec;
+  if (strncmp(rule, "parts:", 6) == 0) {
+    char *end;
+    long n = strtol(rule + 6, &end, 10);
+    if (*end || n < 1) {
+      fprintf(stderr, "nashgrid: --subsystems %s: parts:N wants a count >= 1\n", arg);
+      return false;
+    }
+    spec = json_pack("{s:s, s:I}", "by", "parts", "parts", (json_int_t)n);
+  } else
+    spec = json_pack("{s:s}", "by", rule);
+  return json_object_set_new(subs, infra, spec) == 0;
+}
+
+/* nashgrid import --matpower F ...: builds the import request from the files, runs it and prints
+ * the network (or, with --full, the whole answer). */
+static int import_files(int argc, char **argv) {
+  static const struct {
+    const char *flag, *key, *format;
+  } files[] = {{"--matpower", "power", "matpower"},
+               {"--dyr", "dynamics", "psse-dyr"},
+               {"--matgas", "gas", "matgas"},
+               {"--epanet", "water", "epanet"}};
+  json_t *req = json_object();
+  bool full = false, ok = req != NULL;
+  for (int i = 2; ok && i < argc; i++) {
+    bool known = false;
+    if (strcmp(argv[i], "--full") == 0) {
+      full = known = true;
+      continue;
+    }
+    if (i + 1 >= argc) {
+      fprintf(stderr, "nashgrid: %s wants a value\n", argv[i]);
+      ok = false;
+      break;
+    }
+    for (size_t f = 0; f < sizeof files / sizeof files[0] && !known; f++)
+      if (strcmp(argv[i], files[f].flag) == 0) {
+        known = true;
+        ok = add_file(req, files[f].key, files[f].format, argv[++i]);
+      }
+    if (!known && strcmp(argv[i], "--links") == 0) {
+      known = true;
+      json_error_t jerr;
+      json_t *doc = json_load_file(argv[++i], JSON_REJECT_DUPLICATES, &jerr);
+      if (!doc) {
+        fprintf(stderr, "nashgrid: %s:%d: %s\n", argv[i], jerr.line, jerr.text);
+        ok = false;
+      } else
+        json_object_set_new(req, "links", doc);
+    }
+    if (!known && strcmp(argv[i], "--subsystems") == 0) {
+      known = true;
+      ok = add_subsystems(req, argv[++i]);
+    }
+    if (!known) {
+      usage(stderr);
+      ok = false;
+    }
+  }
+  if (!ok) {
+    json_decref(req);
+    return 2;
+  }
+  ng_api_config cfg;
+  ng_api_config_init(&cfg);
+  ng_api_response resp = {0, false, NULL};
+  ng_api_models_import(req, &cfg, &resp);
+  json_decref(req);
+  if (resp.status == 200) {
+    json_t *warnings = json_object_get(resp.body, "warnings");
+    if (json_array_size(warnings))
+      fprintf(stderr, "nashgrid: %zu warning(s); --full lists them\n", json_array_size(warnings));
+    if (!full) {
+      json_t *net = json_pack("{s:O}", "components", json_object_get(resp.body, "components"));
+      json_decref(resp.body);
+      resp.body = net;
+    }
+  }
+  return emit(&resp);
+}
+
 int main(int argc, char **argv) {
   if (argc == 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
     usage(stdout);
@@ -138,6 +262,8 @@ int main(int argc, char **argv) {
   size_t count;
   const ng_wire_endpoint *table = ng_wire_endpoints(&count);
   const ng_wire_endpoint *e = argc >= 2 ? ng_wire_find_command(argv[1]) : NULL;
+  if (e == &table[NG_WIRE_IMPORT] && argc >= 3 && strncmp(argv[2], "--", 2) == 0)
+    return import_files(argc, argv);
   if (e == &table[NG_WIRE_EXAMPLES] && argc <= 3) {
     ng_wire_examples(argc == 3 ? argv[2] : NULL, &resp);
     return emit(&resp);
