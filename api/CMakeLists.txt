@@ -26,7 +26,8 @@ target_link_libraries(ng_api PUBLIC ng_solve ng_io PkgConfig::JANSSON)
 ng_target_defaults(ng_api)
 
 # The embedded examples: examples/<name>.json as C arrays (cmake/embed_examples.cmake).
-set(NG_EXAMPLE_NAMES city solve-city simulate-city assemble-city)
+set(NG_EXAMPLE_NAMES city solve-city simulate-city assemble-city northeast gas-power-water
+                     solve-northeast)
 set(ng_example_inputs "")
 foreach(name IN LISTS NG_EXAMPLE_NAMES)
   list(APPEND ng_example_inputs ${PROJECT_SOURCE_DIR}/examples/${name}.json)

@@ -11,6 +11,9 @@ extern const char ng_embed_city[];
 extern const char ng_embed_solve_city[];
 extern const char ng_embed_simulate_city[];
 extern const char ng_embed_assemble_city[];
+extern const char ng_embed_northeast[];
+extern const char ng_embed_gas_power_water[];
+extern const char ng_embed_solve_northeast[];
 
 typedef struct example {
   const char *name;
@@ -33,6 +36,19 @@ static const example examples[] = {
      ng_embed_simulate_city},
     {"assemble-city", "/v1/models/assemble", "the city's assembled descriptor model",
      ng_embed_assemble_city},
+    {"northeast", NULL,
+     "the US-northeast gas system NG146 with the 36-bus power system EP36 it fuels, linked by "
+     "GasPowerModels' linking document, as an import network (4 power and 4 gas subsystems by "
+     "METIS parts)",
+     ng_embed_northeast},
+    {"gas-power-water", NULL,
+     "IEEE 118-bus, GasLib-40 and EPANET Net3 coupled by a SYNTHETIC linking document (made up by "
+     "examples/make_imports.py, not data of any system), as an import network",
+     ng_embed_gas_power_water},
+    {"solve-northeast", "/v1/solve",
+     "the paper's game on northeast: K = 5, a 5 s window, 1200 "
+     "connections in quanta of 100",
+     ng_embed_solve_northeast},
 };
 
 #define N_EXAMPLES (sizeof examples / sizeof examples[0])

@@ -171,6 +171,18 @@ fail:
   return false;
 }
 
+/* An import object at ptr translated and assembled into out (info gets its nominal cost and the
+ * assembly's diagnostics). */
+static bool decode_import(ng_problem *p, json_t *obj, const char *ptr, ng_descriptor *out,
+                          ng_network_info *info) {
+  ng_import im;
+  bool ok = ng_api_import_decode(p, obj, ptr, 0, &im) &&
+            ng_api_assemble_components(p, &im.net, ptr, out, &info->diagnostics);
+  info->nominal_cost = im.net.nominal_cost;
+  ng_import_free(&im);
+  return ok;
+}
+
 bool ng_api_decode_network(ng_problem *p, json_t *network, const char *ptr, ng_descriptor *out,
                            ng_network_info *info) {
   static const char *const allowed[] = {"descriptor", "components", "example", "import", NULL};
@@ -204,12 +216,7 @@ bool ng_api_decode_network(ng_problem *p, json_t *network, const char *ptr, ng_d
   }
   if ((v = json_object_get(network, "import"))) {
     ng_ptr_key(info->source, sizeof info->source, ptr, "import");
-    ng_import im;
-    bool ok = ng_api_import_decode(p, v, info->source, 0, &im) &&
-              ng_api_assemble_components(p, &im.net, info->source, out, &info->diagnostics);
-    info->nominal_cost = im.net.nominal_cost;
-    ng_import_free(&im);
-    return ok;
+    return decode_import(p, v, info->source, out, info);
   }
   const char *name;
   if (!ng_dec_string(p, network, ptr, "example", true, NULL, &name))
@@ -223,9 +230,14 @@ bool ng_api_decode_network(ng_problem *p, json_t *network, const char *ptr, ng_d
   }
   /* ng_api_decode_components leaves out empty when it fails */
   json_t *comp = json_object_get(example, "components");
-  bool ok = comp && ng_api_decode_components(p, comp, info->source, out, &info->diagnostics,
-                                             &info->nominal_cost);
-  if (!comp)
+  json_t *imp = json_object_get(example, "import");
+  bool ok = false;
+  if (comp)
+    ok = ng_api_decode_components(p, comp, info->source, out, &info->diagnostics,
+                                  &info->nominal_cost);
+  else if (imp)
+    ok = decode_import(p, imp, info->source, out, info);
+  else
     ng_problem_add(p, 500, info->source, "example \"%s\" has no components", name);
   json_decref(example);
   return ok;

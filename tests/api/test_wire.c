@@ -124,7 +124,7 @@ static void test_wire_examples_handler_takes_the_name_as_a_member(void **state) 
   assert_int_equal(out.status, 200);
   assert_string_equal(ng_wire_content_type(&out), "application/json");
   /* city, solve-city, simulate-city, assemble-city */
-  assert_int_equal(json_array_size(json_object_get(out.body, "examples")), 4);
+  assert_int_equal(json_array_size(json_object_get(out.body, "examples")), 7);
   ng_api_response_clear(&out);
 }
 
