@@ -43,3 +43,8 @@ target_include_directories(bench_readers PRIVATE ${PROJECT_SOURCE_DIR}/tests/uni
 target_compile_definitions(bench_readers
                            PRIVATE NG_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/networks")
 ng_target_defaults(bench_readers)
+
+# The whole import pipeline of the embedded coupled examples, files to certified equilibrium.
+add_executable(bench_pipeline io/bench_pipeline.c)
+target_link_libraries(bench_pipeline PRIVATE ng_api)
+ng_target_defaults(bench_pipeline)
