@@ -24,12 +24,14 @@ add_executable(
   auth.c
   tls.c
   http.c
+  body.c
   pool.c
   metrics.c
   log.c
   signals.c
   healthcheck.c
   ${NG_OPENAPI_C})
-target_link_libraries(nashgridd PRIVATE ng_api PkgConfig::MHD PkgConfig::GNUTLS Threads::Threads)
+target_link_libraries(nashgridd PRIVATE ng_api PkgConfig::MHD PkgConfig::GNUTLS PkgConfig::ZLIB
+                                        Threads::Threads)
 target_compile_definitions(nashgridd PRIVATE NG_VERSION="${PROJECT_VERSION}")
 ng_target_defaults(nashgridd)

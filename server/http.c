@@ -1,6 +1,6 @@
-/* http.c: routing, bearer-token checks, optional TLS, chunked bodies with a size limit, CORS,
- * request ids, and solves handed to the worker pool on suspended connections so the polling
- * thread never computes. */
+/* http.c: routing, bearer-token checks, optional TLS, chunked and compressed bodies with a size
+ * limit, CORS, request ids, and solves handed to the worker pool on suspended connections so the
+ * polling thread never computes. */
 #include "http.h"
 
 #include <arpa/inet.h>
@@ -21,6 +21,7 @@
 #include <microhttpd.h>
 
 #include "api/wire.h"
+#include "body.h"
 #include "log.h"
 #include "metrics.h"
 #include "tls.h"
@@ -53,8 +54,9 @@ static const char *route_labels[R_COUNT];
 #define ALLOW_POST "POST, OPTIONS"
 #define ALLOW_GET "GET, HEAD, OPTIONS"
 #define RETRY_AFTER_S "1"
-/* A body that outgrows the limit is discarded up to this many times the limit before the
- * connection is dropped: enough to answer 413 to an honest client, bounded for a hostile one. */
+/* A body refused while it streams in (over the limit, or corrupt) is discarded until this many
+ * times the limit has been received before the connection is dropped: enough to answer 413 or
+ * 400 to an honest client, bounded for a hostile one. */
 #define DISCARD_FACTOR 16
 
 struct ng_http {
@@ -82,9 +84,8 @@ typedef struct request {
   char method[12];
   struct timespec start;
   req_state state;
-  char *body;
-  size_t len, cap, discarded;
-  bool too_big;
+  ng_body body;     /* the body of a POST to an endpoint, decoded */
+  size_t discarded; /* body bytes of a request that takes none */
   /* Filled by the worker. */
   int result_status;
   char *result;
@@ -221,7 +222,7 @@ static void solve_job(void *arg) {
   struct timespec t0;
   clock_gettime(CLOCK_MONOTONIC, &t0);
   ng_api_response resp;
-  ng_wire_handle(req->endpoint, req->body, req->len, &req->http->cfg.api, &resp);
+  ng_wire_handle(req->endpoint, req->body.data, req->body.len, &req->http->cfg.api, &resp);
   req->result_status = resp.status ? resp.status : 500;
   req->result_type = ng_wire_content_type(&resp);
   req->result = ng_wire_dump(resp.body, &req->result_len);
@@ -314,7 +315,7 @@ static enum MHD_Result answer_now(request *req, const char *url, const char *met
     MHD_add_response_header(r, "Access-Control-Allow-Origin", "*");
     MHD_add_response_header(r, "Access-Control-Allow-Methods", allow);
     MHD_add_response_header(r, "Access-Control-Allow-Headers",
-                            "Content-Type, Authorization, X-Request-Id");
+                            "Content-Type, Content-Encoding, Authorization, X-Request-Id");
     MHD_add_response_header(r, "Access-Control-Expose-Headers", "X-Request-Id");
     MHD_add_response_header(r, "Access-Control-Max-Age", "600");
     MHD_add_response_header(r, MHD_HTTP_HEADER_ALLOW, allow);
@@ -362,10 +363,19 @@ static enum MHD_Result respond_unauthorized(request *req, ng_auth_result why) {
                                : "Bearer realm=\"nashgrid\"");
 }
 
+/* Gathers every Content-Encoding field of a request (MHD_KeyValueIterator). */
+static enum MHD_Result add_coding(void *cls, enum MHD_ValueKind kind, const char *key,
+                                  const char *value) {
+  if (key && value && strcasecmp(key, MHD_HTTP_HEADER_CONTENT_ENCODING) == 0)
+    ng_body_coding_add(cls, value);
+  return MHD_YES;
+}
+
 /* First callback of a request: headers only. Checks the token first (401 before any body is
- * read), then for a POST to an endpoint, refuses a non-JSON
- * Content-Type or a declared Content-Length over the limit before reading any of the body, and
- * prepares to read it; every other request is answered by answer_now once received. */
+ * read), then for a POST to an endpoint, refuses a non-JSON Content-Type, a content coding other
+ * than gzip, deflate or identity (415 with Accept-Encoding) or a declared Content-Length over the
+ * limit before reading any of the body, and prepares to read it; every other request is answered
+ * by answer_now once received. */
 static enum MHD_Result begin(request *req, const char *url, const char *method) {
   ng_http *http = req->http;
   req->route = route_of(url);
@@ -392,6 +402,15 @@ static enum MHD_Result begin(request *req, const char *url, const char *method) 
              "the body must be JSON (Content-Type: application/json), not %s", shown);
     return respond_problem(req, 415, detail, NULL, NULL);
   }
+  ng_body_coding coding;
+  ng_body_coding_init(&coding);
+  MHD_get_connection_values(req->conn, MHD_HEADER_KIND, add_coding, &coding);
+  if (ng_body_coding_result(&coding) == NG_CODING_UNSUPPORTED) {
+    char detail[160];
+    ng_body_coding_detail(&coding, detail, sizeof detail);
+    return respond_problem(req, 415, detail, MHD_HTTP_HEADER_ACCEPT_ENCODING,
+                           NG_BODY_ACCEPT_ENCODING);
+  }
   const char *cl =
       MHD_lookup_connection_value(req->conn, MHD_HEADER_KIND, MHD_HTTP_HEADER_CONTENT_LENGTH);
   if (cl) {
@@ -404,34 +423,19 @@ static enum MHD_Result begin(request *req, const char *url, const char *method) 
       return respond_problem(req, 413, detail, NULL, NULL);
     }
   }
+  if (!ng_body_init(&req->body, ng_body_coding_result(&coding), http->cfg.max_body_bytes))
+    return MHD_NO;
   req->state = ST_READING;
   return MHD_YES;
 }
 
-/* Appends one chunk of body; beyond the limit the chunk is dropped and the request marked too
- * big. Returns false when the connection should be dropped (out of memory, or a body far past the
- * limit). */
+/* Takes one chunk of body. Returns false when the connection should be dropped: out of memory,
+ * or a refused body that goes on far past the limit. */
 static bool append_body(request *req, const char *data, size_t n) {
-  size_t limit = req->http->cfg.max_body_bytes;
-  if (req->too_big || n > limit - req->len) {
-    req->too_big = true;
-    req->discarded += n;
-    return req->discarded / DISCARD_FACTOR <= limit;
-  }
-  if (req->len + n + 1 > req->cap) {
-    size_t want = req->cap ? req->cap : 4096;
-    while (want < req->len + n + 1)
-      want = want > limit ? limit + 1 : want * 2;
-    char *b = realloc(req->body, want);
-    if (!b)
-      return false;
-    req->body = b;
-    req->cap = want;
-  }
-  memcpy(req->body + req->len, data, n);
-  req->len += n;
-  req->body[req->len] = '\0';
-  return true;
+  ng_body_status st = ng_body_append(&req->body, data, n);
+  if (st == NG_BODY_NO_MEMORY)
+    return false;
+  return st == NG_BODY_OK || req->body.received / DISCARD_FACTOR <= req->http->cfg.max_body_bytes;
 }
 
 static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const char *url,
@@ -464,11 +468,16 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const 
       *upload_data_size = 0;
       return ok ? MHD_YES : MHD_NO;
     }
-    if (req->too_big) {
-      char detail[160];
-      snprintf(detail, sizeof detail, "the body exceeds the limit of %zu bytes",
-               http->cfg.max_body_bytes);
-      return respond_problem(req, 413, detail, NULL, NULL);
+    switch (ng_body_finish(&req->body)) {
+    case NG_BODY_OK:
+      break;
+    case NG_BODY_TOO_LARGE:
+      return respond_problem(req, 413, req->body.detail, NULL, NULL);
+    case NG_BODY_CORRUPT:
+      return respond_problem(req, 400, req->body.detail, NULL, NULL);
+    case NG_BODY_NO_MEMORY:
+    default:
+      return MHD_NO;
     }
     /* Suspend before handing over, so the worker's resume always finds a suspended
      * connection. */
@@ -520,7 +529,7 @@ static void on_completed(void *cls, struct MHD_Connection *conn, void **con_cls,
   if (toe != MHD_REQUEST_TERMINATED_COMPLETED_OK && ng_log_enabled(NG_LOG_DEBUG))
     ng_log_event(NG_LOG_DEBUG, "request_aborted",
                  json_pack("{s:s, s:i}", "id", req->id, "reason", (int)toe));
-  free(req->body);
+  ng_body_free(&req->body);
   free(req->result);
   free(req);
   *con_cls = NULL;
