@@ -14,7 +14,7 @@ void ng_server_config_init(ng_server_config *cfg) {
   snprintf(cfg->bind, sizeof cfg->bind, "%s", "0.0.0.0");
   cfg->workers = 2;
   cfg->queue = 64;
-  cfg->max_body_bytes = (size_t)1 << 20;
+  cfg->max_body_bytes = (size_t)8 << 20;
   cfg->connection_timeout_s = 30;
   cfg->connection_limit = 1024;
   cfg->shutdown_grace_s = 30.0;
@@ -49,7 +49,7 @@ static const opt_spec specs[] = {
     {"--queue", "NASHGRID_QUEUE", OPT_UINT, 0, 65536,
      "solves waiting for a worker before 503 (64)"},
     {"--max-body", "NASHGRID_MAX_BODY", OPT_SIZE, 1, (unsigned long long)1 << 32,
-     "largest request body in bytes (1048576)"},
+     "largest request body in bytes, as sent and once decompressed (8388608)"},
     {"--matrix-limit", "NASHGRID_MATRIX_LIMIT", OPT_SIZE, 1, SIZE_MAX,
      "largest payoff matrix in bytes (268435456)"},
     {"--default-time-limit", "NASHGRID_DEFAULT_TIME_LIMIT", OPT_SECONDS, 0, 0,

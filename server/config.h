@@ -16,7 +16,7 @@ typedef struct ng_server_config {
   char bind[64];                 /* IPv4 or IPv6 literal */
   unsigned workers;              /* solver threads */
   unsigned queue;                /* solves waiting for a worker before 503 */
-  size_t max_body_bytes;         /* larger request bodies answer 413 */
+  size_t max_body_bytes;         /* larger bodies, as sent or decompressed, answer 413 */
   unsigned connection_timeout_s; /* idle connections are closed after this */
   unsigned connection_limit;     /* simultaneous connections */
   double shutdown_grace_s;       /* how long SIGTERM waits for in-flight requests */
@@ -29,7 +29,7 @@ typedef struct ng_server_config {
   char tls_key[NG_CONFIG_PATH_MAX];    /* PEM private key file; given together with tls_cert */
 } ng_server_config;
 
-/* Defaults: port 8080 on 0.0.0.0, 2 workers, queue 64, 1 MiB bodies, 30 s connection timeout,
+/* Defaults: port 8080 on 0.0.0.0, 2 workers, queue 64, 8 MiB bodies, 30 s connection timeout,
  * 1024 connections, 30 s shutdown grace, log level info, ng_api_config_init() limits, no token,
  * no TLS, /metrics protected when a token is set. */
 void ng_server_config_init(ng_server_config *cfg);
