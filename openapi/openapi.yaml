@@ -38,6 +38,13 @@ info:
       over the server's matrix limit for matrix-lp (/solver/method, naming compact-lp).
     - With a token configured (see bearerAuth), unknown routes also answer 401, so they reveal
       nothing without it.
+    - Request bodies may be compressed (RFC 9110 §8.4): `Content-Encoding: gzip` (or `x-gzip`) or
+      `deflate` (the zlib format, RFC 1950, not a raw deflate stream); `identity` or no header
+      means the body is sent as it is. The body is decompressed as it streams in and the limit
+      (`--max-body`, 8 MiB by default) holds for the bytes sent and for the decompressed bytes:
+      once the decompressed size passes it, decoding stops and the answer is 413. A corrupt or
+      truncated stream answers 400; any other coding, or more than one, 415 with
+      `Accept-Encoding: gzip, deflate`. Answers are never compressed.
   license:
     name: MIT
     identifier: MIT
@@ -60,6 +67,8 @@ paths:
       tags: [games]
       operationId: solve
       summary: Solve the security game on a network.
+      parameters:
+        - $ref: '#/components/parameters/ContentEncoding'
       requestBody:
         required: true
         content:
@@ -91,6 +100,8 @@ paths:
       tags: [games]
       operationId: solveMatrixGame
       summary: Solve a two-player zero-sum matrix game (the row player maximises).
+      parameters:
+        - $ref: '#/components/parameters/ContentEncoding'
       requestBody:
         required: true
         content:
@@ -119,6 +130,8 @@ paths:
       tags: [models]
       operationId: assembleModel
       summary: Linearise and assemble a component network into its descriptor model.
+      parameters:
+        - $ref: '#/components/parameters/ContentEncoding'
       requestBody:
         required: true
         content:
@@ -143,6 +156,8 @@ paths:
       tags: [models]
       operationId: simulate
       summary: Time series of the cost deviation under an attack held over [start_s, end_s] (no detection).
+      parameters:
+        - $ref: '#/components/parameters/ContentEncoding'
       requestBody:
         required: true
         content:
@@ -168,6 +183,8 @@ paths:
       tags: [games]
       operationId: sweep
       summary: Solve one base request for each value of one varied field (paper Fig. 3).
+      parameters:
+        - $ref: '#/components/parameters/ContentEncoding'
       requestBody:
         required: true
         content:
@@ -284,6 +301,15 @@ paths:
               schema: { $ref: '#/components/schemas/Version' }
         '401': { $ref: '#/components/responses/Unauthorized' }
 components:
+  parameters:
+    ContentEncoding:
+      name: Content-Encoding
+      in: header
+      required: false
+      description: The coding of the request body (names in any case), decompressed as it streams in; the body limit holds for the decompressed size too.
+      schema:
+        type: string
+        enum: [gzip, x-gzip, deflate, identity]
   headers:
     X-Request-Id:
       description: The request id the client sent (when it is at most 64 characters of [A-Za-z0-9._-]) or one the service generated.
@@ -303,17 +329,21 @@ components:
         application/problem+json:
           schema: { $ref: '#/components/schemas/Problem' }
     BadRequest:
-      description: Malformed JSON, a member of the wrong type, an unknown member, a duplicate key.
+      description: Malformed JSON, a member of the wrong type, an unknown member, a duplicate key; or a compressed body (Content-Encoding gzip or deflate) that is corrupt or truncated.
       content:
         application/problem+json:
           schema: { $ref: '#/components/schemas/Problem' }
     TooLarge:
-      description: The body exceeds the configured limit.
+      description: The body exceeds the configured limit (--max-body, 8 MiB by default), as sent or, for a compressed body, once decompressed.
       content:
         application/problem+json:
           schema: { $ref: '#/components/schemas/Problem' }
     UnsupportedMediaType:
-      description: A Content-Type that is not JSON (application/json, text/plain, form-urlencoded or any +json are taken).
+      description: A Content-Type that is not JSON (application/json, text/plain, form-urlencoded or any +json are taken), or a Content-Encoding other than gzip, deflate or identity, or more than one coding.
+      headers:
+        Accept-Encoding:
+          description: 'The content codings the server accepts (RFC 9110 §15.5.16): `gzip, deflate`; sent when the coding was refused.'
+          schema: { type: string }
       content:
         application/problem+json:
           schema: { $ref: '#/components/schemas/Problem' }
