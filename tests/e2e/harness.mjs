@@ -155,17 +155,20 @@ export function sanitizerReport(logs) {
 }
 
 // One request with node:http or node:https (for what fetch cannot do: a private CA, a body
-// written by the test). opts: {headers, body (string or Buffer), ca (PEM), timeoutMs}. Resolves
-// to {status, headers: {get(name)}, body (parsed JSON or null), text}, checked against the
-// OpenAPI document like post() and get().
+// written by the test, a chosen connection). opts: {headers, body (string or Buffer, or an array
+// of them written one by one, chunked), ca (PEM), agent (a keep-alive http.Agent; default none: a
+// connection of its own), timeoutMs}. Resolves to {status, headers: {get(name)}, body (parsed JSON
+// or null), text, localPort (the client side of the connection)}, checked against the OpenAPI
+// document like post() and get().
 export function request(base, method, path, opts = {}) {
   const url = new URL(path, base);
   const lib = url.protocol === 'https:' ? https : http;
   return new Promise((resolve, reject) => {
     const req = lib.request(
       url,
-      { method, headers: opts.headers || {}, ca: opts.ca, agent: false },
+      { method, headers: opts.headers || {}, ca: opts.ca, agent: opts.agent ?? false },
       (res) => {
+        const localPort = res.socket.localPort;
         const chunks = [];
         res.on('data', (c) => chunks.push(c));
         res.on('error', reject);
@@ -184,13 +187,18 @@ export function request(base, method, path, opts = {}) {
             reject(e);
             return;
           }
-          resolve({ status: res.statusCode, headers, body: json, text });
+          resolve({ status: res.statusCode, headers, body: json, text, localPort });
         });
       },
     );
     req.on('error', reject);
     if (opts.timeoutMs) req.setTimeout(opts.timeoutMs, () => req.destroy(new Error('timeout')));
-    req.end(opts.body);
+    if (Array.isArray(opts.body)) {
+      for (const part of opts.body) req.write(part);
+      req.end();
+    } else {
+      req.end(opts.body);
+    }
   });
 }
 
