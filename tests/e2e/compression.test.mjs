@@ -156,17 +156,17 @@ function peakRss(pid) {
 }
 
 test('a decompression bomb is not inflated past the limit: memory stays bounded', async () => {
-  // 256 MiB of spaces gzip to about 250 KB, under the 1 MiB limit as sent: if the daemon
-  // inflated or kept it all, its peak memory would grow by 256 MiB.
-  const gz = gzipSync(Buffer.alloc(256 * MIB, ' '), { level: 9 });
-  assert.ok(gz.length < MIB, `${gz.length} bytes compressed`);
+  // 64 MiB of spaces gzip to about 64 KB, under the 1 MiB limit as sent: if the daemon
+  // inflated or kept it all, its peak memory would grow by 64 MiB.
+  const gz = gzipSync(Buffer.alloc(64 * MIB, ' '), { level: 9 });
+  assert.ok(gz.length < 128 * 1024, `${gz.length} bytes compressed`);
   const peak0 = peakRss(small.child.pid);
   const t0 = Date.now();
   const r = await send(small, gz, 'gzip');
   const ms = Date.now() - t0;
   assertProblem(r, 413, /decompresses to more than the limit of 1048576 bytes/);
   const grown = peakRss(small.child.pid) - peak0;
-  assert.ok(grown < 64 * MIB, `peak memory grew by ${grown} bytes`);
+  assert.ok(grown < 32 * MIB, `peak memory grew by ${grown} bytes`);
   assert.ok(ms < 5000, `answered in ${ms} ms`);
   assert.equal((await send(small, CITY, null)).status, 200);
 });
