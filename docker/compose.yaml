@@ -12,7 +12,7 @@ services:
     environment:
       NASHGRID_WORKERS: "2"
       NASHGRID_QUEUE: "64"
-      NASHGRID_MAX_BODY: "1048576"
+      NASHGRID_MAX_BODY: "8388608"
       NASHGRID_DEFAULT_TIME_LIMIT: "10"
       # Below the drain bound, so a solve started just before SIGTERM still finishes.
       NASHGRID_MAX_TIME_LIMIT: "25"
