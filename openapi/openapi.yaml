@@ -10,7 +10,9 @@ info:
     filters (an attack on a state of subsystem i is detected after T / m_i seconds).
 
     A request gives a network (a descriptor model `E x' = A x + b v`, a component network that the
-    service linearises and assembles, or the name of an embedded example) and the game parameters.
+    service linearises and assembles, the name of an embedded example, or standard network files
+    to import: MATPOWER, PSS/E dynamics, Matgas, EPANET and an InfrastructureModels linking
+    document) and the game parameters.
     The answer holds both players' mixed strategies, the value (expected cost deviation) and a
     certificate: `lower` is the attacker mixture's payoff against the defender's best response,
     `upper` the defender mixture's payoff against the attacker's best response, both computed by
@@ -27,15 +29,18 @@ info:
       so equal requests give equal answers (apart from `solver.elapsed_ms`).
     - Errors are `application/problem+json` (RFC 9457) with an `errors` list of JSON pointers
       (RFC 6901) into the request. Their `type` is `tag:nashgrid,2026:problem/<slug>`, the slug
-      one of malformed-request, bad-request (400); unauthorized (401); not-found (404);
-      method-not-allowed (405); payload-too-large (413); unsupported-media-type (415);
-      invalid-request, singular-model, limit-exceeded, unsupported (422); internal-error,
+      one of malformed-request, bad-request (400); unauthorized (401); not-found (404, and 422
+      for a name that one imported file gives and the other file lacks); method-not-allowed
+      (405); payload-too-large (413); unsupported-media-type (415); invalid-request,
+      singular-model, limit-exceeded, unsupported (422); internal-error,
       numerical-failure (500); overloaded (503); deadline-exceeded (504).
     - Limits, each a 422 limit-exceeded naming the field and the remedy: models of at most 512
       states; a window that needs more than 1e7 time steps for the damage integrals
       (/game/window_s); so many allocation levels (connections / allocation_quantum) that one exact
       defender best response would take over 5e8 operations (/game/connections); a payoff matrix
       over the server's matrix limit for matrix-lp (/solver/method, naming compact-lp).
+    - An error in an imported file points at that file's text (`/power/text`) and carries the
+      file's 1-based `line` as a member of its errors[] entry (and in its message).
     - With a token configured (see bearerAuth), unknown routes also answer 401, so they reveal
       nothing without it.
   license:
@@ -51,7 +56,7 @@ tags:
   - name: games
     description: Solving security games and matrix games.
   - name: models
-    description: Assembling and simulating networks.
+    description: Importing, assembling and simulating networks.
   - name: operations
     description: Health, readiness, metrics and metadata.
 paths:
@@ -131,6 +136,61 @@ paths:
           content:
             application/json:
               schema: { $ref: '#/components/schemas/AssembleResponse' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '413': { $ref: '#/components/responses/TooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
+        '422': { $ref: '#/components/responses/Unprocessable' }
+        '500': { $ref: '#/components/responses/Internal' }
+        '503': { $ref: '#/components/responses/Overloaded' }
+  /v1/models/import:
+    post:
+      tags: [models]
+      operationId: importModel
+      summary: Translate standard network files into a component network and describe its model.
+      description: |
+        Reads each file given (MATPOWER for power, optionally PSS/E dynamics for its machines,
+        Matgas for gas, EPANET for water), translates them into one component network (the
+        `components` of a network, docs/modelling.md), applies the interdependencies of the
+        linking document and groups each infrastructure into the defender's subsystems. The
+        answer lists every quantity the translation derived or defaulted with its rule, the
+        readers' warnings, the file record each component came from, the operating point of each
+        imported infrastructure and the model's summary. A network over the 512-state limit still
+        imports (`model.solvable` false). The same object, posted as `{"network": {"import":
+        {...}}}`, is a network for /v1/solve, /v1/simulate, /v1/sweeps and /v1/models/assemble.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/ImportRequest' }
+            examples:
+              two-bus:
+                summary: A two-bus MATPOWER case (one generator, one load of 50 MW).
+                value:
+                  power:
+                    format: matpower
+                    text: |
+                      function mpc = two
+                      mpc.version = '2';
+                      mpc.baseMVA = 100;
+                      mpc.bus = [
+                        1 3 0 0 0 0 1 1 0 230 1 1.1 0.9;
+                        2 1 50 10 0 0 1 1 0 230 1 1.1 0.9;
+                      ];
+                      mpc.gen = [
+                        1 50 0 100 -100 1 100 1 100 0;
+                      ];
+                      mpc.branch = [
+                        1 2 0 0.1 0 100 100 100 0 0 1 -360 360;
+                      ];
+                  subsystems: { power: { by: one } }
+      responses:
+        '200':
+          description: The translated network, its provenance, operating point and model summary.
+          headers: { X-Request-Id: { $ref: '#/components/headers/X-Request-Id' } }
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/ImportResponse' }
         '400': { $ref: '#/components/responses/BadRequest' }
         '401': { $ref: '#/components/responses/Unauthorized' }
         '413': { $ref: '#/components/responses/TooLarge' }
@@ -363,11 +423,15 @@ components:
             properties:
               pointer: { type: string, description: 'JSON pointer (RFC 6901) into the request; empty for the whole body.' }
               message: { type: string }
+              line:
+                type: integer
+                minimum: 1
+                description: 'The 1-based line of the file text the pointer names (`/power/text`, `/network/import/gas/text`, ...), when the error is in an imported file.'
     Infrastructure:
       type: string
       enum: [power, gas, water]
     Network:
-      description: Exactly one of a descriptor model, a component network or an embedded example.
+      description: Exactly one of a descriptor model, a component network, an embedded example or standard files to import (the request of /v1/models/import; its errors point under `/network/import`).
       oneOf:
         - type: object
           required: [descriptor]
@@ -384,6 +448,11 @@ components:
           additionalProperties: false
           properties:
             example: { type: string, examples: [city] }
+        - type: object
+          required: [import]
+          additionalProperties: false
+          properties:
+            import: { $ref: '#/components/schemas/ImportRequest' }
     Descriptor:
       type: object
       description: |
@@ -846,6 +915,334 @@ components:
         model: { $ref: '#/components/schemas/ModelSummary' }
         nominal_cost: { type: number, exclusiveMinimum: 0 }
         diagnostics: { type: object }
+    ImportFile:
+      type: object
+      description: One network file, its whole text as a JSON string (build it with `jq --rawfile`).
+      required: [format, text]
+      additionalProperties: false
+      properties:
+        format: { type: string, description: The file's format; each member of the request takes one. }
+        text: { type: string, description: 'The file as it is on disk. An error in it is a 422 at `<file>/text` whose errors[] entry carries its `line`.' }
+    ImportRequest:
+      type: object
+      description: |
+        Standard network files and how to translate them. At least one of power, gas and water;
+        dynamics only with power. Each file is read whole (its errors carry their line), then
+        translated into the component network (docs/modelling.md §2 states every rule with its
+        units); the linking document joins the networks; subsystems group each infrastructure.
+      additionalProperties: false
+      anyOf:
+        - required: [power]
+        - required: [gas]
+        - required: [water]
+      dependentRequired:
+        dynamics: [power]
+      properties:
+        power:
+          description: 'A MATPOWER case (caseformat version 2): mpc.baseMVA, mpc.bus, mpc.gen, mpc.branch and, when present, mpc.gencost (cost weights at the dispatch point) and mpc.bus_name; other fields are warned about and ignored. Buses of type 4 and generators and branches out of service are left out.'
+          allOf:
+            - $ref: '#/components/schemas/ImportFile'
+            - properties: { format: { const: matpower } }
+        dynamics:
+          description: 'A PSS/E dynamics data file (.dyr): the GENCLS, GENROU and GENSAL records give H, D and X''d of the generator at their bus (machine id "1" for the first mpc.gen row at that bus, "2" for the second, ...); other records are warned about and skipped; generators without a record take the defaults.'
+          allOf:
+            - $ref: '#/components/schemas/ImportFile'
+            - properties: { format: { const: psse-dyr } }
+        gas:
+          description: 'A GasModels Matgas case (mgc.junction, mgc.pipe, mgc.compressor, mgc.receipt, mgc.delivery, mgc.storage, ...).'
+          allOf:
+            - $ref: '#/components/schemas/ImportFile'
+            - properties: { format: { const: matgas } }
+        water:
+          description: 'An EPANET 2.2 input file (.inp), in any of its unit systems; the demands and reservoir heads of the first hydraulic period are used.'
+          allOf:
+            - $ref: '#/components/schemas/ImportFile'
+            - properties: { format: { const: epanet } }
+        links: { $ref: '#/components/schemas/LinkingDocument' }
+        subsystems:
+          type: object
+          description: 'How each infrastructure''s states are grouped into subsystems (the defender allocates connections per subsystem).'
+          additionalProperties: false
+          properties:
+            power:
+              type: object
+              description: 'By MATPOWER bus area (`power-area-<n>`, the default), loss zone (`power-zone-<n>`), `parts` parts of the bus graph with the fewest lines cut (METIS with a fixed seed, `power-part-<k>`), or one subsystem `power`.'
+              required: [by]
+              additionalProperties: false
+              properties:
+                by: { type: string, enum: [area, zone, parts, one], default: area }
+                parts: { type: integer, minimum: 1, maximum: 10000, description: 'Required with by parts; at most the number of buses.' }
+              if: { properties: { by: { const: parts } } }
+              then: { required: [parts], properties: { parts: { type: integer } } }
+            gas: { $ref: '#/components/schemas/ImportPartition' }
+            water: { $ref: '#/components/schemas/ImportPartition' }
+        defaults:
+          type: object
+          description: 'Values the translation uses where the files give none; each use is listed in the answer''s `derived` with its rule.'
+          additionalProperties: false
+          properties:
+            frequency_hz: { type: number, minimum: 1, maximum: 1000, default: 60, description: 'System frequency, Hz (omega_s = 2 pi f in M = 2 H / omega_s).' }
+            inertia_h_s: { type: number, exclusiveMinimum: 0, maximum: 1000, default: 5, description: 'Inertia constant H of a machine without dynamics data, s on its MBASE.' }
+            damping_pu: { type: number, minimum: 0, maximum: 1000, default: 2, description: 'Damping D of a machine without dynamics data, pu on its MBASE.' }
+            transient_reactance_pu: { type: number, exclusiveMinimum: 0, maximum: 1000, default: 0.3, description: 'Transient reactance X''d of a machine without one, pu on its MBASE.' }
+            pump_efficiency: { type: number, exclusiveMinimum: 0, maximum: 1, default: 0.75, description: 'Wire-to-water efficiency of a pump without one.' }
+    ImportPartition:
+      type: object
+      description: 'One subsystem named after the infrastructure (the default) or `parts` parts of its node graph with the fewest pipes and compressors cut (METIS with a fixed seed, `<infrastructure>-part-<k>`).'
+      required: [by]
+      additionalProperties: false
+      properties:
+        by: { type: string, enum: [parts, one], default: one }
+        parts: { type: integer, minimum: 1, maximum: 10000, description: 'Required with by parts; at most the number of nodes.' }
+      if: { properties: { by: { const: parts } } }
+      then: { required: [parts], properties: { parts: { type: integer } } }
+    LinkingDocument:
+      type: object
+      description: |
+        The InfrastructureModels linking document, as GasPowerModels and PowerWaterModels read
+        it: the interdependencies under `it.dep` and nashgrid's own entries under `it.nashgrid`.
+        Members beside `it` (other tools' weights and settings, such as `pm_load_priority`) are
+        ignored. Each table is an object of named links (at most 100000; names of at most 39
+        bytes), and a link's errors point at `/links/it/<table path>/<name>/...`. A link to an id
+        that its file lacks is a 422 at the id (`.../gen/id`); a link whose file is not in the
+        request is a 422 at the link.
+      properties:
+        it:
+          type: object
+          additionalProperties: false
+          properties:
+            dep:
+              type: object
+              description: The interdependency tables of GasPowerModels (delivery_gen) and PowerWaterModels (pump_load).
+              additionalProperties: false
+              properties:
+                delivery_gen:
+                  type: object
+                  description: 'A gas delivery (mgc.delivery id) fuels a generator (mpc.gen row): its withdrawal at the operating point, shared among the generators it fuels by their heat-rate energy, follows the junction pressure, and the generator''s mechanical power follows its fuel.'
+                  maxProperties: 100000
+                  propertyNames: { maxLength: 39 }
+                  additionalProperties:
+                    type: object
+                    required: [delivery, gen, heat_rate_curve_coefficients]
+                    additionalProperties: false
+                    properties:
+                      delivery: { $ref: '#/components/schemas/LinkRef' }
+                      gen: { $ref: '#/components/schemas/LinkRef' }
+                      heat_rate_curve_coefficients:
+                        type: array
+                        minItems: 3
+                        maxItems: 3
+                        items: { type: number }
+                        description: 'The heat-rate curve E(P) = a P^2 + b P + c as [a, b, c]: fuel energy rate in J/s at P in MW. E and dE/dP must be positive at the generator''s PG.'
+                      status: { $ref: '#/components/schemas/LinkStatus' }
+                pump_load:
+                  type: object
+                  description: 'A water pump (EPANET pump id) is an electric load (PowerModels load id: the k-th bus of mpc.bus with PD or QD non-zero, in file order).'
+                  maxProperties: 100000
+                  propertyNames: { maxLength: 39 }
+                  additionalProperties:
+                    type: object
+                    required: [pump, load]
+                    additionalProperties: false
+                    properties:
+                      pump: { $ref: '#/components/schemas/LinkRef' }
+                      load: { $ref: '#/components/schemas/LinkRef' }
+                      status: { $ref: '#/components/schemas/LinkStatus' }
+            nashgrid:
+              type: object
+              description: nashgrid's own links, in the same document, for couplings the InfrastructureModels tables do not hold.
+              additionalProperties: false
+              properties:
+                synthetic: { type: boolean, default: false, description: 'The links are made up, not data of the systems; the answer then warns so.' }
+                description: { type: string, description: Free text (where the links come from). }
+                gen_cooling:
+                  type: object
+                  description: 'A generator (mpc.gen row) draws cooling water at a water node (EPANET junction or tank), through an orifice (dq/dh = w0 / (2 (h0 - z))), and its output follows the water it gets (PG / w0).'
+                  maxProperties: 100000
+                  propertyNames: { maxLength: 39 }
+                  additionalProperties:
+                    type: object
+                    required: [gen, node, withdrawal_m3s]
+                    additionalProperties: false
+                    properties:
+                      gen: { $ref: '#/components/schemas/LinkRef' }
+                      node: { $ref: '#/components/schemas/LinkRef' }
+                      withdrawal_m3s: { type: number, exclusiveMinimum: 0, maximum: 1.0e+6, description: 'Cooling water drawn at the operating point, m^3/s; the node must have a positive pressure head there.' }
+                      status: { $ref: '#/components/schemas/LinkStatus' }
+                treatment_plant:
+                  type: object
+                  description: 'A treatment plant at a water node (EPANET junction or tank) is an electric load at a bus (mpc.bus id): an orifice draw at the node and a load in proportion to the water treated (power_mw / withdrawal_m3s).'
+                  maxProperties: 100000
+                  propertyNames: { maxLength: 39 }
+                  additionalProperties:
+                    type: object
+                    required: [node, bus, withdrawal_m3s, power_mw]
+                    additionalProperties: false
+                    properties:
+                      node: { $ref: '#/components/schemas/LinkRef' }
+                      bus: { $ref: '#/components/schemas/LinkRef' }
+                      withdrawal_m3s: { type: number, exclusiveMinimum: 0, maximum: 1.0e+6, description: 'Water treated at the operating point, m^3/s.' }
+                      power_mw: { type: number, minimum: 0, maximum: 1.0e+6, description: 'Its electric load at the operating point, MW.' }
+                      status: { $ref: '#/components/schemas/LinkStatus' }
+                compressor_bus:
+                  type: object
+                  description: 'An electrically driven gas compressor (mgc.compressor id) is a load at a bus (mpc.bus id).'
+                  maxProperties: 100000
+                  propertyNames: { maxLength: 39 }
+                  additionalProperties:
+                    type: object
+                    required: [compressor, bus]
+                    additionalProperties: false
+                    properties:
+                      compressor: { $ref: '#/components/schemas/LinkRef' }
+                      bus: { $ref: '#/components/schemas/LinkRef' }
+                      efficiency: { type: number, exclusiveMinimum: 0, maximum: 1, description: 'Drive efficiency; the translation''s default when absent.' }
+                      status: { $ref: '#/components/schemas/LinkStatus' }
+    LinkRef:
+      type: object
+      description: 'A component of one file by its own id ({"id": "3"}): an mpc.gen row (1-based), an mpc.bus BUS_I, a PowerModels load number, an mgc table id, an EPANET id. A string of 1 to 39 bytes or an integer.'
+      required: [id]
+      additionalProperties: false
+      properties:
+        id:
+          oneOf:
+            - { type: string, minLength: 1, maxLength: 39 }
+            - { type: integer }
+    LinkStatus:
+      type: integer
+      enum: [0, 1]
+      default: 1
+      description: 1 in service; 0 listed but out of service (the link is not applied).
+    ImportResponse:
+      type: object
+      required: [components, derived, warnings, sources, operating_point, model]
+      properties:
+        components: { $ref: '#/components/schemas/Components' }
+        derived:
+          type: array
+          description: Every component field the translation derived or defaulted, in the order it was made.
+          items:
+            type: object
+            required: [path, value, rule]
+            properties:
+              path: { type: string, description: 'JSON pointer into `components` of the field ("/power/generators/0/inertia", "/nominal_cost").', examples: [/power/generators/0/inertia] }
+              value: { type: number, description: 'The value, in the unit the rule ends with.' }
+              rule: { type: string, description: 'How it was derived, with the inputs, their units and the unit of the value.' }
+        warnings:
+          type: array
+          description: 'What the readers and translators passed over or assumed: at most 1000 in all, the last then saying that further ones were dropped.'
+          items:
+            type: object
+            required: [source, line, message]
+            properties:
+              source: { type: string, enum: [power, dynamics, gas, water, links], description: The request member the warning is about. }
+              line: { type: [integer, 'null'], minimum: 1, description: 'The 1-based line of that file; null for the file as a whole.' }
+              message: { type: string }
+        sources:
+          type: array
+          description: 'Where each component came from: one entry per (component, record); a bus with a load also appears as its PowerModels load number, a generator with dynamics data also as its machine record.'
+          items:
+            type: object
+            required: [component, file, table, id, line]
+            properties:
+              component: { type: string, description: 'JSON pointer into `components` ("/power/buses/0").' }
+              file: { type: string, enum: [power, dynamics, gas, water, links] }
+              table: { type: string, description: 'The file''s table or record type ("bus", "gen", "branch", "load", "GENROU", "junction", "JUNCTIONS", "treatment_plant").' }
+              id: { type: string, description: 'The record''s id in its file (BUS_I, the mpc.gen row, "<bus> ''<machine id>''" of a dynamics record, the link''s name).' }
+              line: { type: integer, minimum: 0, description: 'The 1-based line of the record; 0 where the record has no line (a link).' }
+        operating_point:
+          type: object
+          description: The operating point each imported infrastructure is linearised at, by the files' own ids; each member only when that infrastructure is imported.
+          properties:
+            power:
+              type: object
+              description: The DC power flow of the case (reference bus at its VA).
+              required: [buses, branches]
+              properties:
+                buses:
+                  type: array
+                  items:
+                    type: object
+                    required: [id, angle_rad]
+                    properties:
+                      id: { type: string, description: BUS_I. }
+                      angle_rad: { type: number, description: 'Voltage angle, rad.' }
+                branches:
+                  type: array
+                  description: The branches in service, in file order.
+                  items:
+                    type: object
+                    required: [from, to, flow_mw]
+                    properties:
+                      from: { type: string, description: F_BUS. }
+                      to: { type: string, description: T_BUS. }
+                      flow_mw: { type: number, description: 'Active power from `from` to `to`, MW.' }
+            gas:
+              type: object
+              description: The steady state of the gas network.
+              required: [junctions, max_residual]
+              properties:
+                junctions:
+                  type: array
+                  items:
+                    type: object
+                    required: [id, pressure_pa]
+                    properties:
+                      id: { type: string, description: The Matgas junction id. }
+                      pressure_pa: { type: number, description: 'Pressure, Pa.' }
+                max_residual: { type: number, minimum: 0, description: 'Largest mass imbalance at a junction, kg/s.' }
+            water:
+              type: object
+              description: The steady state of the water network (EPANET's first hydraulic period).
+              required: [nodes, links, max_residual]
+              properties:
+                nodes:
+                  type: array
+                  items:
+                    type: object
+                    required: [id, head_m]
+                    properties:
+                      id: { type: string, description: The EPANET node id. }
+                      head_m: { type: number, description: 'Hydraulic head, m.' }
+                links:
+                  type: array
+                  items:
+                    type: object
+                    required: [id, flow_m3s]
+                    properties:
+                      id: { type: string, description: The EPANET link id. }
+                      flow_m3s: { type: number, description: 'Flow, m^3/s, positive from the link''s first node to its second.' }
+                max_residual: { type: number, minimum: 0, description: 'Largest flow imbalance at a node, m^3/s.' }
+        model:
+          description: The model the network assembles to, when it has at most max_states states; otherwise how many it has.
+          oneOf:
+            - type: object
+              required: [states, differential, algebraic, spectral_abscissa, stable, attackable, subsystems, max_states, solvable]
+              properties:
+                states: { type: integer, minimum: 1 }
+                differential: { type: integer, minimum: 0 }
+                algebraic: { type: integer, minimum: 0 }
+                spectral_abscissa: { type: [number, 'null'], description: 'Largest real part of the eigenvalues of the reduced model, 1/s; null without differential states.' }
+                stable: { type: boolean }
+                attackable: { type: integer, minimum: 0, description: States an attacker may alter (the differential ones). }
+                subsystems:
+                  type: array
+                  items:
+                    type: object
+                    required: [name, infrastructure]
+                    properties:
+                      name: { type: string }
+                      infrastructure: { $ref: '#/components/schemas/Infrastructure' }
+                max_states: { type: integer, const: 512 }
+                solvable: { type: boolean, const: true }
+            - type: object
+              required: [states, max_states, solvable, reason]
+              properties:
+                states: { type: integer, minimum: 513, description: 'States the network would assemble to (2 per generator, 1 per bus and node).' }
+                max_states: { type: integer, const: 512 }
+                solvable: { type: boolean, const: false }
+                reason: { type: string }
+        diagnostics: { type: object, description: 'As /v1/models/assemble answers it; only with a solvable model.' }
     SimulateRequest:
       type: object
       required: [network, attack, horizon_s]

@@ -45,6 +45,7 @@ test('the harness routes exactly the POST endpoints of the table, by name', () =
     assemble: '/v1/models/assemble',
     simulate: '/v1/simulate',
     sweeps: '/v1/sweeps',
+    import: '/v1/models/import',
   });
 });
 
