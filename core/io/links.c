@@ -66,9 +66,21 @@ static const ng_import_node_value *value_of(const ng_import_node_value *v, size_
   return NULL;
 }
 
-/* Fills base with the link's pointer in the request ("/links/it/dep/delivery_gen/1"). */
+/* Fills buf with the link's pointer in the request ("/links/it/dep/delivery_gen/1"), the name
+ * escaped as RFC 6901 wants ("a/b" as "a~1b"), as the decoder's pointers to the same link are. */
 static void link_ptr(char *buf, size_t size, const ng_link *l) {
-  snprintf(buf, size, "/links/it/%s/%s", table_of(l->kind), l->key);
+  int head = snprintf(buf, size, "/links/it/%s/", table_of(l->kind));
+  if (head < 0 || (size_t)head >= size)
+    return;
+  size_t len = (size_t)head;
+  for (const char *c = l->key; *c && len + 2 < size; c++) {
+    if (*c == '~' || *c == '/') {
+      buf[len++] = '~';
+      buf[len++] = *c == '~' ? '0' : '1';
+    } else
+      buf[len++] = *c;
+  }
+  buf[len] = '\0';
 }
 
 /* The generator of an mpc.gen row id ("54"), or an error at ptr/gen. */
