@@ -343,14 +343,15 @@ bool ng_api_import_decode(ng_problem *p, json_t *obj, const char *ptr, double de
   ip.deadline_s = deadline_s;
   char sp[NG_POINTER_MAX];
   bool ok = ng_dec_object(p, obj, ptr, allowed);
-  if (ok && !json_object_get(obj, "power") && !json_object_get(obj, "gas") &&
-      !json_object_get(obj, "water")) {
-    ng_problem_add(p, 400, ptr, "give at least one network file: \"power\", \"gas\" or \"water\"");
-    ok = false;
-  }
+  /* dynamics without power first: a request of dynamics alone is told what it lacks */
   if (ok && json_object_get(obj, "dynamics") && !json_object_get(obj, "power")) {
     ng_ptr_key(sp, sizeof sp, ptr, "dynamics");
     ng_problem_add(p, 422, sp, "dynamics data need the power file they belong to");
+    ok = false;
+  }
+  if (ok && !json_object_get(obj, "power") && !json_object_get(obj, "gas") &&
+      !json_object_get(obj, "water")) {
+    ng_problem_add(p, 400, ptr, "give at least one network file: \"power\", \"gas\" or \"water\"");
     ok = false;
   }
   ng_ptr_key(sp, sizeof sp, ptr, "subsystems");
