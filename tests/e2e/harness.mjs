@@ -247,6 +247,41 @@ export function derefSchema(doc, schema) {
   return schema;
 }
 
+// Paths of members value carries that schema (a node of the served document doc) does not
+// declare: objects with `properties` (and no additionalProperties schema) must not hold anything
+// else; arrays and oneOf alternatives are followed (the alternative with the fewest undeclared
+// members counts).
+export function undeclared(doc, schema, value, path = '') {
+  schema = derefSchema(doc, schema);
+  if (!schema || value === null || typeof value !== 'object') return [];
+  if (schema.oneOf || schema.anyOf) {
+    const found = (schema.oneOf || schema.anyOf).map((s) => undeclared(doc, s, value, path));
+    return found.reduce((a, b) => (b.length < a.length ? b : a));
+  }
+  if (Array.isArray(value))
+    return schema.items
+      ? value.flatMap((v, i) => undeclared(doc, schema.items, v, `${path}/${i}`))
+      : [];
+  const out = [];
+  for (const [key, v] of Object.entries(value)) {
+    const p = `${path}/${key}`;
+    if (schema.properties && key in schema.properties)
+      out.push(...undeclared(doc, schema.properties[key], v, p));
+    else if (schema.additionalProperties && typeof schema.additionalProperties === 'object')
+      out.push(...undeclared(doc, schema.additionalProperties, v, p));
+    else if (schema.properties) out.push(p);
+  }
+  for (const key of schema.required || []) if (!(key in value)) out.push(`${path}/${key} (required, missing)`);
+  return out;
+}
+
+// The schema of the answer of (path, method) with that status in the served document doc.
+export function schemaOf(doc, path, method, status) {
+  const op = doc.paths[path][method];
+  const r = derefSchema(doc, op.responses[String(status)]);
+  return Object.values(r.content)[0].schema;
+}
+
 // A descriptor network with one unstable state (x1' = x1 + v, power) and one stable one
 // (x2' = -x2 + v, gas): its damages overflow a double for windows beyond about 709 s.
 export const UNSTABLE = Object.freeze({

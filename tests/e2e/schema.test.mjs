@@ -8,7 +8,7 @@ import { readFileSync } from 'node:fs';
 import path from 'node:path';
 
 import {
-  REPO_ROOT as root, ROUTE_OF as routeOf, derefSchema, get, loadCases, post, startDaemon,
+  REPO_ROOT as root, ROUTE_OF as routeOf, get, loadCases, post, schemaOf, startDaemon, undeclared,
 } from './harness.mjs';
 import { checkAnswer, checkRequest } from './schema.mjs';
 
@@ -57,41 +57,6 @@ test('every API case the service accepts (200) conforms to the request schema', 
   }
   assert.ok(checked >= 20, `only ${checked} accepted cases found`);
 });
-
-// Paths of members value carries that schema (a node of the served document doc) does not
-// declare: objects with `properties` (and no additionalProperties schema) must not hold anything
-// else; arrays and oneOf alternatives are followed (the alternative with the fewest undeclared
-// members counts).
-function undeclared(doc, schema, value, path = '') {
-  schema = derefSchema(doc, schema);
-  if (!schema || value === null || typeof value !== 'object') return [];
-  if (schema.oneOf || schema.anyOf) {
-    const found = (schema.oneOf || schema.anyOf).map((s) => undeclared(doc, s, value, path));
-    return found.reduce((a, b) => (b.length < a.length ? b : a));
-  }
-  if (Array.isArray(value))
-    return schema.items
-      ? value.flatMap((v, i) => undeclared(doc, schema.items, v, `${path}/${i}`))
-      : [];
-  const out = [];
-  for (const [key, v] of Object.entries(value)) {
-    const p = `${path}/${key}`;
-    if (schema.properties && key in schema.properties)
-      out.push(...undeclared(doc, schema.properties[key], v, p));
-    else if (schema.additionalProperties && typeof schema.additionalProperties === 'object')
-      out.push(...undeclared(doc, schema.additionalProperties, v, p));
-    else if (schema.properties) out.push(p);
-  }
-  for (const key of schema.required || []) if (!(key in value)) out.push(`${path}/${key} (required, missing)`);
-  return out;
-}
-
-// The schema of the answer of (path, method) with that status in the served document doc.
-function schemaOf(doc, path, method, status) {
-  const op = doc.paths[path][method];
-  const r = derefSchema(doc, op.responses[String(status)]);
-  return Object.values(r.content)[0].schema;
-}
 
 test('every member of every answer is declared in the served OpenAPI schema', async () => {
   const d = await startDaemon(['--workers', '2']);
