@@ -171,6 +171,9 @@ paths:
         imported infrastructure and the model's summary. A network over the 512-state limit still
         imports (`model.solvable` false). The same object, posted as `{"network": {"import":
         {...}}}`, is a network for /v1/solve, /v1/simulate, /v1/sweeps and /v1/models/assemble.
+        Network files are large: the body may be sent compressed (Content-Encoding).
+      parameters:
+        - $ref: '#/components/parameters/ContentEncoding'
       requestBody:
         required: true
         content:
