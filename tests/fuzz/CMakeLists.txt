@@ -36,7 +36,7 @@ foreach(lib ng_base ng_model ng_game ng_solve ng_api)
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
 endforeach()
 
-set(NG_FUZZ_ENDPOINTS solve matrix assemble simulate sweeps examples nfg)
+set(NG_FUZZ_ENDPOINTS solve matrix assemble simulate sweeps examples nfg import)
 add_custom_target(ng_fuzzers)
 foreach(endpoint IN LISTS NG_FUZZ_ENDPOINTS)
   add_executable(fuzz_${endpoint} fuzz_api.c fuzz_common.c)

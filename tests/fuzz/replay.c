@@ -33,7 +33,7 @@ typedef struct input_list {
 } input_list;
 
 static const char *const endpoints[] = {"solve",  "matrix",   "assemble", "simulate",
-                                        "sweeps", "examples", "nfg"};
+                                        "sweeps", "examples", "nfg",      "import"};
 #define N_ENDPOINTS (sizeof endpoints / sizeof endpoints[0])
 
 /* Reads a whole file into a new buffer (*len bytes); NULL when it cannot be read or allocated. */
