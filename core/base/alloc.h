@@ -8,6 +8,10 @@
 /* *out = a * b; false (and *out untouched) when the product overflows size_t. */
 bool ng_size_mul(size_t a, size_t b, size_t *out);
 
+/* *out = a * b * c (a count of elements times their size, say); false (and *out untouched) when
+ * the product overflows size_t. */
+bool ng_size_mul3(size_t a, size_t b, size_t c, size_t *out);
+
 /* *out = a + b; false (and *out untouched) when the sum overflows size_t. */
 bool ng_size_add(size_t a, size_t b, size_t *out);
 
@@ -15,5 +19,9 @@ bool ng_size_add(size_t a, size_t b, size_t *out);
  * allocated instead, so callers need no special case), NULL when count * size overflows or the
  * allocation fails. Free with free(). */
 void *ng_calloc(size_t count, size_t size);
+
+/* ng_calloc for a rows x cols matrix (or any two-factor count) of size-byte elements: NULL when
+ * rows * cols * size overflows or the allocation fails, one element for a zero count. */
+void *ng_calloc2(size_t rows, size_t cols, size_t size);
 
 #endif

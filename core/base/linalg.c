@@ -1,25 +1,8 @@
-/* linalg.c: small dense row-major helpers (products, norms, checked allocation) for the numerics.
- */
+/* linalg.c: small dense row-major helpers (products, norms) for the numerics. */
 #include "base/linalg.h"
 
 #include <math.h>
-#include <stdint.h>
-#include <stdlib.h>
 #include <string.h>
-
-void *ng_linalg_calloc(size_t a, size_t b, size_t c, size_t size) {
-  if (a == 0 || b == 0 || c == 0)
-    return calloc(1, size ? size : 1);
-  if (b > SIZE_MAX / a)
-    return NULL;
-  size_t ab = a * b;
-  if (c > SIZE_MAX / ab)
-    return NULL;
-  size_t count = ab * c;
-  if (size && count > SIZE_MAX / size)
-    return NULL;
-  return calloc(count, size ? size : 1);
-}
 
 void ng_linalg_matmul(size_t m, size_t k, size_t p, const double *A, const double *B, double *C) {
   memset(C, 0, m * p * sizeof *C);

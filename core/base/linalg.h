@@ -5,10 +5,6 @@
 
 #include <stddef.h>
 
-/* calloc of a * b * c elements of size bytes with overflow checks; NULL on overflow or failure.
- * Never returns NULL for a zero count (allocates one element instead). */
-void *ng_linalg_calloc(size_t a, size_t b, size_t c, size_t size);
-
 /* C = A B for row-major A (m x k), B (k x p), C (m x p). C must not alias A or B. */
 void ng_linalg_matmul(size_t m, size_t k, size_t p, const double *A, const double *B, double *C);
 

@@ -7,20 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* a * b into *out; false on size_t overflow. */
-static bool mul_ok(size_t a, size_t b, size_t *out) {
-  if (a != 0 && b > SIZE_MAX / a)
-    return false;
-  *out = a * b;
-  return true;
-}
-
-static bool add_ok(size_t a, size_t b, size_t *out) {
-  if (b > SIZE_MAX - a)
-    return false;
-  *out = a + b;
-  return true;
-}
+#include "base/alloc.h"
 
 /* The number of attack sets (or allocations) of g when it fits in size_t. */
 static bool count_attacks(const ng_game *g, size_t *n) {
@@ -50,14 +37,14 @@ int ng_payoff_matrix_bytes(const ng_game *g, size_t *rows, size_t *cols, size_t 
                         ca.decimal, cc.decimal);
   size_t r = (size_t)ca.u64, c = (size_t)cc.u64, N = g->n_subsystems;
   size_t total = 0, t;
-  bool ok = mul_ok(r, c, &t) && mul_ok(t, sizeof(double), &t) && add_ok(total, t, &total);
-  ok = ok && mul_ok(r, g->K + 2, &t) && mul_ok(t, sizeof(size_t), &t) && add_ok(total, t, &total);
-  ok = ok && mul_ok(c, N, &t) && mul_ok(t, sizeof(long), &t) && add_ok(total, t, &total);
+  bool ok = ng_size_mul3(r, c, sizeof(double), &t) && ng_size_add(total, t, &total);
+  ok = ok && ng_size_mul3(r, g->K + 2, sizeof(size_t), &t) && ng_size_add(total, t, &total);
+  ok = ok && ng_size_mul3(c, N, sizeof(long), &t) && ng_size_add(total, t, &total);
   /* Scratch: the per-target damage rows (separable) or one row's cache (joint). */
   size_t scratch_per_col = g->impact == NG_IMPACT_JOINT
                                ? 2 * (sizeof(double) + sizeof(size_t) + g->K * sizeof(long))
                                : g->n_targets * sizeof(double);
-  ok = ok && mul_ok(c, scratch_per_col, &t) && add_ok(total, t, &total);
+  ok = ok && ng_size_mul(c, scratch_per_col, &t) && ng_size_add(total, t, &total);
   *rows = r;
   *cols = c;
   if (!ok)
@@ -107,8 +94,8 @@ int ng_enumerate_attacks(const ng_game *g, ng_attack_list *a, ng_error *err) {
   size_t rows;
   if (!count_attacks(g, &rows))
     return ng_error_set(err, NG_ETOOBIG, "/solver/method", "too many attack sets to list");
-  size_t K = g->K, n = g->n_targets, cells;
-  if (!mul_ok(rows, K ? K : 1, &cells) || cells > SIZE_MAX / sizeof(size_t))
+  size_t K = g->K, n = g->n_targets, cells, bytes;
+  if (!ng_size_mul(rows, K ? K : 1, &cells) || !ng_size_mul(cells, sizeof(size_t), &bytes))
     return ng_error_set(err, NG_ENOMEM, "/solver/method", "too many attack sets to list");
   a->K = K;
   a->size = malloc(rows * sizeof *a->size);
@@ -162,8 +149,8 @@ int ng_enumerate_allocations(const ng_game *g, ng_alloc_list *l, ng_error *err) 
   size_t cols;
   if (!count_allocations(g, &cols))
     return ng_error_set(err, NG_ETOOBIG, "/solver/method", "too many allocations to list");
-  size_t N = g->n_subsystems, cells;
-  if (!mul_ok(cols, N, &cells) || cells > SIZE_MAX / sizeof(long))
+  size_t N = g->n_subsystems, cells, bytes;
+  if (!ng_size_mul(cols, N, &cells) || !ng_size_mul(cells, sizeof(long), &bytes))
     return ng_error_set(err, NG_ENOMEM, "/solver/method", "too many allocations to list");
   l->n_subsystems = N;
   l->alloc = malloc(cells * sizeof *l->alloc);

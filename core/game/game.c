@@ -8,6 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/alloc.h"
+
 void ng_game_params_init(ng_game_params *p) {
   memset(p, 0, sizeof *p);
   p->max_attacked = 5;
@@ -31,13 +33,6 @@ void ng_game_free(ng_game *g) {
   free(g->damage);
   free(g->equal_damage);
   memset(g, 0, sizeof *g);
-}
-
-/* Allocates count elements of size bytes (at least one), zeroed; NULL on overflow or failure. */
-static void *calloc_checked(size_t count, size_t size) {
-  if (size != 0 && count > SIZE_MAX / size)
-    return NULL;
-  return calloc(count ? count : 1, size ? size : 1);
 }
 
 int ng_game_init(ng_game *g, const ng_model *m, const ng_game_params *p, ng_error *err) {
@@ -92,10 +87,10 @@ int ng_game_init(ng_game *g, const ng_model *m, const ng_game_params *p, ng_erro
   }
   g->n_targets = n_targets;
   g->K = p->max_attacked < n_targets ? p->max_attacked : n_targets;
-  g->target_state = calloc_checked(n_targets, sizeof *g->target_state);
-  g->target_subsystem = calloc_checked(n_targets, sizeof *g->target_subsystem);
-  g->magnitude = calloc_checked(n_targets, sizeof *g->magnitude);
-  g->defended = calloc_checked(N, sizeof *g->defended);
+  g->target_state = ng_calloc(n_targets, sizeof *g->target_state);
+  g->target_subsystem = ng_calloc(n_targets, sizeof *g->target_subsystem);
+  g->magnitude = ng_calloc(n_targets, sizeof *g->magnitude);
+  g->defended = ng_calloc(N, sizeof *g->defended);
   if (!g->target_state || !g->target_subsystem || !g->magnitude || !g->defended) {
     ng_game_free(g);
     return ng_error_set(err, NG_ENOMEM, "", "out of memory for the game's %zu targets", n_targets);
@@ -149,17 +144,17 @@ int ng_game_init(ng_game *g, const ng_model *m, const ng_game_params *p, ng_erro
   }
   /* One table evaluation serves the levels and the equal allocation's tau = T N / B (an extra
    * column: the time grid is shared by all columns). */
-  size_t nt = g->n_levels + 1;
-  if (g->n_levels == SIZE_MAX || n_targets > SIZE_MAX / sizeof(double) / nt) {
+  size_t nt = g->n_levels + 1, bytes;
+  if (g->n_levels == SIZE_MAX || !ng_size_mul3(n_targets, nt, sizeof(double), &bytes)) {
     ng_game_free(g);
     return ng_error_set(err, NG_ENOMEM, "/connections",
                         "the damage table of %zu targets x %zu levels is too large", n_targets,
                         g->n_levels);
   }
-  double *taus = calloc_checked(nt, sizeof *taus);
-  double *all = calloc_checked(n_targets * nt, sizeof *all);
-  g->damage = calloc_checked(n_targets * g->n_levels, sizeof *g->damage);
-  g->equal_damage = calloc_checked(n_targets, sizeof *g->equal_damage);
+  double *taus = ng_calloc(nt, sizeof *taus);
+  double *all = ng_calloc2(n_targets, nt, sizeof *all);
+  g->damage = ng_calloc2(n_targets, g->n_levels, sizeof *g->damage);
+  g->equal_damage = ng_calloc(n_targets, sizeof *g->equal_damage);
   if (!taus || !all || !g->damage || !g->equal_damage) {
     free(taus);
     free(all);
@@ -206,19 +201,15 @@ int ng_game_init_restricted(ng_game *g, const ng_game *parent, const bool *attac
   g->defended = NULL;
   g->n_targets = n;
   g->K = parent->K < n ? parent->K : n;
-  g->target_state = calloc_checked(n, sizeof *g->target_state);
-  g->target_subsystem = calloc_checked(n, sizeof *g->target_subsystem);
-  g->magnitude = calloc_checked(n, sizeof *g->magnitude);
-  g->defended = calloc_checked(N, sizeof *g->defended);
+  g->target_state = ng_calloc(n, sizeof *g->target_state);
+  g->target_subsystem = ng_calloc(n, sizeof *g->target_subsystem);
+  g->magnitude = ng_calloc(n, sizeof *g->magnitude);
+  g->defended = ng_calloc(N, sizeof *g->defended);
   bool table = parent->damage != NULL, equal = parent->equal_damage != NULL;
-  if (table && g->n_levels > SIZE_MAX / sizeof(double) / n) {
-    ng_game_free(g);
-    return ng_error_set(err, NG_ENOMEM, "", "the restricted damage table is too large");
-  }
-  if (table)
-    g->damage = calloc_checked(n * g->n_levels, sizeof *g->damage);
+  if (table) /* n * n_levels fits: the parent's table of more rows exists */
+    g->damage = ng_calloc2(n, g->n_levels, sizeof *g->damage);
   if (equal)
-    g->equal_damage = calloc_checked(n, sizeof *g->equal_damage);
+    g->equal_damage = ng_calloc(n, sizeof *g->equal_damage);
   if (!g->target_state || !g->target_subsystem || !g->magnitude || !g->defended ||
       (table && !g->damage) || (equal && !g->equal_damage)) {
     ng_game_free(g);
@@ -502,11 +493,10 @@ int ng_game_payoff(const ng_game *g, const size_t *set, size_t k, const long *al
     return NG_OK;
   if (!g->model)
     return ng_error_set(err, NG_EINVAL, "", "the joint impact needs the game's model");
-  if (k > SIZE_MAX / sizeof(double) / 2)
-    return ng_error_set(err, NG_ENOMEM, "/set", "attack set too large");
-  size_t *states = malloc(k * sizeof *states);
-  double *mag = malloc(k * sizeof *mag);
-  double *taus = malloc(k * sizeof *taus);
+  /* k <= K <= n_targets: the game's own arrays of n_targets entries bound these sizes */
+  size_t *states = ng_calloc(k, sizeof *states);
+  double *mag = ng_calloc(k, sizeof *mag);
+  double *taus = ng_calloc(k, sizeof *taus);
   int rc = NG_OK;
   if (!states || !mag || !taus) {
     rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for a joint payoff");

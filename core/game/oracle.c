@@ -5,6 +5,8 @@
 #include <stdint.h>
 #include <stdlib.h>
 
+#include "base/alloc.h"
+
 /* The damage-table level of m connections: m = (l + 1) q. Allocations are expected to be valid
  * (q <= m, a multiple of q, l < n_levels); out-of-range values are clamped to the nearest level so
  * that a malformed allocation can never index outside the table. */
@@ -81,11 +83,9 @@ double ng_oracle_defender(const ng_game *g, const double *y, long *alloc) {
   if (!g->damage || L == 0 || N == 0)
     return N == 0 ? 0.0 : NAN;
   size_t E = L - 1, W = E + 1;
-  if (L > SIZE_MAX / sizeof(double) / N || W > SIZE_MAX / N || W > SIZE_MAX / sizeof(double) / 2)
-    return NAN;
-  double *cost = calloc(N * L, sizeof *cost);
-  double *f = malloc(2 * W * sizeof *f);
-  uint32_t *choice = malloc(N * W * sizeof *choice);
+  double *cost = ng_calloc2(N, L, sizeof *cost);
+  double *f = ng_calloc2(2, W, sizeof *f);
+  uint32_t *choice = ng_calloc2(N, W, sizeof *choice);
   if (!cost || !f || !choice || L > UINT32_MAX) {
     free(cost);
     free(f);

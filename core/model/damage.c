@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/alloc.h"
 #include "base/linalg.h"
 #include "model/expm.h"
 
@@ -192,30 +193,30 @@ static int seg_alloc(seg *s, const spec *sp, ng_error *err) {
   memset(s, 0, sizeof *s);
   s->sp = sp;
   size_t nd = sp->nd, nw = sp->nw;
-  s->e = ng_linalg_calloc(nw, 1, 1, sizeof(double));
-  s->g = ng_linalg_calloc(nd, 1, 1, sizeof(double));
-  s->fx = ng_linalg_calloc(nd, 1, 1, sizeof(double));
-  s->yo = ng_linalg_calloc(nw, 1, 1, sizeof(double));
-  s->ypo = ng_linalg_calloc(nw, 1, 1, sizeof(double));
-  s->iyo = ng_linalg_calloc(nw, 1, 1, sizeof(double));
+  s->e = ng_calloc(nw, sizeof(double));
+  s->g = ng_calloc(nd, sizeof(double));
+  s->fx = ng_calloc(nd, sizeof(double));
+  s->yo = ng_calloc(nw, sizeof(double));
+  s->ypo = ng_calloc(nw, sizeof(double));
+  s->iyo = ng_calloc(nw, sizeof(double));
   int ok = s->e && s->g && s->fx && s->yo && s->ypo && s->iyo;
   if (sp->eigen) {
-    s->a = ng_linalg_calloc(nd, 1, 1, sizeof(cplx));
-    s->b = ng_linalg_calloc(nd, 1, 1, sizeof(cplx));
-    s->Wa = ng_linalg_calloc(nw, sp->nm, 1, sizeof(cplx));
-    s->Wb = ng_linalg_calloc(nw, sp->nm, 1, sizeof(cplx));
-    s->Wd = ng_linalg_calloc(nw, sp->nm, 1, sizeof(cplx));
-    s->fac = ng_linalg_calloc(sp->nm, 3, 1, sizeof(cplx));
+    s->a = ng_calloc(nd, sizeof(cplx));
+    s->b = ng_calloc(nd, sizeof(cplx));
+    s->Wa = ng_calloc2(nw, sp->nm, sizeof(cplx));
+    s->Wb = ng_calloc2(nw, sp->nm, sizeof(cplx));
+    s->Wd = ng_calloc2(nw, sp->nm, sizeof(cplx));
+    s->fac = ng_calloc2(sp->nm, 3, sizeof(cplx));
     ok = ok && s->a && s->b && s->Wa && s->Wb && s->Wd && s->fac;
   } else {
     s->N = nd + 1 + nw;
-    s->M = ng_linalg_calloc(s->N, s->N, 1, sizeof(double));
-    s->X = ng_linalg_calloc(s->N, s->N, 1, sizeof(double));
-    s->Xt = ng_linalg_calloc(s->N, s->N, 1, sizeof(double));
-    s->Mh = ng_linalg_calloc(s->N, s->N, 1, sizeof(double));
-    s->Z = ng_linalg_calloc(s->N, 1, 1, sizeof(double));
-    s->Zn = ng_linalg_calloc(s->N, 1, 1, sizeof(double));
-    s->Zt = ng_linalg_calloc(s->N, 1, 1, sizeof(double));
+    s->M = ng_calloc2(s->N, s->N, sizeof(double));
+    s->X = ng_calloc2(s->N, s->N, sizeof(double));
+    s->Xt = ng_calloc2(s->N, s->N, sizeof(double));
+    s->Mh = ng_calloc2(s->N, s->N, sizeof(double));
+    s->Z = ng_calloc(s->N, sizeof(double));
+    s->Zn = ng_calloc(s->N, sizeof(double));
+    s->Zt = ng_calloc(s->N, sizeof(double));
     ok = ok && s->M && s->X && s->Xt && s->Mh && s->Z && s->Zn && s->Zt;
   }
   if (!ok) {
@@ -734,8 +735,8 @@ static void gcache_build(gcache *gc, const spec *sp, double L, const double *q, 
   }
   if (more < 0 || n == 0 || n > GCACHE_MAX_BYTES / per)
     return;
-  gc->t = ng_linalg_calloc(n, 1, 1, sizeof(double));
-  gc->fac = ng_linalg_calloc(n, 3 * sp->nm, 1, sizeof(cplx));
+  gc->t = ng_calloc(n, sizeof(double));
+  gc->fac = ng_calloc2(n, 3 * sp->nm, sizeof(cplx));
   if (!gc->t || !gc->fac) {
     gcache_free(gc);
     return;
@@ -761,7 +762,7 @@ static int run_alloc(run *w, const spec *sp, ng_error *err) {
   size_t nw = sp->nw;
   memset(w, 0, sizeof *w);
   w->csign = sp->csign;
-  double *buf = ng_linalg_calloc(nw ? nw : 1, 8, 1, sizeof(double));
+  double *buf = ng_calloc2(nw ? nw : 1, 8, sizeof(double));
   if (!buf)
     return ng_error_set(err, NG_ENOMEM, "", "out of memory for the damage evaluator");
   w->buf = buf;
@@ -850,9 +851,9 @@ int ng_damage_table_until(const ng_model *m, ng_impact impact, const size_t *sta
     return rc;
   }
   rc = run_alloc(&w, &sp, err);
-  keyed *order = ng_linalg_calloc(n_taus, 1, 1, sizeof(keyed));
-  double *q = ng_linalg_calloc(n_taus, 3, 1, sizeof(double));
-  double *u = ng_linalg_calloc(m->n, 2, 1, sizeof(double));
+  keyed *order = ng_calloc(n_taus, sizeof(keyed));
+  double *q = ng_calloc2(n_taus, 3, sizeof(double));
+  double *u = ng_calloc2(m->n, 2, sizeof(double));
   if (rc == NG_OK && (!order || !q || !u))
     rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for a damage table");
   if (rc == NG_OK) {
@@ -935,9 +936,9 @@ int ng_damage_joint_until(const ng_model *m, const size_t *states, const double 
     return rc;
   }
   rc = run_alloc(&w, &sp, err);
-  double *stop = ng_linalg_calloc(k + 1, 1, 1, sizeof(double));
-  double *u = ng_linalg_calloc(m->n, 1, 1, sizeof(double));
-  double *x = ng_linalg_calloc(m->nd, 2, 1, sizeof(double));
+  double *stop = ng_calloc(k + 1, sizeof(double));
+  double *u = ng_calloc(m->n, sizeof(double));
+  double *x = ng_calloc2(m->nd, 2, sizeof(double));
   if (rc == NG_OK && (!stop || !u || !x))
     rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for a joint damage");
   if (rc == NG_OK) {

@@ -1,18 +1,20 @@
 /* descriptor.c: allocation and copying of the descriptor model. */
 #include "model/descriptor.h"
 
-#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/alloc.h"
+
 int ng_descriptor_alloc(ng_descriptor *d, size_t n, size_t n_subsystems, ng_error *err) {
   memset(d, 0, sizeof *d);
-  if (n == 0 || n > SIZE_MAX / sizeof(double) / n)
+  size_t bytes;
+  if (n == 0 || !ng_size_mul3(n, n, sizeof(double), &bytes))
     return ng_error_set(err, n == 0 ? NG_EINVAL : NG_ENOMEM, "", "a model of %zu states", n);
-  d->states = calloc(n, sizeof *d->states);
-  d->subsystems = calloc(n_subsystems ? n_subsystems : 1, sizeof *d->subsystems);
-  d->E = calloc(n, sizeof *d->E);
-  d->A = calloc(n * n, sizeof *d->A);
+  d->states = ng_calloc(n, sizeof *d->states);
+  d->subsystems = ng_calloc(n_subsystems, sizeof *d->subsystems);
+  d->E = ng_calloc(n, sizeof *d->E);
+  d->A = ng_calloc2(n, n, sizeof *d->A);
   if (!d->states || !d->subsystems || !d->E || !d->A) {
     ng_descriptor_free(d);
     return ng_error_set(err, NG_ENOMEM, "", "out of memory for a model of %zu states", n);

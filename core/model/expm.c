@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/alloc.h"
 #include "base/linalg.h"
 
 /* theta_m of Higham (2005), table 2.3: the largest 1-norm for which the [m/m] Pade approximant
@@ -93,16 +94,17 @@ static void pade_uv(const double *A, size_t n, int m, double *U, double *V, doub
 int ng_expm(const double *A, size_t n, double *out, ng_error *err) {
   if (n == 0)
     return NG_OK;
-  if (n > (size_t)INT32_MAX || n > SIZE_MAX / sizeof(double) / n)
+  size_t bytes;
+  if (n > (size_t)INT32_MAX || !ng_size_mul3(n, n, sizeof(double), &bytes))
     return ng_error_set(err, NG_ENOMEM, "", "a %zu x %zu matrix exponential is too large", n, n);
   size_t nn = n * n;
   for (size_t k = 0; k < nn; k++)
     if (!isfinite(A[k]))
       return ng_error_set(err, NG_EINVAL, "", "matrix entry (%zu, %zu) is not finite", k / n,
                           k % n);
-  double *work = ng_linalg_calloc(9, nn, 1, sizeof(double));
-  lapack_int *ipiv = ng_linalg_calloc(n, 1, 1, sizeof(lapack_int));
-  double *dscale = ng_linalg_calloc(n, 1, 1, sizeof(double));
+  double *work = ng_calloc2(9, nn, sizeof(double));
+  lapack_int *ipiv = ng_calloc(n, sizeof(lapack_int));
+  double *dscale = ng_calloc(n, sizeof(double));
   if (!work || !ipiv || !dscale) {
     free(work);
     free(ipiv);
@@ -188,7 +190,7 @@ int ng_expm_step(const double *F, const double *g, size_t n, double h, double *P
   if (!isfinite(h))
     return ng_error_set(err, NG_EINVAL, "", "the step %g is not finite", h);
   size_t N = n + 1;
-  double *M = ng_linalg_calloc(N, N, 2, sizeof(double));
+  double *M = ng_calloc2(N, N, 2 * sizeof(double));
   if (!M)
     return ng_error_set(err, NG_ENOMEM, "", "out of memory for a %zu-state step", n);
   double *X = M + N * N;

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/alloc.h"
 #include "base/linalg.h"
 
 /* True when the fixed-size name buffer holds a terminated, non-empty string. */
@@ -22,7 +23,8 @@ int ng_descriptor_validate(const ng_descriptor *d, ng_error *err) {
     return ng_error_set(err, NG_EINVAL, "", "the model has no states");
   if (!d->states || !d->E || !d->A || (d->n_subsystems && !d->subsystems))
     return ng_error_set(err, NG_EINVAL, "", "the model's arrays are missing");
-  if (d->n > SIZE_MAX / sizeof(double) / d->n)
+  size_t bytes;
+  if (!ng_size_mul3(d->n, d->n, sizeof(double), &bytes))
     return ng_error_set(err, NG_ENOMEM, "", "a model of %zu states is too large", d->n);
   for (size_t k = 0; k < d->n_subsystems; k++) {
     const ng_subsystem *s = &d->subsystems[k];
@@ -111,19 +113,19 @@ int ng_model_modes_init(ng_model_modes *mm, const ng_model *m, ng_error *err) {
     if (d->states[i].cost_weight != 0.0)
       nw++;
   mm->nw = nw;
-  mm->cost_weight = ng_linalg_calloc(n, 1, 1, sizeof(double));
-  mm->wout = ng_linalg_calloc(nw, 1, 1, sizeof(size_t));
-  mm->csign = ng_linalg_calloc(nw, 1, 1, sizeof(double));
-  mm->Cy = ng_linalg_calloc(nw, nd, 1, sizeof(double));
-  mm->Dy = ng_linalg_calloc(nw, n, 1, sizeof(double));
-  mm->lam = ng_linalg_calloc(nd, 1, 1, sizeof(double complex));
-  mm->wt = ng_linalg_calloc(nd, 1, 1, sizeof(double));
-  mm->col = ng_linalg_calloc(nd, 1, 1, sizeof(size_t));
-  mm->V = ng_linalg_calloc(nd, nd, 1, sizeof(double complex));
-  mm->LU = ng_linalg_calloc(nd, nd, 1, sizeof(double complex));
-  mm->ipiv = ng_linalg_calloc(nd, 1, 1, sizeof(int32_t));
-  mm->W = ng_linalg_calloc(nw, nd, 1, sizeof(double complex));
-  double *work = ng_linalg_calloc(nd, 2 * nd + 2, 1, sizeof(double));
+  mm->cost_weight = ng_calloc(n, sizeof(double));
+  mm->wout = ng_calloc(nw, sizeof(size_t));
+  mm->csign = ng_calloc(nw, sizeof(double));
+  mm->Cy = ng_calloc2(nw, nd, sizeof(double));
+  mm->Dy = ng_calloc2(nw, n, sizeof(double));
+  mm->lam = ng_calloc(nd, sizeof(double complex));
+  mm->wt = ng_calloc(nd, sizeof(double));
+  mm->col = ng_calloc(nd, sizeof(size_t));
+  mm->V = ng_calloc2(nd, nd, sizeof(double complex));
+  mm->LU = ng_calloc2(nd, nd, sizeof(double complex));
+  mm->ipiv = ng_calloc(nd, sizeof(int32_t));
+  mm->W = ng_calloc2(nw, nd, sizeof(double complex));
+  double *work = ng_calloc2(nd, 2 * nd + 2, sizeof(double));
   if (!mm->cost_weight || !mm->wout || !mm->csign || !mm->Cy || !mm->Dy || !mm->lam || !mm->wt ||
       !mm->col || !mm->V || !mm->LU || !mm->ipiv || !mm->W || !work) {
     free(work);
@@ -232,7 +234,7 @@ static int spectral_abscissa(const double *F, size_t nd, double *out, ng_error *
   *out = -INFINITY;
   if (nd == 0)
     return NG_OK;
-  double *work = ng_linalg_calloc(nd, nd + 2, 1, sizeof(double));
+  double *work = ng_calloc2(nd, nd + 2, sizeof(double));
   if (!work)
     return ng_error_set(err, NG_ENOMEM, "", "out of memory for the eigenvalues");
   double *a = work, *wr = work + nd * nd, *wi = wr + nd;
@@ -270,18 +272,18 @@ int ng_model_init(ng_model *m, const ng_descriptor *d, ng_error *err) {
   m->n = n;
   m->nd = nd;
   m->na = na;
-  m->diff = ng_linalg_calloc(nd, 1, 1, sizeof(size_t));
-  m->alg = ng_linalg_calloc(na, 1, 1, sizeof(size_t));
-  m->slot = ng_linalg_calloc(n, 1, 1, sizeof(size_t));
-  m->F = ng_linalg_calloc(nd, nd, 1, sizeof(double));
-  m->G = ng_linalg_calloc(nd, n, 1, sizeof(double));
-  m->H = ng_linalg_calloc(n, nd, 1, sizeof(double));
-  m->J = ng_linalg_calloc(n, n, 1, sizeof(double));
+  m->diff = ng_calloc(nd, sizeof(size_t));
+  m->alg = ng_calloc(na, sizeof(size_t));
+  m->slot = ng_calloc(n, sizeof(size_t));
+  m->F = ng_calloc2(nd, nd, sizeof(double));
+  m->G = ng_calloc2(nd, n, sizeof(double));
+  m->H = ng_calloc2(n, nd, sizeof(double));
+  m->J = ng_calloc2(n, n, sizeof(double));
   /* Scratch: A_aa (na^2), its pivots, X = A_aa^-1 A_ad (na nd), S = A_aa^-1 (na^2). */
-  double *Aaa = ng_linalg_calloc(na, na, 1, sizeof(double));
-  double *X = ng_linalg_calloc(na, nd, 1, sizeof(double));
-  double *S = ng_linalg_calloc(na, na, 1, sizeof(double));
-  lapack_int *ipiv = ng_linalg_calloc(na, 1, 1, sizeof(lapack_int));
+  double *Aaa = ng_calloc2(na, na, sizeof(double));
+  double *X = ng_calloc2(na, nd, sizeof(double));
+  double *S = ng_calloc2(na, na, sizeof(double));
+  lapack_int *ipiv = ng_calloc(na, sizeof(lapack_int));
   if (!m->diff || !m->alg || !m->slot || !m->F || !m->G || !m->H || !m->J || !Aaa || !X || !S ||
       !ipiv) {
     rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for a model of %zu states", n);

@@ -10,6 +10,8 @@
 
 #include <lapacke.h>
 
+#include "base/alloc.h"
+
 /* ---- nonlinear laws ------------------------------------------------------------------------ */
 
 /* Gas pipe law with its derivatives; eps2 > 0 floors |h_f^2 - h_t^2| in the derivatives (Newton
@@ -581,16 +583,17 @@ int ng_network_steady_state(ng_infra infra, ng_net_node *nodes, size_t nn, const
       nu++;
   if (nu == 0)
     return NG_OK;
-  if (nu > SIZE_MAX / sizeof(double) / nu || nn > SIZE_MAX / sizeof(double) / 4)
+  size_t bytes;
+  if (!ng_size_mul3(nu, nu, sizeof(double), &bytes))
     return ng_error_set(err, NG_ENOMEM, "", "the %s network is too large", net_name);
-  long *col = malloc(nn * sizeof *col);
-  double *h = malloc(nn * sizeof *h);
-  double *ht = malloc(nn * sizeof *ht);
-  double *f = malloc(nn * sizeof *f);
-  double *ft = malloc(nn * sizeof *ft);
-  double *J = malloc(nu * nu * sizeof *J);
-  double *dx = malloc(nu * sizeof *dx);
-  lapack_int *ipiv = malloc(nu * sizeof *ipiv);
+  long *col = ng_calloc(nn, sizeof *col);
+  double *h = ng_calloc(nn, sizeof *h);
+  double *ht = ng_calloc(nn, sizeof *ht);
+  double *f = ng_calloc(nn, sizeof *f);
+  double *ft = ng_calloc(nn, sizeof *ft);
+  double *J = ng_calloc2(nu, nu, sizeof *J);
+  double *dx = ng_calloc(nu, sizeof *dx);
+  lapack_int *ipiv = ng_calloc(nu, sizeof *ipiv);
   int rc = NG_OK;
   if (!col || !h || !ht || !f || !ft || !J || !dx || !ipiv) {
     rc = ng_error_set(err, NG_ENOMEM, "", "out of memory solving the %s steady state", net_name);

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/alloc.h"
 #include "base/linalg.h"
 #include "model/expm.h"
 
@@ -35,8 +36,8 @@ int ng_response_sample(const ng_model *m, const double *u, double t_on_s, double
     }
   /* g = G u, ju = J u; Phi and the step's Phi_h, gam_h; x_d at the end of the attack, at a
    * sample and after a step. */
-  double *buf = ng_linalg_calloc(2 * nd + 1, nd + 3, 1, sizeof(double));
-  double *ju = ng_linalg_calloc(n, 1, 1, sizeof(double));
+  double *buf = ng_calloc2(2 * nd + 1, nd + 3, sizeof(double));
+  double *ju = ng_calloc(n, sizeof(double));
   if (!buf || !ju) {
     free(buf);
     free(ju);

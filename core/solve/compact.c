@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/alloc.h"
 #include "base/clock.h"
 #include "game/oracle.h"
 #include "solve/lp.h"
@@ -66,7 +67,9 @@ int ng_compact_decompose_marginals(const double *y, size_t n, size_t K, ng_solut
   clear_attacker(s);
   s->K = K;
   s->n_targets = n;
-  if (n > SIZE_MAX / sizeof(double) - 2 || (K > 0 && n + 1 > SIZE_MAX / sizeof(size_t) / K))
+  size_t bytes;
+  if (n > SIZE_MAX - 2 || !ng_size_mul(n + 2, sizeof(double), &bytes) ||
+      !ng_size_mul3(n + 1, K, sizeof(size_t), &bytes))
     return ng_error_set(err, NG_ENOMEM, "", "%zu marginals with K = %zu overflow the sizes", n, K);
   double *yc = malloc((n ? n : 1) * sizeof *yc);
   double *S = malloc((n + 1) * sizeof *S);
@@ -189,9 +192,10 @@ static int master_add(master *mp, const long *alloc, ng_error *err) {
   size_t N = g->n_subsystems, n = g->n_targets;
   if (mp->n_cols == mp->cap) {
     size_t cap = mp->cap ? 2 * mp->cap : 64;
-    if (cap > (size_t)INT_MAX - n - 1 || cap > SIZE_MAX / sizeof(long) / N)
+    size_t bytes;
+    if (cap > (size_t)INT_MAX - n - 1 || !ng_size_mul3(cap, N, sizeof(long), &bytes))
       return ng_error_set(err, NG_ENOMEM, "", "too many master columns (%zu)", mp->n_cols);
-    long *grown = realloc(mp->cols, cap * N * sizeof *grown);
+    long *grown = realloc(mp->cols, bytes);
     if (!grown)
       return ng_error_set(err, NG_ENOMEM, "", "out of memory growing the master to %zu columns",
                           cap);
@@ -383,8 +387,9 @@ static int check_game(const ng_game *g, ng_error *err) {
                         "fictitious-play for joint impact");
   if (g->n_targets == 0 || g->n_subsystems == 0 || g->n_levels == 0 || g->q <= 0)
     return ng_error_set(err, NG_EINVAL, "", "the game has no targets, subsystems or budget levels");
+  size_t bytes;
   if (g->n_targets > (size_t)INT_MAX / 2 || g->n_levels > UINT32_MAX ||
-      g->n_targets > SIZE_MAX / sizeof(double) / g->n_levels)
+      !ng_size_mul3(g->n_targets, g->n_levels, sizeof(double), &bytes))
     return ng_error_set(err, NG_ETOOBIG, "", "%zu targets are too many for the compact LP",
                         g->n_targets);
   for (size_t j = 0; j < g->n_targets; j++)

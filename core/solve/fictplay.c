@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/alloc.h"
 #include "base/clock.h"
 #include "game/oracle.h"
 
@@ -44,7 +45,8 @@ static size_t hash_key(const uint64_t *k, size_t w) {
 
 /* (Re)builds the index with cap slots; false on allocation failure or overflow. */
 static bool table_grow(strat_table *t, size_t cap) {
-  if (cap > SIZE_MAX / 2 / sizeof(uint64_t) / (t->width ? t->width : 1))
+  size_t bytes;
+  if (!ng_size_mul3(cap, t->width ? t->width : 1, sizeof(uint64_t), &bytes))
     return false;
   uint64_t *keys = realloc(t->keys, (cap / 2) * t->width * sizeof *keys);
   if (!keys)

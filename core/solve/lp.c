@@ -13,6 +13,7 @@
 
 #include <glpk.h>
 
+#include "base/alloc.h"
 #include "base/clock.h"
 
 /* Work limit of the dominance reduction, in entry comparisons per matrix entry: bounded so a
@@ -390,8 +391,9 @@ int ng_lp_matrix_game(const double *payoff, size_t rows, size_t cols, const ng_l
   double t0 = ng_clock_s();
   if (!payoff || rows == 0 || cols == 0)
     return ng_error_set(err, NG_EINVAL, NULL, "the payoff matrix is empty (%zu x %zu)", rows, cols);
-  if (rows >= (size_t)INT_MAX || cols >= (size_t)INT_MAX || rows > SIZE_MAX / cols ||
-      rows > SIZE_MAX / sizeof(double) || cols > SIZE_MAX / sizeof(double))
+  size_t bytes;
+  if (rows >= (size_t)INT_MAX || cols >= (size_t)INT_MAX || !ng_size_mul(rows, cols, &bytes) ||
+      !ng_size_mul(rows, sizeof(double), &bytes) || !ng_size_mul(cols, sizeof(double), &bytes))
     return ng_error_set(err, NG_ETOOBIG, NULL, "a %zu x %zu game is too large for the matrix LP",
                         rows, cols);
   if (!(p->time_limit_s > 0.0))

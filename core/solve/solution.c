@@ -49,21 +49,16 @@ void ng_solution_free(ng_solution *s) {
 int ng_solution_alloc(ng_solution *s, size_t K, size_t n_attacks, size_t n_targets,
                       size_t n_subsystems, size_t n_allocs) {
   memset(s, 0, sizeof *s);
-  size_t set_cells, alloc_cells;
-  if ((K && n_attacks > SIZE_MAX / K) || (n_subsystems && n_allocs > SIZE_MAX / n_subsystems))
-    return NG_ENOMEM;
-  set_cells = n_attacks * K;
-  alloc_cells = n_allocs * n_subsystems;
   s->K = K;
   s->n_attacks = n_attacks;
   s->n_targets = n_targets;
   s->n_subsystems = n_subsystems;
   s->n_allocs = n_allocs;
   s->attack_size = ng_calloc(n_attacks, sizeof *s->attack_size);
-  s->attack_set = ng_calloc(set_cells, sizeof *s->attack_set);
+  s->attack_set = ng_calloc2(n_attacks, K, sizeof *s->attack_set);
   s->attack_prob = ng_calloc(n_attacks, sizeof *s->attack_prob);
   s->marginal = ng_calloc(n_targets, sizeof *s->marginal);
-  s->alloc = ng_calloc(alloc_cells, sizeof *s->alloc);
+  s->alloc = ng_calloc2(n_allocs, n_subsystems, sizeof *s->alloc);
   s->alloc_prob = ng_calloc(n_allocs, sizeof *s->alloc_prob);
   s->expected_connections = ng_calloc(n_subsystems, sizeof *s->expected_connections);
   if (!s->attack_size || !s->attack_set || !s->attack_prob || !s->marginal || !s->alloc ||
