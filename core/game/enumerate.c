@@ -98,10 +98,10 @@ int ng_enumerate_attacks(const ng_game *g, ng_attack_list *a, ng_error *err) {
   if (!ng_size_mul(rows, K ? K : 1, &cells) || !ng_size_mul(cells, sizeof(size_t), &bytes))
     return ng_error_set(err, NG_ENOMEM, "/solver/method", "too many attack sets to list");
   a->K = K;
-  a->size = malloc(rows * sizeof *a->size);
-  a->set = malloc((cells ? cells : 1) * sizeof *a->set);
-  a->parent = malloc(rows * sizeof *a->parent);
-  size_t *cur = malloc((K + 1) * sizeof *cur), *idx = malloc((K + 1) * sizeof *idx);
+  a->size = ng_calloc(rows, sizeof *a->size);
+  a->set = ng_calloc(cells, sizeof *a->set);
+  a->parent = ng_calloc(rows, sizeof *a->parent);
+  size_t *cur = ng_calloc(K + 1, sizeof *cur), *idx = ng_calloc(K + 1, sizeof *idx);
   if (!a->size || !a->set || !a->parent || !cur || !idx) {
     free(cur);
     free(idx);
@@ -153,8 +153,8 @@ int ng_enumerate_allocations(const ng_game *g, ng_alloc_list *l, ng_error *err) 
   if (!ng_size_mul(cols, N, &cells) || !ng_size_mul(cells, sizeof(long), &bytes))
     return ng_error_set(err, NG_ENOMEM, "/solver/method", "too many allocations to list");
   l->n_subsystems = N;
-  l->alloc = malloc(cells * sizeof *l->alloc);
-  size_t *a = calloc(N, sizeof *a);
+  l->alloc = ng_calloc(cells, sizeof *l->alloc);
+  size_t *a = ng_calloc(N, sizeof *a);
   if (!l->alloc || !a) {
     free(a);
     ng_alloc_list_free(l);
@@ -220,11 +220,11 @@ static int build_joint(const ng_game *g, ng_payoff_matrix *pm, double deadline, 
   while (jc.cap < 2 * C)
     jc.cap *= 2;
   jc.width = K ? K : 1;
-  jc.levels = malloc(jc.cap * jc.width * sizeof *jc.levels);
-  jc.value = malloc(jc.cap * sizeof *jc.value);
-  jc.used = malloc(jc.cap);
-  size_t *key = malloc(jc.width * sizeof *key), *states = malloc(jc.width * sizeof *states);
-  double *mag = malloc(jc.width * sizeof *mag), *taus = malloc(jc.width * sizeof *taus);
+  jc.levels = ng_calloc2(jc.cap, jc.width, sizeof *jc.levels);
+  jc.value = ng_calloc(jc.cap, sizeof *jc.value);
+  jc.used = ng_calloc(jc.cap, 1);
+  size_t *key = ng_calloc(jc.width, sizeof *key), *states = ng_calloc(jc.width, sizeof *states);
+  double *mag = ng_calloc(jc.width, sizeof *mag), *taus = ng_calloc(jc.width, sizeof *taus);
   int rc = NG_OK;
   if (!jc.levels || !jc.value || !jc.used || !key || !states || !mag || !taus) {
     rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the joint payoff cache");
@@ -306,7 +306,7 @@ int ng_payoff_matrix_build(const ng_game *g, size_t limit_bytes, double time_lim
     ng_payoff_matrix_free(pm);
     return rc;
   }
-  pm->P = malloc(R * C * sizeof *pm->P); /* R * C * 8 checked by ng_payoff_matrix_bytes */
+  pm->P = ng_calloc2(R, C, sizeof *pm->P);
   if (!pm->P) {
     ng_payoff_matrix_free(pm);
     return ng_error_set(err, NG_ENOMEM, "", "out of memory for the %zu x %zu payoff matrix", R, C);
@@ -319,7 +319,7 @@ int ng_payoff_matrix_build(const ng_game *g, size_t limit_bytes, double time_lim
   }
   /* E[j * C + c]: damage of target j under allocation c. Then row r = row parent(r) + E[last]. */
   size_t n = g->n_targets, N = g->n_subsystems, K = g->K;
-  double *E = malloc(n * C * sizeof *E);
+  double *E = ng_calloc2(n, C, sizeof *E);
   if (!E) {
     ng_payoff_matrix_free(pm);
     return ng_error_set(err, NG_ENOMEM, "", "out of memory for the payoff build");

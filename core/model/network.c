@@ -402,8 +402,8 @@ static int check_bus_groups(const ng_network *net, ng_error *err) {
   size_t nb = net->n_buses;
   if (nb == 0)
     return NG_OK;
-  size_t *parent = malloc(nb * sizeof *parent);
-  bool *ref = calloc(nb, sizeof *ref);
+  size_t *parent = ng_calloc(nb, sizeof *parent);
+  bool *ref = ng_calloc(nb, sizeof *ref);
   int rc = NG_OK;
   if (!parent || !ref) {
     rc = ng_error_set(err, NG_ENOMEM, "", "out of memory checking %zu buses", nb);
@@ -446,8 +446,8 @@ static int check_junction_groups(const ng_network *net, ng_infra infra, ng_error
   size_t nc = infra == NG_INFRA_GAS ? net->n_compressors : 0;
   if (nn == 0)
     return NG_OK;
-  size_t *parent = malloc(nn * sizeof *parent);
-  bool *ref = calloc(nn, sizeof *ref);
+  size_t *parent = ng_calloc(nn, sizeof *parent);
+  bool *ref = ng_calloc(nn, sizeof *ref);
   int rc = NG_OK;
   if (!parent || !ref) {
     rc = ng_error_set(err, NG_ENOMEM, "", "out of memory checking %zu nodes", nn);
@@ -853,8 +853,8 @@ static int fill_imbalances(const ng_network *net, const ng_net_node *gas, const 
   for (size_t k = 0; k < net->n_water_nodes; k++)
     cnt += water[k].kind != NG_NODE_SOURCE;
   size_t nmax = net->n_gas_nodes > net->n_water_nodes ? net->n_gas_nodes : net->n_water_nodes;
-  double *f = malloc((nmax ? nmax : 1) * sizeof *f);
-  diag->imbalances = calloc(cnt ? cnt : 1, sizeof *diag->imbalances);
+  double *f = ng_calloc(nmax, sizeof *f);
+  diag->imbalances = ng_calloc(cnt, sizeof *diag->imbalances);
   if (!f || !diag->imbalances) {
     free(f);
     return ng_error_set(err, NG_ENOMEM, "", "out of memory for the diagnostics");
@@ -865,7 +865,7 @@ static int fill_imbalances(const ng_network *net, const ng_net_node *gas, const 
     size_t nn = w ? net->n_water_nodes : net->n_gas_nodes;
     if (nn == 0)
       continue;
-    double *h = malloc(nn * sizeof *h);
+    double *h = ng_calloc(nn, sizeof *h);
     if (!h) {
       free(f);
       return ng_error_set(err, NG_ENOMEM, "", "out of memory for the diagnostics");
@@ -923,10 +923,10 @@ int ng_network_assemble(const ng_network *net, ng_descriptor *out, ng_network_di
 
   /* Working copies of the nodes: the steady state fills omitted junction heads. */
   size_t ng = net->n_gas_nodes, nw = net->n_water_nodes;
-  gas = malloc((ng ? ng : 1) * sizeof *gas);
-  water = malloc((nw ? nw : 1) * sizeof *water);
-  gidx = malloc((ng ? ng : 1) * sizeof *gidx);
-  widx = malloc((nw ? nw : 1) * sizeof *widx);
+  gas = ng_calloc(ng, sizeof *gas);
+  water = ng_calloc(nw, sizeof *water);
+  gidx = ng_calloc(ng, sizeof *gidx);
+  widx = ng_calloc(nw, sizeof *widx);
   if (!gas || !water || !gidx || !widx) {
     rc = ng_error_set(err, NG_ENOMEM, "", "out of memory assembling the network");
     goto fail;

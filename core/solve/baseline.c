@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/alloc.h"
 #include "game/enumerate.h"
 #include "game/oracle.h"
 
@@ -54,7 +55,7 @@ int ng_baseline_equal(const ng_game *g, const ng_solution *s, ng_equal_baseline 
   size_t n = g->n_targets, K = g->K;
   int rc = NG_OK;
   if (g->impact != NG_IMPACT_JOINT) {
-    double *d = calloc(n ? n : 1, sizeof *d);
+    double *d = ng_calloc(n, sizeof *d);
     double *taus = &tau;
     if (!d)
       return ng_error_set(err, NG_ENOMEM, "", "out of memory for the baseline");
@@ -77,8 +78,8 @@ int ng_baseline_equal(const ng_game *g, const ng_solution *s, ng_equal_baseline 
     free(d);
     return rc;
   }
-  size_t *states = calloc(K, sizeof *states);
-  double *mag = calloc(K, sizeof *mag), *taus = calloc(K, sizeof *taus);
+  size_t *states = ng_calloc(K, sizeof *states);
+  double *mag = ng_calloc(K, sizeof *mag), *taus = ng_calloc(K, sizeof *taus);
   ng_attack_list rows;
   memset(&rows, 0, sizeof rows);
   if (!states || !mag || !taus) {
@@ -127,7 +128,7 @@ int ng_baseline_restricted(const ng_model *m, const ng_game_params *gp, ng_restr
   bool *attackable = NULL, *defended = NULL;
   int rc = NG_OK;
   if (r == NG_RESTRICT_DEFEND_POWER_ONLY) {
-    defended = calloc(d->n_subsystems ? d->n_subsystems : 1, sizeof *defended);
+    defended = ng_calloc(d->n_subsystems, sizeof *defended);
     if (!defended)
       return ng_error_set(err, NG_ENOMEM, "", "out of memory for the restricted game");
     for (size_t i = 0; i < d->n_subsystems; i++)
@@ -135,7 +136,7 @@ int ng_baseline_restricted(const ng_model *m, const ng_game_params *gp, ng_restr
           (gp->defended ? gp->defended[i] : true) && d->subsystems[i].infra == NG_INFRA_POWER;
     p.defended = defended;
   } else if (r == NG_RESTRICT_ATTACK_POWER_ONLY) {
-    attackable = calloc(d->n ? d->n : 1, sizeof *attackable);
+    attackable = ng_calloc(d->n, sizeof *attackable);
     if (!attackable)
       return ng_error_set(err, NG_ENOMEM, "", "out of memory for the restricted game");
     size_t any = 0;
@@ -182,14 +183,14 @@ int ng_baseline_restricted_game(const ng_game *g, ng_restriction r, const ng_sol
   ng_game sub;
   memset(&sub, 0, sizeof sub);
   if (r == NG_RESTRICT_DEFEND_POWER_ONLY) {
-    flags = calloc(d->n_subsystems ? d->n_subsystems : 1, sizeof *flags);
+    flags = ng_calloc(d->n_subsystems, sizeof *flags);
     if (!flags)
       return ng_error_set(err, NG_ENOMEM, "", "out of memory for the restricted game");
     for (size_t i = 0; i < d->n_subsystems; i++)
       flags[i] = d->subsystems[i].infra == NG_INFRA_POWER;
     rc = ng_game_init_restricted(&sub, g, NULL, flags, err);
   } else if (r == NG_RESTRICT_ATTACK_POWER_ONLY) {
-    flags = calloc(d->n ? d->n : 1, sizeof *flags);
+    flags = ng_calloc(d->n, sizeof *flags);
     if (!flags)
       return ng_error_set(err, NG_ENOMEM, "", "out of memory for the restricted game");
     size_t any = 0;

@@ -71,14 +71,14 @@ int ng_compact_decompose_marginals(const double *y, size_t n, size_t K, ng_solut
   if (n > SIZE_MAX - 2 || !ng_size_mul(n + 2, sizeof(double), &bytes) ||
       !ng_size_mul3(n + 1, K, sizeof(size_t), &bytes))
     return ng_error_set(err, NG_ENOMEM, "", "%zu marginals with K = %zu overflow the sizes", n, K);
-  double *yc = malloc((n ? n : 1) * sizeof *yc);
-  double *S = malloc((n + 1) * sizeof *S);
-  double *brk = malloc((n + 2) * sizeof *brk);
-  size_t *tmp = malloc((K ? K : 1) * sizeof *tmp);
-  s->marginal = malloc((n ? n : 1) * sizeof *s->marginal);
-  s->attack_size = malloc((n + 1) * sizeof *s->attack_size);
-  s->attack_set = malloc((K ? K * (n + 1) : 1) * sizeof *s->attack_set);
-  s->attack_prob = malloc((n + 1) * sizeof *s->attack_prob);
+  double *yc = ng_calloc(n, sizeof *yc);
+  double *S = ng_calloc(n + 1, sizeof *S);
+  double *brk = ng_calloc(n + 2, sizeof *brk);
+  size_t *tmp = ng_calloc(K, sizeof *tmp);
+  s->marginal = ng_calloc(n, sizeof *s->marginal);
+  s->attack_size = ng_calloc(n + 1, sizeof *s->attack_size);
+  s->attack_set = ng_calloc2(K, n + 1, sizeof *s->attack_set);
+  s->attack_prob = ng_calloc(n + 1, sizeof *s->attack_prob);
   int rc = NG_OK;
   if (!yc || !S || !brk || !tmp || !s->marginal || !s->attack_size || !s->attack_set ||
       !s->attack_prob) {
@@ -234,8 +234,8 @@ static int master_init(master *mp, const ng_game *g, ng_error *err) {
   for (size_t k = 0; k < n * g->n_levels; k++)
     scale = fmax(scale, fabs(g->damage[k]));
   mp->scale = scale > 0.0 && isfinite(scale) ? scale : 1.0;
-  mp->ind = malloc((n + 2) * sizeof *mp->ind);
-  mp->val = malloc((n + 2) * sizeof *mp->val);
+  mp->ind = ng_calloc(n + 2, sizeof *mp->ind);
+  mp->val = ng_calloc(n + 2, sizeof *mp->val);
   mp->lp = glp_create_prob();
   if (!mp->ind || !mp->val || !mp->lp)
     return ng_error_set(err, NG_ENOMEM, "", "out of memory building the master LP");
@@ -353,9 +353,9 @@ static int fill_defender(const master *mp, const double *p, ng_solution *s, ng_e
   for (size_t c = 0; c < mp->n_cols; c++)
     k += p[c] > 0.0;
   s->n_subsystems = N;
-  s->alloc = malloc((k > 0 && N > 0 ? k * N : 1) * sizeof *s->alloc);
-  s->alloc_prob = malloc((k ? k : 1) * sizeof *s->alloc_prob);
-  s->expected_connections = calloc(N ? N : 1, sizeof *s->expected_connections);
+  s->alloc = ng_calloc2(k, N, sizeof *s->alloc);
+  s->alloc_prob = ng_calloc(k, sizeof *s->alloc_prob);
+  s->expected_connections = ng_calloc(N, sizeof *s->expected_connections);
   if (!s->alloc || !s->alloc_prob || !s->expected_connections)
     return ng_error_set(err, NG_ENOMEM, "", "out of memory for %zu allocations", k);
   for (size_t c = 0; c < mp->n_cols; c++) {
@@ -417,10 +417,10 @@ static int column_generation(const ng_game *g, const ng_solver_params *p, double
     limit = p->deadline_s - t0; /* the request's deadline, when earlier */
   size_t n = g->n_targets, N = g->n_subsystems;
   master *mp = &wk->mp;
-  double *y = wk->y = malloc(n * sizeof *y);
-  double *e = wk->e = malloc(n * sizeof *e);
-  size_t *set = wk->set = malloc((g->K ? g->K : 1) * sizeof *set);
-  long *alloc = wk->alloc = malloc(N * sizeof *alloc);
+  double *y = wk->y = ng_calloc(n, sizeof *y);
+  double *e = wk->e = ng_calloc(n, sizeof *e);
+  size_t *set = wk->set = ng_calloc(g->K, sizeof *set);
+  long *alloc = wk->alloc = ng_calloc(N, sizeof *alloc);
   rc = master_init(mp, g, err);
   if (rc == NG_OK && (!y || !e || !set || !alloc))
     rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the compact solver");
@@ -459,7 +459,7 @@ static int column_generation(const ng_game *g, const ng_solver_params *p, double
       break;
     iterations++;
     free(wk->w);
-    double *w = wk->w = malloc(mp->n_cols * sizeof *w);
+    double *w = wk->w = ng_calloc(mp->n_cols, sizeof *w);
     if (!w) {
       rc = ng_error_set(err, NG_ENOMEM, "", "out of memory reading %zu master columns", mp->n_cols);
       break;

@@ -56,7 +56,7 @@ static bool table_grow(strat_table *t, size_t cap) {
   if (!count)
     return false;
   t->count = count;
-  size_t *index = malloc(cap * sizeof *index);
+  size_t *index = ng_calloc(cap, sizeof *index);
   if (!index)
     return false;
   for (size_t i = 0; i < cap; i++)
@@ -180,10 +180,10 @@ int ng_fictplay_implicit(const ng_game *g, const ng_fictplay_params *p, ng_solut
     return rc;
   double deadline = p->time_limit_s > 0.0 ? ng_clock_s() + p->time_limit_s : 0.0;
   size_t n = g->n_targets, N = g->n_subsystems, K = g->K, L = g->n_levels;
-  double *E = calloc(n, sizeof *E), *Y = calloc(n, sizeof *Y), *v = calloc(n, sizeof *v);
-  size_t *set = calloc(K, sizeof *set);
-  long *alloc = calloc(N, sizeof *alloc);
-  uint64_t *akey = calloc(K + 1, sizeof *akey), *dkey = calloc(N, sizeof *dkey);
+  double *E = ng_calloc(n, sizeof *E), *Y = ng_calloc(n, sizeof *Y), *v = ng_calloc(n, sizeof *v);
+  size_t *set = ng_calloc(K, sizeof *set);
+  long *alloc = ng_calloc(N, sizeof *alloc);
+  uint64_t *akey = ng_calloc(K + 1, sizeof *akey), *dkey = ng_calloc(N, sizeof *dkey);
   strat_table att, def;
   bool ok_att = table_init(&att, K + 1), ok_def = table_init(&def, N);
   if (!E || !Y || !v || !set || !alloc || !akey || !dkey || !ok_att || !ok_def) {
@@ -320,9 +320,9 @@ int ng_fictplay_listed(const ng_game *g, const ng_payoff_matrix *pm, const ng_fi
     deadline = g->deadline_s;
   size_t R = pm->rows.n, C = pm->cols.n, K = g->K, N = g->n_subsystems;
   /* Ru[r]: cumulative payoff of row r against the defender's plays; Cu[c] likewise. */
-  double *Ru = calloc(R, sizeof *Ru), *Cu = calloc(C, sizeof *Cu);
-  double *rcount = calloc(R, sizeof *rcount), *ccount = calloc(C, sizeof *ccount);
-  double *colbuf = calloc(R ? R : 1, sizeof *colbuf), *rowbuf = calloc(C ? C : 1, sizeof *rowbuf);
+  double *Ru = ng_calloc(R, sizeof *Ru), *Cu = ng_calloc(C, sizeof *Cu);
+  double *rcount = ng_calloc(R, sizeof *rcount), *ccount = ng_calloc(C, sizeof *ccount);
+  double *colbuf = ng_calloc(R, sizeof *colbuf), *rowbuf = ng_calloc(C, sizeof *rowbuf);
   int rc = NG_OK;
   if (!Ru || !Cu || !rcount || !ccount || !colbuf || !rowbuf || R == 0 || C == 0) {
     rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for fictitious play");

@@ -156,10 +156,10 @@ static size_t dominance_pass(const double *P, size_t cols, bool by_rows, size_t 
  * the line that dominates it), and the value is unchanged. */
 static int reduce_game(const double *P, size_t rows, size_t cols, reduced *r) {
   size_t big = rows > cols ? rows : cols;
-  r->ridx = malloc(rows * sizeof *r->ridx);
-  r->cidx = malloc(cols * sizeof *r->cidx);
-  sum_index *order = malloc(big * sizeof *order);
-  char *dead = malloc(big);
+  r->ridx = ng_calloc(rows, sizeof *r->ridx);
+  r->cidx = ng_calloc(cols, sizeof *r->cidx);
+  sum_index *order = ng_calloc(big, sizeof *order);
+  char *dead = ng_calloc(big, 1);
   if (!r->ridx || !r->cidx || !order || !dead) {
     free(order);
     free(dead);
@@ -298,8 +298,8 @@ static int solve_reduced(const double *P, size_t cols, const reduced *r, const n
     return ng_error_set(err, NG_ETIMEOUT, "/solver/time_limit_s",
                         "the time limit passed before the simplex started; raise time_limit_s");
   int tm_lim = remaining_ms >= (double)INT_MAX ? INT_MAX : (int)remaining_ms;
-  int *ind = malloc((nc + 1) * sizeof *ind);
-  double *val = malloc((nc + 1) * sizeof *val);
+  int *ind = ng_calloc(nc + 1, sizeof *ind);
+  double *val = ng_calloc(nc + 1, sizeof *val);
   int rc = NG_OK;
   if (!ind || !val)
     rc = ng_error_set(err, NG_ENOMEM, NULL, "out of memory building the %zu x %zu LP", nr, nc);
@@ -342,8 +342,8 @@ static bool nearest_fraction(double x, long max_den, double tol, double *out) {
  * certificate is at least as tight. Needs two scratch vectors; without memory it does nothing. */
 static void polish_fractions(const double *payoff, ng_matrix_solution *s) {
   ng_matrix_solution t = *s;
-  t.row = malloc(s->rows * sizeof *t.row);
-  t.col = malloc(s->cols * sizeof *t.col);
+  t.row = ng_calloc(s->rows, sizeof *t.row);
+  t.col = ng_calloc(s->cols, sizeof *t.col);
   bool ok = t.row && t.col;
   double sums[2] = {0.0, 0.0};
   for (size_t i = 0; ok && i < s->rows; i++) {
@@ -408,8 +408,8 @@ int ng_lp_matrix_game(const double *payoff, size_t rows, size_t cols, const ng_l
       }
   s->rows = rows;
   s->cols = cols;
-  s->row = calloc(rows, sizeof *s->row);
-  s->col = calloc(cols, sizeof *s->col);
+  s->row = ng_calloc(rows, sizeof *s->row);
+  s->col = ng_calloc(cols, sizeof *s->col);
   reduced r = {0};
   int rc = (s->row && s->col) ? reduce_game(payoff, rows, cols, &r) : NG_ENOMEM;
   if (rc == NG_ENOMEM)
