@@ -285,45 +285,13 @@ done:
   return rc;
 }
 
-int ng_payoff_matrix_build(const ng_game *g, size_t limit_bytes, double time_limit_s,
-                           ng_payoff_matrix *pm, ng_error *err) {
-  memset(pm, 0, sizeof *pm);
-  double deadline = time_limit_s > 0.0 ? ng_clock_s() + time_limit_s : 0.0;
-  size_t R, C, bytes;
-  int rc = ng_payoff_matrix_bytes(g, &R, &C, &bytes, err);
-  if (rc != NG_OK)
-    return rc;
-  if (bytes > limit_bytes)
-    return ng_error_set(err, NG_ETOOBIG, "/solver/method",
-                        "the payoff matrix of %zu attack sets x %zu allocations needs %.1f MiB, "
-                        "over the matrix limit of %.1f MiB; use compact-lp (separable or signed "
-                        "impact) or fictitious-play, or raise the limit",
-                        R, C, (double)bytes / 1048576.0, (double)limit_bytes / 1048576.0);
-  if (g->impact == NG_IMPACT_JOINT && !g->model)
-    return ng_error_set(err, NG_EINVAL, "", "the joint impact needs the game's model");
-  if ((rc = ng_enumerate_attacks(g, &pm->rows, err)) != NG_OK ||
-      (rc = ng_enumerate_allocations(g, &pm->cols, err)) != NG_OK) {
-    ng_payoff_matrix_free(pm);
-    return rc;
-  }
-  pm->P = ng_calloc2(R, C, sizeof *pm->P);
-  if (!pm->P) {
-    ng_payoff_matrix_free(pm);
-    return ng_error_set(err, NG_ENOMEM, "", "out of memory for the %zu x %zu payoff matrix", R, C);
-  }
-  if (g->impact == NG_IMPACT_JOINT) {
-    rc = build_joint(g, pm, deadline, err);
-    if (rc != NG_OK)
-      ng_payoff_matrix_free(pm);
-    return rc;
-  }
-  /* E[j * C + c]: damage of target j under allocation c. Then row r = row parent(r) + E[last]. */
-  size_t n = g->n_targets, N = g->n_subsystems, K = g->K;
+/* Fills pm->P of a separable or signed game from the damage table in one pass: row r is its
+ * parent row plus the damages of its last target, E[j * C + c] (target j under allocation c). */
+static int build_table(const ng_game *g, ng_payoff_matrix *pm, ng_error *err) {
+  size_t R = pm->rows.n, C = pm->cols.n, n = g->n_targets, N = g->n_subsystems, K = g->K;
   double *E = ng_calloc2(n, C, sizeof *E);
-  if (!E) {
-    ng_payoff_matrix_free(pm);
+  if (!E)
     return ng_error_set(err, NG_ENOMEM, "", "out of memory for the payoff build");
-  }
   for (size_t c = 0; c < C; c++) {
     const long *m = pm->cols.alloc + c * N;
     for (size_t j = 0; j < n; j++) {
@@ -342,4 +310,37 @@ int ng_payoff_matrix_build(const ng_game *g, size_t limit_bytes, double time_lim
   }
   free(E);
   return NG_OK;
+}
+
+int ng_payoff_matrix_build(const ng_game *g, size_t limit_bytes, double time_limit_s,
+                           ng_payoff_matrix *pm, ng_error *err) {
+  memset(pm, 0, sizeof *pm);
+  double deadline = time_limit_s > 0.0 ? ng_clock_s() + time_limit_s : 0.0;
+  size_t R, C, bytes;
+  int rc = ng_payoff_matrix_bytes(g, &R, &C, &bytes, err);
+  if (rc != NG_OK)
+    return rc;
+  if (bytes > limit_bytes)
+    return ng_error_set(err, NG_ETOOBIG, "/solver/method",
+                        "the payoff matrix of %zu attack sets x %zu allocations needs %.1f MiB, "
+                        "over the matrix limit of %.1f MiB; use compact-lp (separable or signed "
+                        "impact) or fictitious-play, or raise the limit",
+                        R, C, (double)bytes / 1048576.0, (double)limit_bytes / 1048576.0);
+  if (g->impact == NG_IMPACT_JOINT && !g->model)
+    return ng_error_set(err, NG_EINVAL, "", "the joint impact needs the game's model");
+  if ((rc = ng_enumerate_attacks(g, &pm->rows, err)) != NG_OK ||
+      (rc = ng_enumerate_allocations(g, &pm->cols, err)) != NG_OK)
+    goto fail;
+  pm->P = ng_calloc2(R, C, sizeof *pm->P);
+  if (!pm->P) {
+    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the %zu x %zu payoff matrix", R, C);
+    goto fail;
+  }
+  rc = g->impact == NG_IMPACT_JOINT ? build_joint(g, pm, deadline, err) : build_table(g, pm, err);
+  if (rc != NG_OK)
+    goto fail;
+  return NG_OK;
+fail:
+  ng_payoff_matrix_free(pm);
+  return rc;
 }

@@ -35,13 +35,12 @@ void ng_game_free(ng_game *g) {
   memset(g, 0, sizeof *g);
 }
 
-int ng_game_init(ng_game *g, const ng_model *m, const ng_game_params *p, ng_error *err) {
-  memset(g, 0, sizeof *g);
+/* Refuses a model or params no game can be built from, each at the member to blame. */
+static int check_params(const ng_model *m, const ng_game_params *p, ng_error *err) {
   if (!m || !m->d)
     return ng_error_set(err, NG_EINVAL, "", "the game needs an analysed model");
   if (!p)
     return ng_error_set(err, NG_EINVAL, "", "the game needs parameters");
-  const ng_descriptor *d = m->d;
   if (p->max_attacked < 1)
     return ng_error_set(err, NG_EINVAL, "/max_attacked_states",
                         "max_attacked_states must be at least 1");
@@ -56,7 +55,7 @@ int ng_game_init(ng_game *g, const ng_model *m, const ng_game_params *p, ng_erro
   if (p->impact != NG_IMPACT_SEPARABLE && p->impact != NG_IMPACT_SIGNED &&
       p->impact != NG_IMPACT_JOINT)
     return ng_error_set(err, NG_EINVAL, "/impact", "impact must be separable, signed or joint");
-  size_t N = d->n_subsystems;
+  size_t N = m->d->n_subsystems;
   if (N == 0)
     return ng_error_set(err, NG_EINVAL, "", "the model has no subsystems to defend");
   /* B >= N q, computed without overflow: B / q >= N. */
@@ -65,7 +64,114 @@ int ng_game_init(ng_game *g, const ng_model *m, const ng_game_params *p, ng_erro
                         "connections (%ld) must be at least subsystems x allocation_quantum "
                         "(%zu x %ld): every subsystem gets at least one quantum",
                         p->connections, N, p->quantum);
+  return NG_OK;
+}
 
+/* Fills the targets (the attackable states in model order) and the defended flags of g; K is
+ * max_attacked capped by the targets. NG_EINVAL when none is attackable, NG_ENOMEM. */
+static int pick_targets(ng_game *g, const ng_descriptor *d, const ng_game_params *p,
+                        ng_error *err) {
+  size_t n_targets = 0, N = g->n_subsystems;
+  for (size_t i = 0; i < d->n; i++)
+    if (p->attackable ? p->attackable[i] : d->states[i].attackable)
+      n_targets++;
+  if (n_targets == 0)
+    return ng_error_set(err, NG_EINVAL, "/max_attacked_states",
+                        "no state is attackable: the attacker has no targets");
+  g->n_targets = n_targets;
+  g->K = p->max_attacked < n_targets ? p->max_attacked : n_targets;
+  g->target_state = ng_calloc(n_targets, sizeof *g->target_state);
+  g->target_subsystem = ng_calloc(n_targets, sizeof *g->target_subsystem);
+  g->magnitude = ng_calloc(n_targets, sizeof *g->magnitude);
+  g->defended = ng_calloc(N, sizeof *g->defended);
+  if (!g->target_state || !g->target_subsystem || !g->magnitude || !g->defended)
+    return ng_error_set(err, NG_ENOMEM, "", "out of memory for the game's %zu targets", n_targets);
+  for (size_t i = 0, t = 0; i < d->n; i++) {
+    if (!(p->attackable ? p->attackable[i] : d->states[i].attackable))
+      continue;
+    if (d->states[i].subsystem >= N)
+      return ng_error_set(err, NG_EINVAL, "", "state %zu names subsystem %zu of %zu", i,
+                          d->states[i].subsystem, N);
+    g->target_state[t] = i;
+    g->target_subsystem[t] = d->states[i].subsystem;
+    g->magnitude[t] = p->attack_magnitude;
+    t++;
+  }
+  for (size_t i = 0; i < N; i++)
+    g->defended[i] = p->defended ? p->defended[i] : true;
+  return NG_OK;
+}
+
+/* Refuses, before any damage is computed, a game whose damage integrals would take more than
+ * NG_GAME_MAX_DAMAGE_STEPS grid steps (the table steps over the longest detection time, T / q,
+ * once per target; a joint payoff over the window per evaluation, and a row of them per target at
+ * least) or whose exact defender best response more than NG_GAME_MAX_BEST_RESPONSE_OPS. */
+static int check_work(const ng_game *g, const ng_model *m, ng_error *err) {
+  bool joint = g->impact == NG_IMPACT_JOINT;
+  double span = joint ? g->window_s : g->window_s / (double)g->q, steps;
+  int rc = ng_damage_grid_steps(m, span, &steps, err);
+  if (rc != NG_OK)
+    return rc;
+  if (steps * (double)g->n_targets > NG_GAME_MAX_DAMAGE_STEPS)
+    return ng_error_set(err, NG_ETOOBIG, "/window_s",
+                        "window_s %g needs about %.3g time steps for the damage integrals (%zu "
+                        "targets x %.3g steps over %g s, from the model's fastest oscillation and "
+                        "decay), over the limit of %.0e; shorten window_s%s",
+                        g->window_s, steps * (double)g->n_targets, g->n_targets, steps, span,
+                        NG_GAME_MAX_DAMAGE_STEPS, joint ? "" : " or raise allocation_quantum");
+  size_t levels = g->n_levels;
+  double dp_ops = (double)g->n_subsystems * (double)levels * (double)levels;
+  if (!joint && dp_ops > NG_GAME_MAX_BEST_RESPONSE_OPS)
+    return ng_error_set(err, NG_ETOOBIG, "/connections",
+                        "connections %ld in quanta of %ld give %zu allocation levels per "
+                        "subsystem: an exact defender best response would take about %.3g "
+                        "operations, over the limit of %.0e; raise allocation_quantum",
+                        g->B, g->q, levels, dp_ops, NG_GAME_MAX_BEST_RESPONSE_OPS);
+  return NG_OK;
+}
+
+/* Computes g's damage table and the equal allocation's damages (tau = T N / B) in one
+ * ng_damage_table_until evaluation (an extra column: the time grid is shared by all columns),
+ * bounded by g->deadline_s. */
+static int fill_table(ng_game *g, const ng_model *m, ng_error *err) {
+  size_t n_targets = g->n_targets, L = g->n_levels, nt = L + 1, bytes;
+  if (L == SIZE_MAX || !ng_size_mul3(n_targets, nt, sizeof(double), &bytes))
+    return ng_error_set(err, NG_ENOMEM, "/connections",
+                        "the damage table of %zu targets x %zu levels is too large", n_targets, L);
+  double *taus = ng_calloc(nt, sizeof *taus);
+  double *all = ng_calloc2(n_targets, nt, sizeof *all);
+  g->damage = ng_calloc2(n_targets, L, sizeof *g->damage);
+  g->equal_damage = ng_calloc(n_targets, sizeof *g->equal_damage);
+  int rc = NG_OK;
+  if (!taus || !all || !g->damage || !g->equal_damage) {
+    rc = ng_error_set(err, NG_ENOMEM, "/connections",
+                      "out of memory for the damage table of %zu targets x %zu levels", n_targets,
+                      L);
+    goto done;
+  }
+  for (size_t l = 0; l < L; l++)
+    taus[l] = g->window_s / ((double)(l + 1) * (double)g->q);
+  taus[L] = g->window_s * (double)g->n_subsystems / (double)g->B;
+  rc = ng_damage_table_until(m, g->impact, g->target_state, g->magnitude, n_targets, taus, nt,
+                             g->deadline_s, all, err);
+  if (rc != NG_OK)
+    goto done;
+  for (size_t j = 0; j < n_targets; j++) {
+    memcpy(g->damage + j * L, all + j * nt, L * sizeof *all);
+    g->equal_damage[j] = all[j * nt + L];
+  }
+done:
+  free(taus);
+  free(all);
+  return rc;
+}
+
+int ng_game_init(ng_game *g, const ng_model *m, const ng_game_params *p, ng_error *err) {
+  memset(g, 0, sizeof *g);
+  int rc = check_params(m, p, err);
+  if (rc != NG_OK)
+    return rc;
+  size_t N = m->d->n_subsystems;
   g->model = m;
   g->n_subsystems = N;
   g->B = p->connections;
@@ -75,113 +181,16 @@ int ng_game_init(ng_game *g, const ng_model *m, const ng_game_params *p, ng_erro
   g->deadline_s = p->deadline_s > 0.0 ? p->deadline_s : 0.0;
   /* n_levels = (B - (N - 1) q) / q = B / q - (N - 1), exact in integers. */
   g->n_levels = (size_t)(p->connections / p->quantum) - (N - 1);
-
-  size_t n_targets = 0;
-  for (size_t i = 0; i < d->n; i++)
-    if (p->attackable ? p->attackable[i] : d->states[i].attackable)
-      n_targets++;
-  if (n_targets == 0) {
-    ng_game_free(g);
-    return ng_error_set(err, NG_EINVAL, "/max_attacked_states",
-                        "no state is attackable: the attacker has no targets");
-  }
-  g->n_targets = n_targets;
-  g->K = p->max_attacked < n_targets ? p->max_attacked : n_targets;
-  g->target_state = ng_calloc(n_targets, sizeof *g->target_state);
-  g->target_subsystem = ng_calloc(n_targets, sizeof *g->target_subsystem);
-  g->magnitude = ng_calloc(n_targets, sizeof *g->magnitude);
-  g->defended = ng_calloc(N, sizeof *g->defended);
-  if (!g->target_state || !g->target_subsystem || !g->magnitude || !g->defended) {
-    ng_game_free(g);
-    return ng_error_set(err, NG_ENOMEM, "", "out of memory for the game's %zu targets", n_targets);
-  }
-  for (size_t i = 0, t = 0; i < d->n; i++) {
-    if (!(p->attackable ? p->attackable[i] : d->states[i].attackable))
-      continue;
-    if (d->states[i].subsystem >= N) {
-      ng_game_free(g);
-      return ng_error_set(err, NG_EINVAL, "", "state %zu names subsystem %zu of %zu", i,
-                          d->states[i].subsystem, N);
-    }
-    g->target_state[t] = i;
-    g->target_subsystem[t] = d->states[i].subsystem;
-    g->magnitude[t] = p->attack_magnitude;
-    t++;
-  }
-  for (size_t i = 0; i < N; i++)
-    g->defended[i] = p->defended ? p->defended[i] : true;
-
-  /* The work of the damage integrals, before any is computed: the table steps over the longest
-   * detection time, T / q, once per target; a joint payoff over the window per evaluation (and a
-   * row of them per target at least). */
-  double span = g->impact == NG_IMPACT_JOINT ? g->window_s : g->window_s / (double)g->q, steps;
-  int rc = ng_damage_grid_steps(m, span, &steps, err);
-  if (rc != NG_OK) {
-    ng_game_free(g);
-    return rc;
-  }
-  if (steps * (double)n_targets > NG_GAME_MAX_DAMAGE_STEPS) {
-    ng_game_free(g);
-    return ng_error_set(err, NG_ETOOBIG, "/window_s",
-                        "window_s %g needs about %.3g time steps for the damage integrals (%zu "
-                        "targets x %.3g steps over %g s, from the model's fastest oscillation and "
-                        "decay), over the limit of %.0e; shorten window_s%s",
-                        p->window_s, steps * (double)n_targets, n_targets, steps, span,
-                        NG_GAME_MAX_DAMAGE_STEPS,
-                        p->impact == NG_IMPACT_JOINT ? "" : " or raise allocation_quantum");
-  }
+  if ((rc = pick_targets(g, m->d, p, err)) != NG_OK || (rc = check_work(g, m, err)) != NG_OK)
+    goto fail;
   if (g->impact == NG_IMPACT_JOINT)
-    return NG_OK;
-  size_t levels = g->n_levels;
-  double dp_ops = (double)g->n_subsystems * (double)levels * (double)levels;
-  if (dp_ops > NG_GAME_MAX_BEST_RESPONSE_OPS) {
-    ng_game_free(g);
-    return ng_error_set(err, NG_ETOOBIG, "/connections",
-                        "connections %ld in quanta of %ld give %zu allocation levels per "
-                        "subsystem: an exact defender best response would take about %.3g "
-                        "operations, over the limit of %.0e; raise allocation_quantum",
-                        p->connections, p->quantum, levels, dp_ops, NG_GAME_MAX_BEST_RESPONSE_OPS);
-  }
-  /* One table evaluation serves the levels and the equal allocation's tau = T N / B (an extra
-   * column: the time grid is shared by all columns). */
-  size_t nt = g->n_levels + 1, bytes;
-  if (g->n_levels == SIZE_MAX || !ng_size_mul3(n_targets, nt, sizeof(double), &bytes)) {
-    ng_game_free(g);
-    return ng_error_set(err, NG_ENOMEM, "/connections",
-                        "the damage table of %zu targets x %zu levels is too large", n_targets,
-                        g->n_levels);
-  }
-  double *taus = ng_calloc(nt, sizeof *taus);
-  double *all = ng_calloc2(n_targets, nt, sizeof *all);
-  g->damage = ng_calloc2(n_targets, g->n_levels, sizeof *g->damage);
-  g->equal_damage = ng_calloc(n_targets, sizeof *g->equal_damage);
-  if (!taus || !all || !g->damage || !g->equal_damage) {
-    free(taus);
-    free(all);
-    ng_game_free(g);
-    return ng_error_set(err, NG_ENOMEM, "/connections",
-                        "out of memory for the damage table of %zu targets x %zu levels", n_targets,
-                        g->n_levels);
-  }
-  for (size_t l = 0; l < g->n_levels; l++)
-    taus[l] = g->window_s / ((double)(l + 1) * (double)g->q);
-  taus[g->n_levels] = g->window_s * (double)N / (double)g->B;
-  rc = ng_damage_table_until(m, g->impact, g->target_state, g->magnitude, n_targets, taus, nt,
-                             g->deadline_s, all, err);
-  free(taus);
-  if (rc == NG_OK)
-    for (size_t j = 0; j < n_targets; j++) {
-      memcpy(g->damage + j * g->n_levels, all + j * nt, g->n_levels * sizeof *all);
-      g->equal_damage[j] = all[j * nt + g->n_levels];
-    }
-  free(all);
-  if (rc == NG_OK)
-    rc = ng_game_check_table(g, err);
-  if (rc != NG_OK) {
-    ng_game_free(g);
-    return rc;
-  }
+    return NG_OK; /* no table: joint payoffs are evaluated when asked for */
+  if ((rc = fill_table(g, m, err)) != NG_OK || (rc = ng_game_check_table(g, err)) != NG_OK)
+    goto fail;
   return NG_OK;
+fail:
+  ng_game_free(g);
+  return rc;
 }
 
 int ng_game_init_restricted(ng_game *g, const ng_game *parent, const bool *attackable,

@@ -841,56 +841,55 @@ int ng_damage_table_until(const ng_model *m, ng_impact impact, const size_t *sta
   seg s;
   run w;
   gcache gc;
+  memset(&sp, 0, sizeof sp);
+  memset(&s, 0, sizeof s);
+  memset(&w, 0, sizeof w);
   memset(&gc, 0, sizeof gc);
-  rc = spec_init(&sp, m, err);
-  if (rc != NG_OK)
-    return rc;
-  rc = seg_alloc(&s, &sp, err);
-  if (rc != NG_OK) {
-    spec_free(&sp);
-    return rc;
-  }
-  rc = run_alloc(&w, &sp, err);
-  keyed *order = ng_calloc(n_taus, sizeof(keyed));
-  double *q = ng_calloc2(n_taus, 3, sizeof(double));
-  double *u = ng_calloc2(m->n, 2, sizeof(double));
-  if (rc == NG_OK && (!order || !q || !u))
+  keyed *order = NULL;
+  double *q = NULL, *u = NULL;
+  if ((rc = spec_init(&sp, m, err)) != NG_OK || (rc = seg_alloc(&s, &sp, err)) != NG_OK ||
+      (rc = run_alloc(&w, &sp, err)) != NG_OK)
+    goto done;
+  order = ng_calloc(n_taus, sizeof(keyed));
+  q = ng_calloc2(n_taus, 3, sizeof(double));
+  u = ng_calloc2(m->n, 2, sizeof(double));
+  if (!order || !q || !u) {
     rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for a damage table");
-  if (rc == NG_OK) {
-    double *acc_abs = q + n_taus, *acc_signed = acc_abs + n_taus, *x0 = u + m->n;
-    for (size_t k = 0; k < n_taus; k++) {
-      order[k].v = taus_s[k];
-      order[k].k = k;
-    }
-    qsort(order, n_taus, sizeof *order, keyed_cmp);
-    for (size_t k = 0; k < n_taus; k++)
-      q[k] = order[k].v;
-    double L = q[n_taus - 1];
-    w.deadline = deadline_s;
-    gcache_build(&gc, &sp, L, q, n_taus, impact != NG_IMPACT_SIGNED);
-    for (size_t r = 0; r < n_states && rc == NG_OK; r++) {
-      snprintf(w.what, sizeof w.what,
-               "the damage table (state %zu of %zu, detection times up to %g s)", r + 1, n_states,
-               L);
-      if ((rc = run_check(&w, err)) != NG_OK)
-        break;
-      memset(u, 0, m->n * sizeof *u);
-      memset(x0, 0, m->n * sizeof *x0);
-      u[states[r]] = magnitude[r];
-      memset(acc_abs, 0, 2 * n_taus * sizeof *acc_abs);
-      seg_start(&s, x0, u);
-      if (impact == NG_IMPACT_SIGNED)
-        rc = seg_run(&s, &w, L, q, n_taus, NULL, acc_signed, NULL, &gc, err);
-      else
-        rc = seg_run(&s, &w, L, q, n_taus, acc_abs, NULL, NULL, &gc, err);
-      for (size_t k = 0; k < n_taus && rc == NG_OK; k++) {
-        double v = impact == NG_IMPACT_SIGNED ? acc_signed[k] : acc_abs[k];
-        if (!isfinite(v))
-          rc = overflow_error(m, states[r], 1, q[k], err);
-        out[r * n_taus + order[k].k] = v;
-      }
+    goto done;
+  }
+  double *acc_abs = q + n_taus, *acc_signed = acc_abs + n_taus, *x0 = u + m->n;
+  for (size_t k = 0; k < n_taus; k++) {
+    order[k].v = taus_s[k];
+    order[k].k = k;
+  }
+  qsort(order, n_taus, sizeof *order, keyed_cmp);
+  for (size_t k = 0; k < n_taus; k++)
+    q[k] = order[k].v;
+  double L = q[n_taus - 1];
+  w.deadline = deadline_s;
+  gcache_build(&gc, &sp, L, q, n_taus, impact != NG_IMPACT_SIGNED);
+  for (size_t r = 0; r < n_states && rc == NG_OK; r++) {
+    snprintf(w.what, sizeof w.what,
+             "the damage table (state %zu of %zu, detection times up to %g s)", r + 1, n_states, L);
+    if ((rc = run_check(&w, err)) != NG_OK)
+      break;
+    memset(u, 0, m->n * sizeof *u);
+    memset(x0, 0, m->n * sizeof *x0);
+    u[states[r]] = magnitude[r];
+    memset(acc_abs, 0, 2 * n_taus * sizeof *acc_abs);
+    seg_start(&s, x0, u);
+    if (impact == NG_IMPACT_SIGNED)
+      rc = seg_run(&s, &w, L, q, n_taus, NULL, acc_signed, NULL, &gc, err);
+    else
+      rc = seg_run(&s, &w, L, q, n_taus, acc_abs, NULL, NULL, &gc, err);
+    for (size_t k = 0; k < n_taus && rc == NG_OK; k++) {
+      double v = impact == NG_IMPACT_SIGNED ? acc_signed[k] : acc_abs[k];
+      if (!isfinite(v))
+        rc = overflow_error(m, states[r], 1, q[k], err);
+      out[r * n_taus + order[k].k] = v;
     }
   }
+done:
   free(order);
   free(q);
   free(u);
@@ -927,61 +926,59 @@ int ng_damage_joint_until(const ng_model *m, const size_t *states, const double 
   spec sp;
   seg s;
   run w;
-  rc = spec_init(&sp, m, err);
-  if (rc != NG_OK)
-    return rc;
-  rc = seg_alloc(&s, &sp, err);
-  if (rc != NG_OK) {
-    spec_free(&sp);
-    return rc;
-  }
-  rc = run_alloc(&w, &sp, err);
-  double *stop = ng_calloc(k + 1, sizeof(double));
-  double *u = ng_calloc(m->n, sizeof(double));
-  double *x = ng_calloc2(m->nd, 2, sizeof(double));
-  if (rc == NG_OK && (!stop || !u || !x))
+  memset(&sp, 0, sizeof sp);
+  memset(&s, 0, sizeof s);
+  memset(&w, 0, sizeof w);
+  double *stop = NULL, *u = NULL, *x = NULL;
+  if ((rc = spec_init(&sp, m, err)) != NG_OK || (rc = seg_alloc(&s, &sp, err)) != NG_OK ||
+      (rc = run_alloc(&w, &sp, err)) != NG_OK)
+    goto done;
+  stop = ng_calloc(k + 1, sizeof(double));
+  u = ng_calloc(m->n, sizeof(double));
+  x = ng_calloc2(m->nd, 2, sizeof(double));
+  if (!stop || !u || !x) {
     rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for a joint damage");
-  if (rc == NG_OK) {
-    w.deadline = deadline_s;
-    snprintf(w.what, sizeof w.what, "a joint damage of %zu attacks over the window of %g s", k,
-             window_s);
-    rc = run_check(&w, err);
+    goto done;
   }
-  if (rc == NG_OK) {
-    for (size_t r = 0; r < k; r++)
-      stop[r] = taus_s[r] < window_s ? taus_s[r] : window_s;
-    stop[k] = window_s;
-    /* sort the k + 1 switching times (small k: insertion sort) */
-    for (size_t a = 1; a <= k; a++)
-      for (size_t b = a; b > 0 && stop[b - 1] > stop[b]; b--) {
-        double t = stop[b];
-        stop[b] = stop[b - 1];
-        stop[b - 1] = t;
-      }
-    double t0 = 0.0, total = 0.0;
-    double *xn = x + m->nd;
-    for (size_t sw = 0; sw <= k && rc == NG_OK; sw++) {
-      double t1 = stop[sw];
-      if (t1 <= t0)
-        continue;
-      memset(u, 0, m->n * sizeof *u);
-      for (size_t r = 0; r < k; r++) {
-        double sr = taus_s[r] < window_s ? taus_s[r] : window_s;
-        if (sr > t0)
-          u[states[r]] += magnitude[r];
-      }
-      seg_start(&s, x, u);
-      double L = t1 - t0, acc = 0.0;
-      rc = seg_run(&s, &w, L, &L, 1, &acc, NULL, xn, NULL, err);
-      total += acc;
-      memcpy(x, xn, m->nd * sizeof *x);
-      t0 = t1;
+  w.deadline = deadline_s;
+  snprintf(w.what, sizeof w.what, "a joint damage of %zu attacks over the window of %g s", k,
+           window_s);
+  if ((rc = run_check(&w, err)) != NG_OK)
+    goto done;
+  for (size_t r = 0; r < k; r++)
+    stop[r] = taus_s[r] < window_s ? taus_s[r] : window_s;
+  stop[k] = window_s;
+  /* sort the k + 1 switching times (small k: insertion sort) */
+  for (size_t a = 1; a <= k; a++)
+    for (size_t b = a; b > 0 && stop[b - 1] > stop[b]; b--) {
+      double t = stop[b];
+      stop[b] = stop[b - 1];
+      stop[b - 1] = t;
     }
-    if (rc == NG_OK && !isfinite(total))
-      rc = overflow_error(m, states[0], k, window_s, err);
-    if (rc == NG_OK)
-      *out = total;
+  double t0 = 0.0, total = 0.0;
+  double *xn = x + m->nd;
+  for (size_t sw = 0; sw <= k && rc == NG_OK; sw++) {
+    double t1 = stop[sw];
+    if (t1 <= t0)
+      continue;
+    memset(u, 0, m->n * sizeof *u);
+    for (size_t r = 0; r < k; r++) {
+      double sr = taus_s[r] < window_s ? taus_s[r] : window_s;
+      if (sr > t0)
+        u[states[r]] += magnitude[r];
+    }
+    seg_start(&s, x, u);
+    double L = t1 - t0, acc = 0.0;
+    rc = seg_run(&s, &w, L, &L, 1, &acc, NULL, xn, NULL, err);
+    total += acc;
+    memcpy(x, xn, m->nd * sizeof *x);
+    t0 = t1;
   }
+  if (rc == NG_OK && !isfinite(total))
+    rc = overflow_error(m, states[0], k, window_s, err);
+  if (rc == NG_OK)
+    *out = total;
+done:
   free(stop);
   free(u);
   free(x);

@@ -105,11 +105,10 @@ int ng_expm(const double *A, size_t n, double *out, ng_error *err) {
   double *work = ng_calloc2(9, nn, sizeof(double));
   lapack_int *ipiv = ng_calloc(n, sizeof(lapack_int));
   double *dscale = ng_calloc(n, sizeof(double));
+  int rc = NG_OK;
   if (!work || !ipiv || !dscale) {
-    free(work);
-    free(ipiv);
-    free(dscale);
-    return ng_error_set(err, NG_ENOMEM, "", "out of memory for a %zu x %zu exponential", n, n);
+    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for a %zu x %zu exponential", n, n);
+    goto done;
   }
   double *As = work, *U = work + nn, *V = work + 2 * nn, *P = work + 3 * nn; /* P: 5 nn */
   double *N = work + 8 * nn;
@@ -154,11 +153,9 @@ int ng_expm(const double *A, size_t n, double *out, ng_error *err) {
   lapack_int info = LAPACKE_dgesv(LAPACK_ROW_MAJOR, (lapack_int)n, (lapack_int)n, P, (lapack_int)n,
                                   ipiv, N, (lapack_int)n);
   if (info != 0) {
-    free(work);
-    free(ipiv);
-    free(dscale);
-    return ng_error_set(err, NG_ENUMERIC, "", "the Pade denominator solve failed (info %d)",
-                        (int)info);
+    rc = ng_error_set(err, NG_ENUMERIC, "", "the Pade denominator solve failed (info %d)",
+                      (int)info);
+    goto done;
   }
   double *R = N, *S = U;
   for (int i = 0; i < s; i++) {
@@ -167,7 +164,6 @@ int ng_expm(const double *A, size_t n, double *out, ng_error *err) {
     R = S;
     S = t;
   }
-  int rc = NG_OK;
   for (size_t k = 0; k < nn; k++) {
     if (!isfinite(R[k])) {
       rc = ng_error_set(err, NG_ENUMERIC, "", "the exponential overflows (1-norm %g)", norm);
@@ -179,6 +175,7 @@ int ng_expm(const double *A, size_t n, double *out, ng_error *err) {
     for (size_t i = 0; i < n; i++)
       for (size_t j = 0; j < n; j++)
         out[i * n + j] *= dscale[i] / dscale[j];
+done:
   free(work);
   free(ipiv);
   free(dscale);

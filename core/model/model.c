@@ -126,11 +126,11 @@ int ng_model_modes_init(ng_model_modes *mm, const ng_model *m, ng_error *err) {
   mm->ipiv = ng_calloc(nd, sizeof(int32_t));
   mm->W = ng_calloc2(nw, nd, sizeof(double complex));
   double *work = ng_calloc2(nd, 2 * nd + 2, sizeof(double));
+  int rc = NG_OK;
   if (!mm->cost_weight || !mm->wout || !mm->csign || !mm->Cy || !mm->Dy || !mm->lam || !mm->wt ||
       !mm->col || !mm->V || !mm->LU || !mm->ipiv || !mm->W || !work) {
-    free(work);
-    ng_model_modes_free(mm);
-    return ng_error_set(err, NG_ENOMEM, "", "out of memory for the modes of %zu states", n);
+    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the modes of %zu states", n);
+    goto fail;
   }
   mm->ready = true;
   nw = 0;
@@ -149,17 +149,15 @@ int ng_model_modes_init(ng_model_modes *mm, const ng_model *m, ng_error *err) {
   }
   if (nd == 0) {
     mm->usable = true;
-    free(work);
-    return NG_OK;
+    goto done;
   }
   double *a = work, *vr = work + nd * nd, *wr = vr + nd * nd, *wi = wr + nd;
   memcpy(a, m->F, nd * nd * sizeof *a);
   lapack_int info = LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'V', (lapack_int)nd, a, (lapack_int)nd, wr,
                                   wi, NULL, 1, vr, (lapack_int)nd);
-  if (info != 0) {
+  if (info != 0) { /* no modes: the evaluators integrate by exponentials instead */
     mm->rho = mm->omega = ng_linalg_norm1(nd, nd, m->F);
-    free(work);
-    return NG_OK;
+    goto done;
   }
   size_t nm = 0;
   for (size_t j = 0; j < nd; j++) {
@@ -187,7 +185,6 @@ int ng_model_modes_init(ng_model_modes *mm, const ng_model *m, ng_error *err) {
     }
   }
   mm->nm = nm;
-  free(work);
   memcpy(mm->LU, mm->V, nd * nd * sizeof *mm->LU);
   double anorm = 0.0;
   for (size_t j = 0; j < nd; j++) {
@@ -212,7 +209,12 @@ int ng_model_modes_init(ng_model_modes *mm, const ng_model *m, ng_error *err) {
         mm->W[i * nd + k] = s;
       }
   }
-  return NG_OK;
+  goto done;
+fail:
+  ng_model_modes_free(mm);
+done:
+  free(work);
+  return rc;
 }
 
 void ng_model_free(ng_model *m) {
@@ -241,17 +243,16 @@ static int spectral_abscissa(const double *F, size_t nd, double *out, ng_error *
   memcpy(a, F, nd * nd * sizeof *a);
   lapack_int info = LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', (lapack_int)nd, a, (lapack_int)nd, wr,
                                   wi, NULL, 1, NULL, 1);
-  if (info != 0) {
-    free(work);
-    return ng_error_set(err, NG_ENUMERIC, "",
-                        "the eigenvalues of the reduced system did not converge (dgeev info %d)",
-                        (int)info);
-  }
-  for (size_t k = 0; k < nd; k++)
+  int rc = NG_OK;
+  if (info != 0)
+    rc = ng_error_set(err, NG_ENUMERIC, "",
+                      "the eigenvalues of the reduced system did not converge (dgeev info %d)",
+                      (int)info);
+  for (size_t k = 0; k < nd && rc == NG_OK; k++)
     if (wr[k] > *out)
       *out = wr[k];
   free(work);
-  return NG_OK;
+  return rc;
 }
 
 int ng_model_init(ng_model *m, const ng_descriptor *d, ng_error *err) {

@@ -853,29 +853,23 @@ static int fill_imbalances(const ng_network *net, const ng_net_node *gas, const 
   for (size_t k = 0; k < net->n_water_nodes; k++)
     cnt += water[k].kind != NG_NODE_SOURCE;
   size_t nmax = net->n_gas_nodes > net->n_water_nodes ? net->n_gas_nodes : net->n_water_nodes;
-  double *f = ng_calloc(nmax, sizeof *f);
+  double *f = ng_calloc(nmax, sizeof *f), *h = ng_calloc(nmax, sizeof *h);
   diag->imbalances = ng_calloc(cnt, sizeof *diag->imbalances);
-  if (!f || !diag->imbalances) {
-    free(f);
-    return ng_error_set(err, NG_ENOMEM, "", "out of memory for the diagnostics");
+  int rc = NG_OK;
+  if (!f || !h || !diag->imbalances) {
+    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the diagnostics");
+    goto done;
   }
   for (int w = 0; w < 2; w++) {
     ng_infra infra = w ? NG_INFRA_WATER : NG_INFRA_GAS;
     const ng_net_node *nodes = w ? water : gas;
     size_t nn = w ? net->n_water_nodes : net->n_gas_nodes;
-    if (nn == 0)
-      continue;
-    double *h = ng_calloc(nn, sizeof *h);
-    if (!h) {
-      free(f);
-      return ng_error_set(err, NG_ENOMEM, "", "out of memory for the diagnostics");
-    }
     for (size_t k = 0; k < nn; k++)
       h[k] = nodes[k].head;
-    balances(infra, nodes, nn, w ? net->water_pipes : net->gas_pipes,
-             w ? net->n_water_pipes : net->n_gas_pipes, net->compressors,
-             w ? 0 : net->n_compressors, h, NULL, 0, 0, f, NULL, NULL);
-    free(h);
+    if (nn > 0)
+      balances(infra, nodes, nn, w ? net->water_pipes : net->gas_pipes,
+               w ? net->n_water_pipes : net->n_gas_pipes, net->compressors,
+               w ? 0 : net->n_compressors, h, NULL, 0, 0, f, NULL, NULL);
     for (size_t k = 0; k < nn; k++) {
       if (nodes[k].kind == NG_NODE_SOURCE)
         continue;
@@ -890,8 +884,10 @@ static int fill_imbalances(const ng_network *net, const ng_net_node *gas, const 
         diag->max_junction_imbalance = fabs(f[k]);
     }
   }
+done:
   free(f);
-  return NG_OK;
+  free(h);
+  return rc;
 }
 
 int ng_network_assemble(const ng_network *net, ng_descriptor *out, ng_network_diag *diag,

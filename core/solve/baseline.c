@@ -123,51 +123,48 @@ int ng_baseline_restricted(const ng_model *m, const ng_game_params *gp, ng_restr
   *exact = false;
   if (!m || !m->d)
     return ng_error_set(err, NG_EINVAL, "", "the restricted game needs an analysed model");
+  if (r != NG_RESTRICT_DEFEND_POWER_ONLY && r != NG_RESTRICT_ATTACK_POWER_ONLY)
+    return ng_error_set(err, NG_EINVAL, "", "unknown restriction %d", (int)r);
   const ng_descriptor *d = m->d;
   ng_game_params p = *gp;
-  bool *attackable = NULL, *defended = NULL;
-  int rc = NG_OK;
-  if (r == NG_RESTRICT_DEFEND_POWER_ONLY) {
-    defended = ng_calloc(d->n_subsystems, sizeof *defended);
-    if (!defended)
-      return ng_error_set(err, NG_ENOMEM, "", "out of memory for the restricted game");
-    for (size_t i = 0; i < d->n_subsystems; i++)
-      defended[i] =
-          (gp->defended ? gp->defended[i] : true) && d->subsystems[i].infra == NG_INFRA_POWER;
-    p.defended = defended;
-  } else if (r == NG_RESTRICT_ATTACK_POWER_ONLY) {
-    attackable = ng_calloc(d->n, sizeof *attackable);
-    if (!attackable)
-      return ng_error_set(err, NG_ENOMEM, "", "out of memory for the restricted game");
-    size_t any = 0;
-    for (size_t i = 0; i < d->n; i++) {
-      attackable[i] = (gp->attackable ? gp->attackable[i] : d->states[i].attackable) &&
-                      d->states[i].infra == NG_INFRA_POWER;
-      any += attackable[i];
-    }
-    if (!any) {
-      free(attackable);
-      return ng_error_set(err, NG_EINVAL, "/attackable_states",
-                          "no power state is attackable: the attack-power-only game is empty");
-    }
-    p.attackable = attackable;
-  } else {
-    return ng_error_set(err, NG_EINVAL, "", "unknown restriction %d", (int)r);
-  }
   ng_game g;
   ng_solution s;
+  memset(&g, 0, sizeof g);
   memset(&s, 0, sizeof s);
-  rc = ng_game_init(&g, m, &p, err);
-  if (rc == NG_OK)
-    rc = ng_solve(&g, sp, &s, err);
-  if (rc == NG_OK) {
-    *value = s.value;
-    *exact = s.exact;
+  bool defend = r == NG_RESTRICT_DEFEND_POWER_ONLY;
+  bool *flags = ng_calloc(defend ? d->n_subsystems : d->n, sizeof *flags);
+  int rc = NG_OK;
+  if (!flags) {
+    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the restricted game");
+    goto done;
   }
+  if (defend) {
+    for (size_t i = 0; i < d->n_subsystems; i++)
+      flags[i] =
+          (gp->defended ? gp->defended[i] : true) && d->subsystems[i].infra == NG_INFRA_POWER;
+    p.defended = flags;
+  } else {
+    size_t any = 0;
+    for (size_t i = 0; i < d->n; i++) {
+      flags[i] = (gp->attackable ? gp->attackable[i] : d->states[i].attackable) &&
+                 d->states[i].infra == NG_INFRA_POWER;
+      any += flags[i];
+    }
+    if (!any) {
+      rc = ng_error_set(err, NG_EINVAL, "/attackable_states",
+                        "no power state is attackable: the attack-power-only game is empty");
+      goto done;
+    }
+    p.attackable = flags;
+  }
+  if ((rc = ng_game_init(&g, m, &p, err)) != NG_OK || (rc = ng_solve(&g, sp, &s, err)) != NG_OK)
+    goto done;
+  *value = s.value;
+  *exact = s.exact;
+done:
   ng_solution_free(&s);
   ng_game_free(&g);
-  free(attackable);
-  free(defended);
+  free(flags);
   return rc;
 }
 
@@ -177,22 +174,25 @@ int ng_baseline_restricted_game(const ng_game *g, ng_restriction r, const ng_sol
   *exact = false;
   if (!g || !g->model || !g->model->d)
     return ng_error_set(err, NG_EINVAL, "", "the restricted game needs a game with its model");
+  if (r != NG_RESTRICT_DEFEND_POWER_ONLY && r != NG_RESTRICT_ATTACK_POWER_ONLY)
+    return ng_error_set(err, NG_EINVAL, "", "unknown restriction %d", (int)r);
   const ng_descriptor *d = g->model->d;
-  bool *flags = NULL;
-  int rc = NG_OK;
   ng_game sub;
+  ng_solution s;
   memset(&sub, 0, sizeof sub);
-  if (r == NG_RESTRICT_DEFEND_POWER_ONLY) {
-    flags = ng_calloc(d->n_subsystems, sizeof *flags);
-    if (!flags)
-      return ng_error_set(err, NG_ENOMEM, "", "out of memory for the restricted game");
+  memset(&s, 0, sizeof s);
+  bool defend = r == NG_RESTRICT_DEFEND_POWER_ONLY;
+  bool *flags = ng_calloc(defend ? d->n_subsystems : d->n, sizeof *flags);
+  int rc = NG_OK;
+  if (!flags) {
+    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the restricted game");
+    goto done;
+  }
+  if (defend) {
     for (size_t i = 0; i < d->n_subsystems; i++)
       flags[i] = d->subsystems[i].infra == NG_INFRA_POWER;
     rc = ng_game_init_restricted(&sub, g, NULL, flags, err);
-  } else if (r == NG_RESTRICT_ATTACK_POWER_ONLY) {
-    flags = ng_calloc(d->n, sizeof *flags);
-    if (!flags)
-      return ng_error_set(err, NG_ENOMEM, "", "out of memory for the restricted game");
+  } else {
     size_t any = 0;
     for (size_t t = 0; t < g->n_targets; t++) {
       size_t i = g->target_state[t];
@@ -200,22 +200,17 @@ int ng_baseline_restricted_game(const ng_game *g, ng_restriction r, const ng_sol
       any += flags[i];
     }
     if (!any) {
-      free(flags);
-      return ng_error_set(err, NG_EINVAL, "/attackable_states",
-                          "no power state is attackable: the attack-power-only game is empty");
+      rc = ng_error_set(err, NG_EINVAL, "/attackable_states",
+                        "no power state is attackable: the attack-power-only game is empty");
+      goto done;
     }
     rc = ng_game_init_restricted(&sub, g, flags, NULL, err);
-  } else {
-    return ng_error_set(err, NG_EINVAL, "", "unknown restriction %d", (int)r);
   }
-  ng_solution s;
-  memset(&s, 0, sizeof s);
-  if (rc == NG_OK)
-    rc = ng_solve(&sub, sp, &s, err);
-  if (rc == NG_OK) {
-    *value = s.value;
-    *exact = s.exact;
-  }
+  if (rc != NG_OK || (rc = ng_solve(&sub, sp, &s, err)) != NG_OK)
+    goto done;
+  *value = s.value;
+  *exact = s.exact;
+done:
   ng_solution_free(&s);
   ng_game_free(&sub);
   free(flags);

@@ -166,35 +166,41 @@ done:
   return rc;
 }
 
+/* The certificate of a separable or signed answer from the exact best responses of the oracles:
+ * the attacker's against the defender mixture, the defender's against the attack marginals. */
+static int certify_by_oracles(const ng_game *g, ng_solution *s, ng_error *err) {
+  double *e = ng_calloc(g->n_targets, sizeof *e);
+  size_t *set = ng_calloc(g->K, sizeof *set);
+  long *alloc = ng_calloc(g->n_subsystems, sizeof *alloc);
+  int rc = NG_OK;
+  if (!e || !set || !alloc) {
+    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the certificate");
+    goto done;
+  }
+  size_t k;
+  ng_oracle_expected_damage(g, s->alloc, s->alloc_prob, s->n_allocs, e);
+  double upper = ng_oracle_attacker(g, e, set, &k);
+  double lower = ng_oracle_defender(g, s->marginal, alloc);
+  if (isnan(lower)) {
+    s->exact = false;
+    rc = ng_error_set(err, NG_ENOMEM, "",
+                      "out of memory for the defender's best response of the certificate");
+    goto done;
+  }
+  ng_solution_set_bounds(s, lower, upper, ng_game_payoff_scale(g));
+done:
+  free(e);
+  free(set);
+  free(alloc);
+  return rc;
+}
+
 int ng_solution_certify(const ng_game *g, ng_solution *s, ng_error *err) {
   if (s->n_targets != g->n_targets || s->n_subsystems != g->n_subsystems || s->K != g->K)
     return ng_error_set(err, NG_EINVAL, "", "the solution does not belong to this game");
   ng_solution_summarise(s);
-  if (g->impact != NG_IMPACT_JOINT) {
-    double *e = ng_calloc(g->n_targets, sizeof *e);
-    size_t *set = ng_calloc(g->K, sizeof *set);
-    long *alloc = ng_calloc(g->n_subsystems, sizeof *alloc);
-    if (!e || !set || !alloc) {
-      free(e);
-      free(set);
-      free(alloc);
-      return ng_error_set(err, NG_ENOMEM, "", "out of memory for the certificate");
-    }
-    size_t k;
-    ng_oracle_expected_damage(g, s->alloc, s->alloc_prob, s->n_allocs, e);
-    double upper = ng_oracle_attacker(g, e, set, &k);
-    double lower = ng_oracle_defender(g, s->marginal, alloc);
-    free(e);
-    free(set);
-    free(alloc);
-    if (isnan(lower)) {
-      s->exact = false;
-      return ng_error_set(err, NG_ENOMEM, "",
-                          "out of memory for the defender's best response of the certificate");
-    }
-    ng_solution_set_bounds(s, lower, upper, ng_game_payoff_scale(g));
-    return NG_OK;
-  }
+  if (g->impact != NG_IMPACT_JOINT)
+    return certify_by_oracles(g, s, err);
   ng_payoff_matrix pm;
   memset(&pm, 0, sizeof pm);
   int rc = ng_enumerate_attacks(g, &pm.rows, err);
