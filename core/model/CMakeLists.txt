@@ -1,5 +1,7 @@
-# ng_model: descriptor models, component networks and their assembly, reduction, matrix
-# exponentials, responses and damage integrals (LAPACKE).
-add_library(ng_model STATIC descriptor.c network.c model.c expm.c response.c damage.c)
+# ng_model: descriptor models, component networks (validation in network.c, steady state in
+# steady.c, assembly in assemble.c), reduction, matrix exponentials, responses and damage integrals
+# (LAPACKE).
+add_library(ng_model STATIC descriptor.c network.c steady.c assemble.c model.c expm.c response.c
+                            damage.c)
 target_link_libraries(ng_model PUBLIC ng_base PkgConfig::LAPACKE)
 ng_target_defaults(ng_model)

@@ -1,4 +1,9 @@
-/* network.h: component networks (power, gas, water) linearised and assembled into a descriptor. */
+/* network.h: component networks (power, gas, water) linearised and assembled into a descriptor.
+ *
+ * Sections: the components; lookups and validation (network.c); the nonlinear laws and the
+ * steady state (steady.c); assembly and its diagnostics (assemble.c). Every err->pointer is
+ * relative to the ng_network (the components object: "/gas/pipes/2",
+ * "/power/generators/0/inertia"). */
 #ifndef NG_NETWORK_H
 #define NG_NETWORK_H
 
@@ -14,6 +19,8 @@
 
 /* Default exponent of a water pipe (paper eq. 6: Q = sgn C |dh|^(1/1.85)). */
 #define NG_WATER_EXPONENT_DEFAULT (1.0 / 1.85)
+
+/* ---- the components ------------------------------------------------------------------------ */
 
 /* A power bus; subsystem names the defender's monitoring unit. */
 typedef struct ng_net_bus {
@@ -137,6 +144,66 @@ typedef struct ng_network {
   double nominal_cost; /* 0 when unknown */
 } ng_network;
 
+/* ---- lookups and validation (network.c) --------------------------------------------------- */
+
+/* The index of the bus (or node among nodes[0..n-1]) with this id, -1 when there is none. */
+long ng_network_bus_index(const ng_network *net, const char *id);
+long ng_network_node_index(const ng_net_node *nodes, size_t n, const char *id);
+
+/* Checks every value, id and reference of net: ids non-empty, at most NG_NETWORK_ID_MAX long and
+ * unique (node ids across gas and water), references to known buses and nodes, physical values in
+ * range, a capacity exactly for storages and tanks; then that every group of buses joined by lines
+ * has a generator or a grid tie and every group of junctions an edge to a fixed or stored head or
+ * a consumer (else the algebraic block is singular). NG_EINVAL for a bad value, NG_ENOTFOUND for
+ * an unknown id, NG_ESINGULAR for a group without a reference (pointer of its first bus or
+ * junction), NG_ENOMEM; the pointer names the component member to blame. */
+int ng_network_validate(const ng_network *net, ng_error *err);
+
+/* ---- the nonlinear laws and the steady state (steady.c) ------------------------------------ */
+
+/* Parameters of the steady-state solve; fill with ng_steady_params_init. */
+typedef struct ng_steady_params {
+  int max_iterations; /* Newton steps per network (default 100) */
+  double tolerance;   /* converged when max |balance| <= tolerance * (1 + max |flow|), 1e-12 */
+} ng_steady_params;
+
+void ng_steady_params_init(ng_steady_params *p);
+
+/* Solves the balances inflow - outflow - demand = 0 of the junctions of one network (gas when
+ * infra is NG_INFRA_GAS, else water) whose has_head is false, by damped Newton on the nonlinear
+ * pipe and compressor laws (the Jacobian solved by LAPACKE dgesv, steps halved until the residual
+ * decreases; a drop that vanishes is regularised while iterating). Writes the heads into nodes
+ * (has_head set) and the iterations into *iterations and the final residual into *residual.
+ * Converges quadratically near a regular solution; NG_EINVAL with pointer "/gas" or "/water" and a
+ * message naming the network when it fails within max_iterations, no step reduces the imbalance
+ * or the Jacobian is singular (the demands cannot be met: a property of the input). nodes must
+ * already be validated. */
+int ng_network_steady_state(ng_infra infra, ng_net_node *nodes, size_t n_nodes,
+                            const ng_net_pipe *pipes, size_t n_pipes,
+                            const ng_net_compressor *compressors, size_t n_compressors,
+                            const ng_steady_params *params, int *iterations, double *residual,
+                            ng_error *err);
+
+/* The balance inflow - outflow - demand of every node (validated) of one network at heads
+ * (n_nodes), into f (n_nodes), by the exact laws. False when a law is undefined at these heads (a
+ * non-positive gas head, a compressor beyond its ratio): f is then only partly written. */
+bool ng_network_balances(ng_infra infra, const ng_net_node *nodes, size_t n_nodes,
+                         const ng_net_pipe *pipes, size_t n_pipes,
+                         const ng_net_compressor *compressors, size_t n_compressors,
+                         const double *heads, double *f);
+
+/* The nonlinear laws and their derivatives (flow from `from` to `to` and d flow / d h_from,
+ * d flow / d h_to; either pointer may be NULL). Gas pipe and water pipe derivatives are infinite
+ * at zero drop: callers refuse those points. The compressor requires positive heads and
+ * k2 > k1 r^alpha (NAN otherwise). */
+double ng_gas_pipe_flow(double c, double h_from, double h_to, double *d_from, double *d_to);
+double ng_water_pipe_flow(double c, double e, double h_from, double h_to, double *d_from,
+                          double *d_to);
+double ng_compressor_flow(double power, double k1, double k2, double alpha, double h_from,
+                          double h_to, double *d_from, double *d_to);
+
+/* ---- assembly and its diagnostics (assemble.c) --------------------------------------------- */
+
 /* Flow imbalance of one gas or water node at the operating point: inflow - outflow - demand
  * (junctions: should be 0 at a steady state; storages: R h', the drift of the operating point). */
 typedef struct ng_net_imbalance {
@@ -181,37 +248,5 @@ void ng_network_diag_free(ng_network_diag *diag);
  * "/power/generators/0/inertia"), out is left empty and diag (may be NULL) is emptied. */
 int ng_network_assemble(const ng_network *net, ng_descriptor *out, ng_network_diag *diag,
                         ng_error *err);
-
-/* Parameters of the steady-state solve; fill with ng_steady_params_init. */
-typedef struct ng_steady_params {
-  int max_iterations; /* Newton steps per network (default 100) */
-  double tolerance;   /* converged when max |balance| <= tolerance * (1 + max |flow|), 1e-12 */
-} ng_steady_params;
-
-void ng_steady_params_init(ng_steady_params *p);
-
-/* Solves the balances inflow - outflow - demand = 0 of the junctions of one network (gas when
- * infra is NG_INFRA_GAS, else water) whose has_head is false, by damped Newton on the nonlinear
- * pipe and compressor laws (the Jacobian solved by LAPACKE dgesv, steps halved until the residual
- * decreases; a drop that vanishes is regularised while iterating). Writes the heads into nodes
- * (has_head set) and the iterations into *iterations and the final residual into *residual.
- * Converges quadratically near a regular solution; NG_EINVAL with pointer "/gas" or "/water" and a
- * message naming the network when it fails within max_iterations, no step reduces the imbalance
- * or the Jacobian is singular (the demands cannot be met: a property of the input). nodes must
- * already be validated. */
-int ng_network_steady_state(ng_infra infra, ng_net_node *nodes, size_t n_nodes,
-                            const ng_net_pipe *pipes, size_t n_pipes,
-                            const ng_net_compressor *compressors, size_t n_compressors,
-                            const ng_steady_params *params, int *iterations, double *residual,
-                            ng_error *err);
-
-/* The nonlinear laws and their derivatives (flow from `from` to `to` and d flow / d h_from,
- * d flow / d h_to), exposed for tests. Gas pipe and water pipe derivatives are infinite at zero
- * drop: callers refuse those points. The compressor requires positive heads and k2 > k1 r^alpha. */
-double ng_gas_pipe_flow(double c, double h_from, double h_to, double *d_from, double *d_to);
-double ng_water_pipe_flow(double c, double e, double h_from, double h_to, double *d_from,
-                          double *d_to);
-double ng_compressor_flow(double power, double k1, double k2, double alpha, double h_from,
-                          double h_to, double *d_from, double *d_to);
 
 #endif
