@@ -7,20 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* a * b into *out; false on size_t overflow. */
-static bool mul_ok(size_t a, size_t b, size_t *out) {
-  if (a != 0 && b > SIZE_MAX / a)
-    return false;
-  *out = a * b;
-  return true;
-}
-
-static bool add_ok(size_t a, size_t b, size_t *out) {
-  if (b > SIZE_MAX - a)
-    return false;
-  *out = a + b;
-  return true;
-}
+#include "base/alloc.h"
 
 /* The number of attack sets (or allocations) of g when it fits in size_t. */
 static bool count_attacks(const ng_game *g, size_t *n) {
@@ -50,14 +37,14 @@ int ng_payoff_matrix_bytes(const ng_game *g, size_t *rows, size_t *cols, size_t 
                         ca.decimal, cc.decimal);
   size_t r = (size_t)ca.u64, c = (size_t)cc.u64, N = g->n_subsystems;
   size_t total = 0, t;
-  bool ok = mul_ok(r, c, &t) && mul_ok(t, sizeof(double), &t) && add_ok(total, t, &total);
-  ok = ok && mul_ok(r, g->K + 2, &t) && mul_ok(t, sizeof(size_t), &t) && add_ok(total, t, &total);
-  ok = ok && mul_ok(c, N, &t) && mul_ok(t, sizeof(long), &t) && add_ok(total, t, &total);
+  bool ok = ng_size_mul3(r, c, sizeof(double), &t) && ng_size_add(total, t, &total);
+  ok = ok && ng_size_mul3(r, g->K + 2, sizeof(size_t), &t) && ng_size_add(total, t, &total);
+  ok = ok && ng_size_mul3(c, N, sizeof(long), &t) && ng_size_add(total, t, &total);
   /* Scratch: the per-target damage rows (separable) or one row's cache (joint). */
   size_t scratch_per_col = g->impact == NG_IMPACT_JOINT
                                ? 2 * (sizeof(double) + sizeof(size_t) + g->K * sizeof(long))
                                : g->n_targets * sizeof(double);
-  ok = ok && mul_ok(c, scratch_per_col, &t) && add_ok(total, t, &total);
+  ok = ok && ng_size_mul(c, scratch_per_col, &t) && ng_size_add(total, t, &total);
   *rows = r;
   *cols = c;
   if (!ok)
@@ -107,14 +94,14 @@ int ng_enumerate_attacks(const ng_game *g, ng_attack_list *a, ng_error *err) {
   size_t rows;
   if (!count_attacks(g, &rows))
     return ng_error_set(err, NG_ETOOBIG, "/solver/method", "too many attack sets to list");
-  size_t K = g->K, n = g->n_targets, cells;
-  if (!mul_ok(rows, K ? K : 1, &cells) || cells > SIZE_MAX / sizeof(size_t))
+  size_t K = g->K, n = g->n_targets, cells, bytes;
+  if (!ng_size_mul(rows, K ? K : 1, &cells) || !ng_size_mul(cells, sizeof(size_t), &bytes))
     return ng_error_set(err, NG_ENOMEM, "/solver/method", "too many attack sets to list");
   a->K = K;
-  a->size = malloc(rows * sizeof *a->size);
-  a->set = malloc((cells ? cells : 1) * sizeof *a->set);
-  a->parent = malloc(rows * sizeof *a->parent);
-  size_t *cur = malloc((K + 1) * sizeof *cur), *idx = malloc((K + 1) * sizeof *idx);
+  a->size = ng_calloc(rows, sizeof *a->size);
+  a->set = ng_calloc(cells, sizeof *a->set);
+  a->parent = ng_calloc(rows, sizeof *a->parent);
+  size_t *cur = ng_calloc(K + 1, sizeof *cur), *idx = ng_calloc(K + 1, sizeof *idx);
   if (!a->size || !a->set || !a->parent || !cur || !idx) {
     free(cur);
     free(idx);
@@ -162,12 +149,12 @@ int ng_enumerate_allocations(const ng_game *g, ng_alloc_list *l, ng_error *err) 
   size_t cols;
   if (!count_allocations(g, &cols))
     return ng_error_set(err, NG_ETOOBIG, "/solver/method", "too many allocations to list");
-  size_t N = g->n_subsystems, cells;
-  if (!mul_ok(cols, N, &cells) || cells > SIZE_MAX / sizeof(long))
+  size_t N = g->n_subsystems, cells, bytes;
+  if (!ng_size_mul(cols, N, &cells) || !ng_size_mul(cells, sizeof(long), &bytes))
     return ng_error_set(err, NG_ENOMEM, "/solver/method", "too many allocations to list");
   l->n_subsystems = N;
-  l->alloc = malloc(cells * sizeof *l->alloc);
-  size_t *a = calloc(N, sizeof *a);
+  l->alloc = ng_calloc(cells, sizeof *l->alloc);
+  size_t *a = ng_calloc(N, sizeof *a);
   if (!l->alloc || !a) {
     free(a);
     ng_alloc_list_free(l);
@@ -233,11 +220,11 @@ static int build_joint(const ng_game *g, ng_payoff_matrix *pm, double deadline, 
   while (jc.cap < 2 * C)
     jc.cap *= 2;
   jc.width = K ? K : 1;
-  jc.levels = malloc(jc.cap * jc.width * sizeof *jc.levels);
-  jc.value = malloc(jc.cap * sizeof *jc.value);
-  jc.used = malloc(jc.cap);
-  size_t *key = malloc(jc.width * sizeof *key), *states = malloc(jc.width * sizeof *states);
-  double *mag = malloc(jc.width * sizeof *mag), *taus = malloc(jc.width * sizeof *taus);
+  jc.levels = ng_calloc2(jc.cap, jc.width, sizeof *jc.levels);
+  jc.value = ng_calloc(jc.cap, sizeof *jc.value);
+  jc.used = ng_calloc(jc.cap, 1);
+  size_t *key = ng_calloc(jc.width, sizeof *key), *states = ng_calloc(jc.width, sizeof *states);
+  double *mag = ng_calloc(jc.width, sizeof *mag), *taus = ng_calloc(jc.width, sizeof *taus);
   int rc = NG_OK;
   if (!jc.levels || !jc.value || !jc.used || !key || !states || !mag || !taus) {
     rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the joint payoff cache");
@@ -298,45 +285,13 @@ done:
   return rc;
 }
 
-int ng_payoff_matrix_build(const ng_game *g, size_t limit_bytes, double time_limit_s,
-                           ng_payoff_matrix *pm, ng_error *err) {
-  memset(pm, 0, sizeof *pm);
-  double deadline = time_limit_s > 0.0 ? ng_clock_s() + time_limit_s : 0.0;
-  size_t R, C, bytes;
-  int rc = ng_payoff_matrix_bytes(g, &R, &C, &bytes, err);
-  if (rc != NG_OK)
-    return rc;
-  if (bytes > limit_bytes)
-    return ng_error_set(err, NG_ETOOBIG, "/solver/method",
-                        "the payoff matrix of %zu attack sets x %zu allocations needs %.1f MiB, "
-                        "over the matrix limit of %.1f MiB; use compact-lp (separable or signed "
-                        "impact) or fictitious-play, or raise the limit",
-                        R, C, (double)bytes / 1048576.0, (double)limit_bytes / 1048576.0);
-  if (g->impact == NG_IMPACT_JOINT && !g->model)
-    return ng_error_set(err, NG_EINVAL, "", "the joint impact needs the game's model");
-  if ((rc = ng_enumerate_attacks(g, &pm->rows, err)) != NG_OK ||
-      (rc = ng_enumerate_allocations(g, &pm->cols, err)) != NG_OK) {
-    ng_payoff_matrix_free(pm);
-    return rc;
-  }
-  pm->P = malloc(R * C * sizeof *pm->P); /* R * C * 8 checked by ng_payoff_matrix_bytes */
-  if (!pm->P) {
-    ng_payoff_matrix_free(pm);
-    return ng_error_set(err, NG_ENOMEM, "", "out of memory for the %zu x %zu payoff matrix", R, C);
-  }
-  if (g->impact == NG_IMPACT_JOINT) {
-    rc = build_joint(g, pm, deadline, err);
-    if (rc != NG_OK)
-      ng_payoff_matrix_free(pm);
-    return rc;
-  }
-  /* E[j * C + c]: damage of target j under allocation c. Then row r = row parent(r) + E[last]. */
-  size_t n = g->n_targets, N = g->n_subsystems, K = g->K;
-  double *E = malloc(n * C * sizeof *E);
-  if (!E) {
-    ng_payoff_matrix_free(pm);
+/* Fills pm->P of a separable or signed game from the damage table in one pass: row r is its
+ * parent row plus the damages of its last target, E[j * C + c] (target j under allocation c). */
+static int build_table(const ng_game *g, ng_payoff_matrix *pm, ng_error *err) {
+  size_t R = pm->rows.n, C = pm->cols.n, n = g->n_targets, N = g->n_subsystems, K = g->K;
+  double *E = ng_calloc2(n, C, sizeof *E);
+  if (!E)
     return ng_error_set(err, NG_ENOMEM, "", "out of memory for the payoff build");
-  }
   for (size_t c = 0; c < C; c++) {
     const long *m = pm->cols.alloc + c * N;
     for (size_t j = 0; j < n; j++) {
@@ -355,4 +310,37 @@ int ng_payoff_matrix_build(const ng_game *g, size_t limit_bytes, double time_lim
   }
   free(E);
   return NG_OK;
+}
+
+int ng_payoff_matrix_build(const ng_game *g, size_t limit_bytes, double time_limit_s,
+                           ng_payoff_matrix *pm, ng_error *err) {
+  memset(pm, 0, sizeof *pm);
+  double deadline = time_limit_s > 0.0 ? ng_clock_s() + time_limit_s : 0.0;
+  size_t R, C, bytes;
+  int rc = ng_payoff_matrix_bytes(g, &R, &C, &bytes, err);
+  if (rc != NG_OK)
+    return rc;
+  if (bytes > limit_bytes)
+    return ng_error_set(err, NG_ETOOBIG, "/solver/method",
+                        "the payoff matrix of %zu attack sets x %zu allocations needs %.1f MiB, "
+                        "over the matrix limit of %.1f MiB; use compact-lp (separable or signed "
+                        "impact) or fictitious-play, or raise the limit",
+                        R, C, (double)bytes / 1048576.0, (double)limit_bytes / 1048576.0);
+  if (g->impact == NG_IMPACT_JOINT && !g->model)
+    return ng_error_set(err, NG_EINVAL, "", "the joint impact needs the game's model");
+  if ((rc = ng_enumerate_attacks(g, &pm->rows, err)) != NG_OK ||
+      (rc = ng_enumerate_allocations(g, &pm->cols, err)) != NG_OK)
+    goto fail;
+  pm->P = ng_calloc2(R, C, sizeof *pm->P);
+  if (!pm->P) {
+    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the %zu x %zu payoff matrix", R, C);
+    goto fail;
+  }
+  rc = g->impact == NG_IMPACT_JOINT ? build_joint(g, pm, deadline, err) : build_table(g, pm, err);
+  if (rc != NG_OK)
+    goto fail;
+  return NG_OK;
+fail:
+  ng_payoff_matrix_free(pm);
+  return rc;
 }

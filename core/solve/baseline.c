@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/alloc.h"
 #include "game/enumerate.h"
 #include "game/oracle.h"
 
@@ -54,7 +55,7 @@ int ng_baseline_equal(const ng_game *g, const ng_solution *s, ng_equal_baseline 
   size_t n = g->n_targets, K = g->K;
   int rc = NG_OK;
   if (g->impact != NG_IMPACT_JOINT) {
-    double *d = calloc(n ? n : 1, sizeof *d);
+    double *d = ng_calloc(n, sizeof *d);
     double *taus = &tau;
     if (!d)
       return ng_error_set(err, NG_ENOMEM, "", "out of memory for the baseline");
@@ -77,8 +78,8 @@ int ng_baseline_equal(const ng_game *g, const ng_solution *s, ng_equal_baseline 
     free(d);
     return rc;
   }
-  size_t *states = calloc(K, sizeof *states);
-  double *mag = calloc(K, sizeof *mag), *taus = calloc(K, sizeof *taus);
+  size_t *states = ng_calloc(K, sizeof *states);
+  double *mag = ng_calloc(K, sizeof *mag), *taus = ng_calloc(K, sizeof *taus);
   ng_attack_list rows;
   memset(&rows, 0, sizeof rows);
   if (!states || !mag || !taus) {
@@ -122,51 +123,48 @@ int ng_baseline_restricted(const ng_model *m, const ng_game_params *gp, ng_restr
   *exact = false;
   if (!m || !m->d)
     return ng_error_set(err, NG_EINVAL, "", "the restricted game needs an analysed model");
+  if (r != NG_RESTRICT_DEFEND_POWER_ONLY && r != NG_RESTRICT_ATTACK_POWER_ONLY)
+    return ng_error_set(err, NG_EINVAL, "", "unknown restriction %d", (int)r);
   const ng_descriptor *d = m->d;
   ng_game_params p = *gp;
-  bool *attackable = NULL, *defended = NULL;
-  int rc = NG_OK;
-  if (r == NG_RESTRICT_DEFEND_POWER_ONLY) {
-    defended = calloc(d->n_subsystems ? d->n_subsystems : 1, sizeof *defended);
-    if (!defended)
-      return ng_error_set(err, NG_ENOMEM, "", "out of memory for the restricted game");
-    for (size_t i = 0; i < d->n_subsystems; i++)
-      defended[i] =
-          (gp->defended ? gp->defended[i] : true) && d->subsystems[i].infra == NG_INFRA_POWER;
-    p.defended = defended;
-  } else if (r == NG_RESTRICT_ATTACK_POWER_ONLY) {
-    attackable = calloc(d->n ? d->n : 1, sizeof *attackable);
-    if (!attackable)
-      return ng_error_set(err, NG_ENOMEM, "", "out of memory for the restricted game");
-    size_t any = 0;
-    for (size_t i = 0; i < d->n; i++) {
-      attackable[i] = (gp->attackable ? gp->attackable[i] : d->states[i].attackable) &&
-                      d->states[i].infra == NG_INFRA_POWER;
-      any += attackable[i];
-    }
-    if (!any) {
-      free(attackable);
-      return ng_error_set(err, NG_EINVAL, "/attackable_states",
-                          "no power state is attackable: the attack-power-only game is empty");
-    }
-    p.attackable = attackable;
-  } else {
-    return ng_error_set(err, NG_EINVAL, "", "unknown restriction %d", (int)r);
-  }
   ng_game g;
   ng_solution s;
+  memset(&g, 0, sizeof g);
   memset(&s, 0, sizeof s);
-  rc = ng_game_init(&g, m, &p, err);
-  if (rc == NG_OK)
-    rc = ng_solve(&g, sp, &s, err);
-  if (rc == NG_OK) {
-    *value = s.value;
-    *exact = s.exact;
+  bool defend = r == NG_RESTRICT_DEFEND_POWER_ONLY;
+  bool *flags = ng_calloc(defend ? d->n_subsystems : d->n, sizeof *flags);
+  int rc = NG_OK;
+  if (!flags) {
+    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the restricted game");
+    goto done;
   }
+  if (defend) {
+    for (size_t i = 0; i < d->n_subsystems; i++)
+      flags[i] =
+          (gp->defended ? gp->defended[i] : true) && d->subsystems[i].infra == NG_INFRA_POWER;
+    p.defended = flags;
+  } else {
+    size_t any = 0;
+    for (size_t i = 0; i < d->n; i++) {
+      flags[i] = (gp->attackable ? gp->attackable[i] : d->states[i].attackable) &&
+                 d->states[i].infra == NG_INFRA_POWER;
+      any += flags[i];
+    }
+    if (!any) {
+      rc = ng_error_set(err, NG_EINVAL, "/attackable_states",
+                        "no power state is attackable: the attack-power-only game is empty");
+      goto done;
+    }
+    p.attackable = flags;
+  }
+  if ((rc = ng_game_init(&g, m, &p, err)) != NG_OK || (rc = ng_solve(&g, sp, &s, err)) != NG_OK)
+    goto done;
+  *value = s.value;
+  *exact = s.exact;
+done:
   ng_solution_free(&s);
   ng_game_free(&g);
-  free(attackable);
-  free(defended);
+  free(flags);
   return rc;
 }
 
@@ -176,22 +174,25 @@ int ng_baseline_restricted_game(const ng_game *g, ng_restriction r, const ng_sol
   *exact = false;
   if (!g || !g->model || !g->model->d)
     return ng_error_set(err, NG_EINVAL, "", "the restricted game needs a game with its model");
+  if (r != NG_RESTRICT_DEFEND_POWER_ONLY && r != NG_RESTRICT_ATTACK_POWER_ONLY)
+    return ng_error_set(err, NG_EINVAL, "", "unknown restriction %d", (int)r);
   const ng_descriptor *d = g->model->d;
-  bool *flags = NULL;
-  int rc = NG_OK;
   ng_game sub;
+  ng_solution s;
   memset(&sub, 0, sizeof sub);
-  if (r == NG_RESTRICT_DEFEND_POWER_ONLY) {
-    flags = calloc(d->n_subsystems ? d->n_subsystems : 1, sizeof *flags);
-    if (!flags)
-      return ng_error_set(err, NG_ENOMEM, "", "out of memory for the restricted game");
+  memset(&s, 0, sizeof s);
+  bool defend = r == NG_RESTRICT_DEFEND_POWER_ONLY;
+  bool *flags = ng_calloc(defend ? d->n_subsystems : d->n, sizeof *flags);
+  int rc = NG_OK;
+  if (!flags) {
+    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the restricted game");
+    goto done;
+  }
+  if (defend) {
     for (size_t i = 0; i < d->n_subsystems; i++)
       flags[i] = d->subsystems[i].infra == NG_INFRA_POWER;
     rc = ng_game_init_restricted(&sub, g, NULL, flags, err);
-  } else if (r == NG_RESTRICT_ATTACK_POWER_ONLY) {
-    flags = calloc(d->n ? d->n : 1, sizeof *flags);
-    if (!flags)
-      return ng_error_set(err, NG_ENOMEM, "", "out of memory for the restricted game");
+  } else {
     size_t any = 0;
     for (size_t t = 0; t < g->n_targets; t++) {
       size_t i = g->target_state[t];
@@ -199,22 +200,17 @@ int ng_baseline_restricted_game(const ng_game *g, ng_restriction r, const ng_sol
       any += flags[i];
     }
     if (!any) {
-      free(flags);
-      return ng_error_set(err, NG_EINVAL, "/attackable_states",
-                          "no power state is attackable: the attack-power-only game is empty");
+      rc = ng_error_set(err, NG_EINVAL, "/attackable_states",
+                        "no power state is attackable: the attack-power-only game is empty");
+      goto done;
     }
     rc = ng_game_init_restricted(&sub, g, flags, NULL, err);
-  } else {
-    return ng_error_set(err, NG_EINVAL, "", "unknown restriction %d", (int)r);
   }
-  ng_solution s;
-  memset(&s, 0, sizeof s);
-  if (rc == NG_OK)
-    rc = ng_solve(&sub, sp, &s, err);
-  if (rc == NG_OK) {
-    *value = s.value;
-    *exact = s.exact;
-  }
+  if (rc != NG_OK || (rc = ng_solve(&sub, sp, &s, err)) != NG_OK)
+    goto done;
+  *value = s.value;
+  *exact = s.exact;
+done:
   ng_solution_free(&s);
   ng_game_free(&sub);
   free(flags);
