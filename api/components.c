@@ -226,7 +226,8 @@ static bool dec_gas(ng_problem *p, json_t *gas, const char *ptr, ng_network *net
     }
     ok = dec_id(p, it, ip, "from", c->from) && ok;
     ok = dec_id(p, it, ip, "to", c->to) && ok;
-    ok = dec_id(p, it, ip, "bus", c->bus) && ok;
+    /* optional: a gas-driven compressor has no bus (an empty bus in core) */
+    ok = dec_name(p, it, ip, "bus", false, NG_NETWORK_ID_MAX, c->bus) && ok;
     ok = ng_dec_number(p, it, ip, "power", true, -DBL_MAX, DBL_MAX, 0, &c->power) && ok;
     ok = ng_dec_number(p, it, ip, "k1", true, -DBL_MAX, DBL_MAX, 0, &c->k1) && ok;
     ok = ng_dec_number(p, it, ip, "k2", true, -DBL_MAX, DBL_MAX, 0, &c->k2) && ok;

@@ -530,8 +530,8 @@ components:
               type: array
               items:
                 type: object
-                description: 'Q = sgn P / (k2 - k1 r^alpha), r = max(h)/min(h); an electric load power_per_flow * dQ at its bus.'
-                required: [from, to, power, k1, k2, alpha, bus]
+                description: 'Q = P / (k2 - k1 r^alpha), r = max(h)/min(h), flow positive from `from` (suction) to `to` (discharge) whatever the heads; k2 - k1 r^alpha must be positive at the operating ratio; an electric load power_per_flow * dQ at its bus, none without a bus (gas-driven).'
+                required: [from, to, power, k1, k2, alpha]
                 additionalProperties: false
                 properties:
                   from: { type: string }
@@ -540,7 +540,7 @@ components:
                   k1: { type: number }
                   k2: { type: number }
                   alpha: { type: number }
-                  bus: { type: string }
+                  bus: { type: string, description: 'The bus that supplies the compressor; omitted for a gas-driven compressor (no electric load).' }
                   power_per_flow: { type: number, description: 'Default k2 - k1 r0^alpha.' }
         water:
           type: object

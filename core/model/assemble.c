@@ -55,7 +55,8 @@ static void set_state(ng_descriptor *d, size_t i, const char *prefix, const char
 }
 
 /* Adds the linearised pipe/compressor flows and the node balances of one network to A. sidx maps
- * node -> state index (-1 for fixed heads). Compressor loads go to the theta rows of their bus.
+ * node -> state index (-1 for fixed heads). Compressor loads go to the theta rows of their bus
+ * (none for a gas-driven compressor, whose bus is empty).
  * Refuses a zero drop (pointer of the component). */
 static int add_flows(const ng_network *net, ng_infra infra, const ng_net_node *nodes,
                      const long *sidx, size_t theta0, ng_descriptor *d, ng_error *err) {
@@ -91,11 +92,13 @@ static int add_flows(const ng_network *net, ng_infra infra, const ng_net_node *n
             fmax(nodes[a].head, nodes[b].head) / fmin(nodes[a].head, nodes[b].head));
       double r = fmax(nodes[a].head, nodes[b].head) / fmin(nodes[a].head, nodes[b].head);
       double ppf = c->has_power_per_flow ? c->power_per_flow : c->k2 - c->k1 * pow(r, c->alpha);
-      size_t tb = theta0 + (size_t)ng_network_bus_index(net, c->bus);
-      if (sidx[a] >= 0)
-        d->A[tb * n + (size_t)sidx[a]] -= ppf * da;
-      if (sidx[b] >= 0)
-        d->A[tb * n + (size_t)sidx[b]] -= ppf * db;
+      if (c->bus[0] != '\0') { /* a gas-driven compressor is no electric load */
+        size_t tb = theta0 + (size_t)ng_network_bus_index(net, c->bus);
+        if (sidx[a] >= 0)
+          d->A[tb * n + (size_t)sidx[a]] -= ppf * da;
+        if (sidx[b] >= 0)
+          d->A[tb * n + (size_t)sidx[b]] -= ppf * db;
+      }
     } else if (infra == NG_INFRA_GAS) {
       ng_gas_pipe_flow(pipes[e].coefficient, nodes[a].head, nodes[b].head, &da, &db);
     } else {

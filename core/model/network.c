@@ -233,17 +233,17 @@ static int validate_edges(const ng_network *net, ng_infra infra, ng_error *err) 
       if (rc == NG_OK && strcmp(c->from, c->to) == 0)
         rc = ng_error_set(err, NG_EINVAL, p, "a compressor must join two different nodes");
       PTR(p, "/gas/compressors/%zu/bus", i);
-      if (rc == NG_OK && ng_network_bus_index(net, c->bus) < 0)
+      if (rc == NG_OK && c->bus[0] != '\0' && ng_network_bus_index(net, c->bus) < 0)
         rc = ng_error_set(err, NG_ENOTFOUND, p, "unknown bus \"%s\"", c->bus);
       PTR(p, "/gas/compressors/%zu/power", i);
       if (rc == NG_OK)
         rc = check_pos(c->power, true, p, "power", err);
       PTR(p, "/gas/compressors/%zu/k1", i);
       if (rc == NG_OK)
-        rc = check_pos(c->k1, false, p, "k1", err);
+        rc = check_finite(c->k1, p, "k1", err);
       PTR(p, "/gas/compressors/%zu/k2", i);
       if (rc == NG_OK)
-        rc = check_pos(c->k2, true, p, "k2", err);
+        rc = check_finite(c->k2, p, "k2", err);
       PTR(p, "/gas/compressors/%zu/alpha", i);
       if (rc == NG_OK)
         rc = check_pos(c->alpha, true, p, "alpha", err);

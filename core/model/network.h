@@ -94,16 +94,18 @@ typedef struct ng_net_pipe {
   double exponent;    /* water only, > 0; NG_WATER_EXPONENT_DEFAULT when absent */
 } ng_net_pipe;
 
-/* A gas compressor: Q = sgn P / (k2 - k1 r^alpha), r = max(h)/min(h), an electric load at its bus
- * of power_per_flow * dQ (default power_per_flow = k2 - k1 r0^alpha). */
+/* A gas compressor: Q = P / (k2 - k1 r^alpha), r = max(h)/min(h), flow positive from `from`
+ * (suction) to `to` (discharge) whatever the heads; an electric load at its bus of
+ * power_per_flow * dQ (default power_per_flow = k2 - k1 r0^alpha). An empty bus means a
+ * gas-driven compressor: no electric load. */
 typedef struct ng_net_compressor {
   char from[NG_NAME_MAX];
   char to[NG_NAME_MAX];
-  double power; /* P > 0 */
-  double k1;    /* >= 0 */
-  double k2;    /* > 0 */
-  double alpha; /* > 0 */
-  char bus[NG_NAME_MAX];
+  double power;          /* P > 0 */
+  double k1;             /* finite */
+  double k2;             /* finite; k2 - k1 r^alpha > 0 at the operating ratio */
+  double alpha;          /* > 0 */
+  char bus[NG_NAME_MAX]; /* "" for none */
   bool has_power_per_flow;
   double power_per_flow;
 } ng_net_compressor;
@@ -194,8 +196,10 @@ bool ng_network_balances(ng_infra infra, const ng_net_node *nodes, size_t n_node
 
 /* The nonlinear laws and their derivatives (flow from `from` to `to` and d flow / d h_from,
  * d flow / d h_to; either pointer may be NULL). Gas pipe and water pipe derivatives are infinite
- * at zero drop: callers refuse those points. The compressor requires positive heads and
- * k2 > k1 r^alpha (NAN otherwise). */
+ * at zero drop: callers refuse those points. The compressor's flow is P / (k2 - k1 r^alpha) from
+ * `from` to `to` at either sign of h_from - h_to (r = max(h)/min(h)); it requires positive heads
+ * and k2 > k1 r^alpha (NAN otherwise), and at equal heads gives the derivatives of the branch
+ * h_from >= h_to (the law has a kink there). */
 double ng_gas_pipe_flow(double c, double h_from, double h_to, double *d_from, double *d_to);
 double ng_water_pipe_flow(double c, double e, double h_from, double h_to, double *d_from,
                           double *d_to);

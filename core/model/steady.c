@@ -44,22 +44,22 @@ static double water_pipe(double c, double e, double hf, double ht, double eps, d
   return q;
 }
 
-/* Compressor law; returns NAN when a head is not positive or k2 - k1 r^alpha <= 0. At equal heads
- * the flow jumps (sign change): the derivatives given are those of the branch h_f >= h_t. */
+/* Compressor law Q = P / (k2 - k1 r^alpha), r = max(h) / min(h), flow positive from `from` to
+ * `to` whatever the heads (a compressor pushes gas towards its discharge); returns NAN when a head
+ * is not positive or k2 - k1 r^alpha <= 0. At equal heads the law has a kink (r = 1 from both
+ * sides): the derivatives given are those of the branch h_f >= h_t. */
 static double compressor(double p, double k1, double k2, double alpha, double hf, double ht,
                          double *df, double *dt) {
   if (!(hf > 0) || !(ht > 0)) {
     *df = *dt = NAN;
     return NAN;
   }
-  double s, r, dr_f, dr_t;
+  double r, dr_f, dr_t;
   if (hf >= ht) {
-    s = 1;
     r = hf / ht;
     dr_f = 1 / ht;
     dr_t = -hf / (ht * ht);
   } else {
-    s = -1;
     r = ht / hf;
     dr_t = 1 / hf;
     dr_f = -ht / (hf * hf);
@@ -70,10 +70,10 @@ static double compressor(double p, double k1, double k2, double alpha, double hf
     *df = *dt = NAN;
     return NAN;
   }
-  double dq_dr = s * p * k1 * alpha * ra / r / (den * den);
+  double dq_dr = p * k1 * alpha * ra / r / (den * den);
   *df = dq_dr * dr_f;
   *dt = dq_dr * dr_t;
-  return s * p / den;
+  return p / den;
 }
 
 double ng_gas_pipe_flow(double c, double h_from, double h_to, double *d_from, double *d_to) {

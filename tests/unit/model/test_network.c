@@ -59,7 +59,7 @@ static void test_compressor_derivatives_match_central_differences(void **state) 
     double df, dt;
     double q = ng_compressor_flow(par[0], par[1], par[2], par[3], pts[i][0], pts[i][1], &df, &dt);
     double r = fmax(pts[i][0], pts[i][1]) / fmin(pts[i][0], pts[i][1]);
-    double ref = copysign(2.0 / (3.0 - 0.4 * pow(r, 0.25)), pts[i][0] - pts[i][1]);
+    double ref = 2.0 / (3.0 - 0.4 * pow(r, 0.25)); /* from `from` to `to` at either sign */
     assert_true(fabs(q - ref) <= 1e-14 * fabs(ref));
     check_fd(comp_fn, par, pts[i][0], pts[i][1], df, dt);
   }
@@ -83,6 +83,74 @@ static void test_water_pipe_derivatives_match_central_differences(void **state) 
 
 static void fill_id(char *dst, const char *src) {
   snprintf(dst, NG_NAME_MAX, "%s", src);
+}
+
+/* The compressor pushes gas from `from` (suction) to `to` (discharge) whatever the heads:
+ * Q = P / (k2 - k1 r^alpha) with r = max(h)/min(h) is positive both when the discharge head is
+ * the higher one (a compressor at work) and when it is the lower; k1 = k2 = -c (the isentropic
+ * form of the gas importer) gives Q = P / (c (r^alpha - 1)). Assembled without a power network
+ * (a gas-driven compressor has no bus): a source s at 40 feeds the compressor to junction j at 50,
+ * whose pipe drains to a source t at 45; the balance of j gains the compressor's flow and its
+ * row of A the derivatives of that flow in h_to and of the pipe's in h_from. */
+static void test_compressor_flow_runs_from_suction_to_discharge_whatever_the_heads(void **state) {
+  (void)state;
+  double up = ng_compressor_flow(2.0, 0.4, 3.0, 0.25, 45, 55, NULL, NULL);
+  double down = ng_compressor_flow(2.0, 0.4, 3.0, 0.25, 55, 45, NULL, NULL);
+  double ref = 2.0 / (3.0 - 0.4 * pow(55.0 / 45.0, 0.25));
+  assert_true(fabs(up - ref) <= 1e-15 * ref && fabs(down - ref) <= 1e-15 * ref);
+  const double c = 2.5e5, alpha = 0.4 / 1.4, power = 3.0e6;
+  double df, dt;
+  double q = ng_compressor_flow(power, -c, -c, alpha, 40, 50, &df, &dt);
+  double qref = power / (c * (pow(1.25, alpha) - 1));
+  assert_true(q > 0 && fabs(q - qref) <= 1e-13 * qref);
+  assert_true(df > 0 && dt < 0); /* a higher suction head raises the flow, a higher discharge
+                                    head lowers it */
+  const double par[] = {power, -c, -c, alpha};
+  check_fd(comp_fn, par, 40, 50, df, dt);
+
+  ng_net_node nodes[3];
+  memset(nodes, 0, sizeof nodes);
+  const char *ids[] = {"s", "j", "t"};
+  const ng_node_kind kinds[] = {NG_NODE_SOURCE, NG_NODE_JUNCTION, NG_NODE_SOURCE};
+  const double heads[] = {40, 50, 45};
+  for (int i = 0; i < 3; i++) {
+    fill_id(nodes[i].id, ids[i]);
+    fill_id(nodes[i].subsystem, "NG");
+    nodes[i].kind = kinds[i];
+    nodes[i].has_head = true;
+    nodes[i].head = heads[i];
+  }
+  ng_net_pipe pipe = {"j", "t", 0.2, 0};
+  ng_net_compressor comp;
+  memset(&comp, 0, sizeof comp); /* bus "": gas-driven */
+  fill_id(comp.from, "s");
+  fill_id(comp.to, "j");
+  comp.power = power;
+  comp.k1 = comp.k2 = -c;
+  comp.alpha = alpha;
+  ng_network net;
+  memset(&net, 0, sizeof net);
+  net.gas_nodes = nodes;
+  net.n_gas_nodes = 3;
+  net.gas_pipes = &pipe;
+  net.n_gas_pipes = 1;
+  net.compressors = &comp;
+  net.n_compressors = 1;
+  ng_descriptor d;
+  ng_network_diag diag;
+  ng_error err;
+  ng_error_init(&err);
+  if (ng_network_assemble(&net, &d, &diag, &err) != NG_OK)
+    fail_msg("%s: %s", err.pointer, err.message);
+  assert_int_equal(d.n, 1);
+  assert_string_equal(d.states[0].name, "head.j");
+  double pdf, pdt;
+  double qp = ng_gas_pipe_flow(0.2, 50, 45, &pdf, &pdt);
+  assert_int_equal(diag.n_imbalances, 1);
+  assert_true(fabs(diag.imbalances[0].residual - (qref - qp)) <= 1e-12 * qref);
+  assert_true(fabs(d.A[0] - (dt - pdf)) <= 1e-12 * fabs(dt - pdf));
+  ng_network_diag_free(&diag);
+  ng_descriptor_free(&d);
 }
 
 /* Generator G1 (M 2, D 0.5, x 0.5) on b1, line b1-b2 (3), grid tie at b2 (4). */
@@ -493,6 +561,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_gas_pipe_derivatives_match_central_differences),
       cmocka_unit_test(test_compressor_derivatives_match_central_differences),
+      cmocka_unit_test(test_compressor_flow_runs_from_suction_to_discharge_whatever_the_heads),
       cmocka_unit_test(test_water_pipe_derivatives_match_central_differences),
       cmocka_unit_test(test_two_bus_power_network_matches_hand_matrices),
       cmocka_unit_test(test_three_node_gas_network_matches_hand_matrices),
