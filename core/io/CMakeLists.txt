@@ -8,3 +8,4 @@ target_sources(ng_io PRIVATE dyr.c partition.c)
 target_link_libraries(ng_io PRIVATE ng_metis)
 # MATPOWER and Matgas case files: one scanner of their MATLAB subset (mfile), one reader each.
 target_sources(ng_io PRIVATE mfile.c ids.c matpower.c matgas.c)
+target_sources(ng_io PRIVATE gas.c) # Matgas into the gas part of a component network
