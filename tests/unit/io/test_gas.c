@@ -308,39 +308,33 @@ static void test_gas_usc_file_gives_the_si_result(void **state) {
 
 /* ---- joins, status, references, regulators -------------------------------------------------- */
 
+/* The small files below: sound speed 400 m/s, SI units, the junction table opening on line 4. */
+#define SMALL_HEAD                                                                                 \
+  "function mgc = small\nmgc.sound_speed = 400;\nmgc.units = 'si';\nmgc.junction = [\n"
+/* A junction in service, bounds [1, 6] MPa, p_nominal at p_min (no slack). */
+#define JUNCTION(id) #id " 1000000 6000000 1000000 0 1\n"
+/* A pipe of D 0.5 m, L 20 km, lambda 0.01 in service: its C is small_c(). */
+#define PIPE(id, from, to) #id " " #from " " #to " 0.5 20000 0.01 0 0 1\n"
+
+static double small_c(void) {
+  return pi * 0.25 / 4 / 400 * sqrt(0.5 / (0.01 * 20000));
+}
+
 /* A chain 1 -pipe- 5 -short pipe- 3 -open valve- 4 -pipe- 2 with a closed valve 5 - 2 and an
- * out-of-service pipe 1 - 2: junctions 5, 3 and 4 are one node named after the smallest id, 3. */
-static const char joins[] = "function mgc = joins\n"
-                            "mgc.sound_speed = 400;\n"
-                            "mgc.units = 'si';\n"
-                            "mgc.junction = [\n"
-                            "1 1000000 6000000 1000000 0 1\n"
-                            "5 1000000 6000000 1000000 0 1\n"
-                            "3 1000000 6000000 1000000 0 1\n"
-                            "4 1000000 6000000 1000000 0 1\n"
-                            "2 1000000 6000000 1000000 0 1\n"
-                            "9 1000000 6000000 1000000 0 0\n"
-                            "];\n"
-                            "mgc.pipe = [\n"
-                            "1 1 5 0.5 20000 0.01 0 0 1\n"
-                            "2 4 2 0.5 20000 0.01 0 0 1\n"
-                            "3 1 2 0.5 20000 0.01 0 0 0\n"
-                            "];\n"
-                            "mgc.short_pipe = [\n"
-                            "4 5 3 1\n"
-                            "];\n"
-                            "mgc.valve = [\n"
-                            "5 3 4 1\n"
-                            "6 5 2 0\n"
-                            "];\n"
-                            "mgc.receipt = [\n"
-                            "1 1 0 100 30 1 1\n"
-                            "];\n"
-                            "mgc.delivery = [\n"
-                            "2 5 0 100 10 1 1\n"
-                            "3 4 0 100 5 1 1\n"
-                            "4 2 0 100 15 1 1\n"
-                            "];\n";
+ * out-of-service pipe 1 - 2: junctions 5, 3 and 4 are one node named after the smallest id, 3.
+ * Junction 9 (out of service) is on line 10, pipe 3 on line 15, valve 6 on line 22. */
+/* clang-format off */
+static const char joins[] = SMALL_HEAD
+    JUNCTION(1) JUNCTION(5) JUNCTION(3) JUNCTION(4) JUNCTION(2)
+    "9 1000000 6000000 1000000 0 0\n"
+    "];\nmgc.pipe = [\n"
+    PIPE(1, 1, 5) PIPE(2, 4, 2)
+    "3 1 2 0.5 20000 0.01 0 0 0\n"
+    "];\nmgc.short_pipe = [\n4 5 3 1\n];\n"
+    "mgc.valve = [\n5 3 4 1\n6 5 2 0\n];\n"
+    "mgc.receipt = [\n1 1 0 100 30 1 1\n];\n"
+    "mgc.delivery = [\n2 5 0 100 10 1 1\n3 4 0 100 5 1 1\n4 2 0 100 15 1 1\n];\n";
+/* clang-format on */
 
 static void test_gas_short_pipes_and_open_valves_join_junctions_under_the_smallest_id(void **st) {
   (void)st;
@@ -366,7 +360,7 @@ static void test_gas_short_pipes_and_open_valves_join_junctions_under_the_smalle
   assert_true(pressure(&t, "5") == pressure(&t, "4"));
   assert_int_equal(t.im.n_gas_pressures, 5);
   /* the pipes in series carry 30 and 15 kg/s: p5^2 = p1^2 - (30/C)^2, p2^2 = p5^2 - (15/C)^2 */
-  double c = pi * 0.25 / 4 / 400 * sqrt(0.5 / (0.01 * 20000));
+  double c = small_c();
   double p5 = sqrt(36e12 - pow(30 / c, 2)), p2 = sqrt(p5 * p5 - pow(15 / c, 2));
   assert_close(pressure(&t, "5"), p5, 1e-12);
   assert_close(pressure(&t, "2"), p2, 1e-12);
@@ -380,28 +374,15 @@ static void test_gas_short_pipes_and_open_valves_join_junctions_under_the_smalle
  * receipt is elsewhere; the receipt there then injects its nominal flow. */
 static void test_gas_slack_junction_is_the_reference_at_p_nominal(void **state) {
   (void)state;
-  static const char text[] = "function mgc = slack\n"
-                             "mgc.sound_speed = 400;\n"
-                             "mgc.units = 'si';\n"
-                             "mgc.junction = [\n"
-                             "1 1000000 6000000 5000000 1 1\n"
-                             "2 1000000 6000000 1000000 0 1\n"
-                             "];\n"
-                             "mgc.pipe = [\n"
-                             "1 1 2 0.5 20000 0.01 0 0 1\n"
-                             "];\n"
-                             "mgc.receipt = [\n"
-                             "1 2 0 100 20 1 1\n"
-                             "];\n"
-                             "mgc.delivery = [\n"
-                             "2 1 0 100 5 1 1\n"
-                             "];\n";
+  static const char text[] = SMALL_HEAD "1 1000000 6000000 5000000 1 1\n" JUNCTION(
+      2) "];\nmgc.pipe = [\n" PIPE(1, 1, 2) "];\nmgc.receipt = [\n1 2 0 100 20 1 1\n];\n"
+                                            "mgc.delivery = [\n2 1 0 100 5 1 1\n];\n";
   translated t;
   translate_ok(text, &t);
   assert_int_equal(node(&t, "gas-1")->kind, NG_NODE_SOURCE);
   assert_close(node(&t, "gas-1")->head, 5e6, 1e-15);
   /* the receipt at 2 sends its 20 kg/s to the slack: p2^2 = p1^2 + (20/C)^2 */
-  double c = pi * 0.25 / 4 / 400 * sqrt(0.5 / (0.01 * 20000));
+  double c = small_c();
   assert_close(node(&t, "gas-2")->head, sqrt(25e12 + pow(20 / c, 2)), 1e-12);
   assert_non_null(strstr(derived(&t, "/gas/nodes/0/head")->rule, "slack junction 1"));
   release(&t);
@@ -411,33 +392,16 @@ static void test_gas_slack_junction_is_the_reference_at_p_nominal(void **state) 
  * its operating flow; one whose reduction_factor_max is 1 joins its junctions. */
 static void test_gas_regulator_holds_its_factor_and_becomes_a_fitted_pipe(void **state) {
   (void)state;
-  static const char text[] = "function mgc = reg\n"
-                             "mgc.sound_speed = 400;\n"
-                             "mgc.units = 'si';\n"
-                             "mgc.junction = [\n"
-                             "1 1000000 6000000 1000000 0 1\n"
-                             "2 1000000 6000000 1000000 0 1\n"
-                             "3 1000000 6000000 1000000 0 1\n"
-                             "4 1000000 6000000 1000000 0 1\n"
-                             "];\n"
-                             "mgc.pipe = [\n"
-                             "1 1 2 0.5 20000 0.01 0 0 1\n"
-                             "];\n"
-                             "mgc.regulator = [\n"
-                             "2 2 3 0.5 0.8 0 100 1\n"
-                             "3 3 4 0 1 0 100 1\n"
-                             "];\n"
-                             "mgc.receipt = [\n"
-                             "1 1 0 100 12 1 1\n"
-                             "];\n"
-                             "mgc.delivery = [\n"
-                             "2 4 0 100 12 1 1\n"
-                             "];\n";
+  static const char text[] =
+      SMALL_HEAD JUNCTION(1) JUNCTION(2) JUNCTION(3) JUNCTION(4) "];\nmgc.pipe = [\n" PIPE(
+          1, 1, 2) "];\nmgc.regulator = [\n2 2 3 0.5 0.8 0 100 1\n"
+                   "3 3 4 0 1 0 100 1\n];\nmgc.receipt = [\n1 1 0 100 12 1 1\n];\n"
+                   "mgc.delivery = [\n2 4 0 100 12 1 1\n];\n";
   translated t;
   translate_ok(text, &t);
   assert_int_equal(t.im.net.n_gas_nodes, 3);
   assert_int_equal(t.im.net.n_gas_pipes, 2);
-  double c = pi * 0.25 / 4 / 400 * sqrt(0.5 / (0.01 * 20000));
+  double c = small_c();
   double p2 = sqrt(36e12 - pow(12 / c, 2)), p3 = 0.8 * p2;
   assert_close(node(&t, "gas-3")->head, p3, 1e-12);
   assert_true(pressure(&t, "4") == pressure(&t, "3"));
@@ -454,26 +418,12 @@ static void test_gas_regulator_holds_its_factor_and_becomes_a_fitted_pipe(void *
  * any ratio above 1: it becomes an open bypass, its junctions one node. */
 static void test_gas_compressor_running_backwards_becomes_an_open_bypass(void **state) {
   (void)state;
-  static const char text[] = "function mgc = back\n"
-                             "mgc.sound_speed = 400;\n"
-                             "mgc.units = 'si';\n"
-                             "mgc.junction = [\n"
-                             "1 1000000 6000000 1000000 0 1\n"
-                             "2 1000000 6000000 1000000 0 1\n"
-                             "3 1000000 6000000 1000000 0 1\n"
-                             "];\n"
-                             "mgc.pipe = [\n"
-                             "1 1 2 0.5 20000 0.01 0 0 1\n"
-                             "];\n"
-                             "mgc.compressor = [\n"
-                             "2 3 2 1 1.2 1e9 0 1000 0 1e9 0 1e9 1 10 1\n"
-                             "];\n"
-                             "mgc.receipt = [\n"
-                             "1 1 0 100 10 1 1\n"
-                             "];\n"
-                             "mgc.delivery = [\n"
-                             "2 3 0 100 10 1 1\n"
-                             "];\n";
+  static const char text[] =
+      SMALL_HEAD JUNCTION(1) JUNCTION(2) JUNCTION(3) "];\nmgc.pipe = [\n" PIPE(
+          1, 1,
+          2) "];\nmgc.compressor = [\n"
+             "2 3 2 1 1.2 1e9 0 1000 0 1e9 0 1e9 1 10 1\n" /* line 13 */
+             "];\nmgc.receipt = [\n1 1 0 100 10 1 1\n];\nmgc.delivery = [\n2 3 0 100 10 1 1\n];\n";
   translated t;
   translate_ok(text, &t);
   assert_int_equal(t.im.net.n_compressors, 0);
@@ -523,9 +473,12 @@ static int newton_steps(const translated *t) {
   return -1;
 }
 
-static void report(const char *name, const translated *t) {
-  print_message("%s: %zu nodes, %d Newton steps, max residual %.3g kg/s, %.1f ms\n", name,
+/* Translates a shared file, prints its figures and checks its node count. */
+static void translate_case(const char *relpath, size_t nodes, translated *t) {
+  translate_file(relpath, t);
+  print_message("%s: %zu nodes, %d Newton steps, max residual %.3g kg/s, %.1f ms\n", relpath,
                 t->im.net.n_gas_nodes, newton_steps(t), t->im.gas_max_residual, t->ms);
+  assert_int_equal(t->im.net.n_gas_nodes, nodes);
 }
 
 /* case-6-storage: 6 junctions, junction 1 the slack at 4 MPa; no nominal withdrawal, so the
@@ -535,9 +488,7 @@ static void report(const char *name, const translated *t) {
 static void test_gas_case6_storage_translates_to_a_balanced_model(void **state) {
   (void)state;
   translated t;
-  translate_file("gas/case-6-storage.m", &t);
-  report("case-6-storage", &t);
-  assert_int_equal(t.im.net.n_gas_nodes, 6);
+  translate_case("gas/case-6-storage.m", 6, &t);
   assert_close(node(&t, "gas-1")->head, 4e6, 1e-15);
   assert_close(-node(&t, "gas-1")->demand, 500 - 0, 1e-15); /* the receipt's nominal, unused */
   double demand = 0;
@@ -561,9 +512,7 @@ static void test_gas_case6_storage_translates_to_a_balanced_model(void **state) 
 static void test_gas_gaslib40_translates_to_a_balanced_model(void **state) {
   (void)state;
   translated t;
-  translate_file("gas/gaslib-40-E.m", &t);
-  report("gaslib-40-E", &t);
-  assert_int_equal(t.im.net.n_gas_nodes, 40);
+  translate_case("gas/gaslib-40-E.m", 40, &t);
   assert_int_equal(t.im.net.n_gas_pipes, 39);
   assert_int_equal(t.im.net.n_compressors, 6);
   assert_int_equal(node(&t, "gas-0")->kind, NG_NODE_SOURCE);
@@ -582,9 +531,7 @@ static void test_gas_gaslib40_translates_to_a_balanced_model(void **state) {
 static void test_gas_belgian_translates_to_a_balanced_model(void **state) {
   (void)state;
   translated t;
-  translate_file("coupled/belgian-ieee14/belgian.m", &t);
-  report("belgian", &t);
-  assert_int_equal(t.im.net.n_gas_nodes, 22);
+  translate_case("coupled/belgian-ieee14/belgian.m", 22, &t);
   assert_int_equal(t.im.net.n_compressors, 3);
   assert_close(node(&t, "gas-8")->head, 6.62e6, 1e-15);
   assert_int_equal(node(&t, "gas-8")->kind, NG_NODE_SOURCE);
@@ -601,9 +548,7 @@ static void test_gas_belgian_translates_to_a_balanced_model(void **state) {
 static void test_gas_ng146_translates_to_a_balanced_model(void **state) {
   (void)state;
   translated t;
-  translate_file("coupled/northeast/NG146.m", &t);
-  report("NG146", &t);
-  assert_int_equal(t.im.net.n_gas_nodes, 95);
+  translate_case("coupled/northeast/NG146.m", 95, &t);
   size_t bypasses = 0;
   for (size_t i = 0; i < t.im.n_warnings; i++)
     bypasses += strstr(t.im.warnings[i].message, "backwards") != NULL;
@@ -641,46 +586,37 @@ static void translate_fails(const char *text, int code, long line, const char *w
 
 static void test_gas_refuses_a_network_without_a_receipt(void **state) {
   (void)state;
-  translate_fails("function mgc = dry\nmgc.units = 'si';\n"
-                  "mgc.junction = [\n1 1e6 6e6 1e6 0 1\n2 1e6 6e6 1e6 0 1\n];\n"
-                  "mgc.pipe = [\n1 1 2 0.5 1000 0.01 0 0 1\n];\n"
-                  "mgc.delivery = [\n1 2 0 10 5 1 1\n];\n",
-                  NG_EINVAL, 4, "no receipt and no slack junction");
+  translate_fails(SMALL_HEAD JUNCTION(1) JUNCTION(2) "];\nmgc.pipe = [\n" PIPE(
+                      1, 1, 2) "];\nmgc.delivery = [\n1 2 0 10 5 1 1\n];\n",
+                  NG_EINVAL, 5, "no receipt and no slack junction");
 }
 
 static void test_gas_refuses_a_disconnected_group_without_a_receipt(void **state) {
   (void)state;
-  translate_fails("function mgc = split\nmgc.units = 'si';\n"
-                  "mgc.junction = [\n1 1e6 6e6 1e6 0 1\n2 1e6 6e6 1e6 0 1\n"
-                  "3 1e6 6e6 1e6 0 1\n4 1e6 6e6 1e6 0 1\n];\n"
-                  "mgc.pipe = [\n1 1 2 0.5 1000 0.01 0 0 1\n2 3 4 0.5 1000 0.01 0 0 1\n];\n"
-                  "mgc.receipt = [\n1 1 0 10 5 1 1\n];\n"
-                  "mgc.delivery = [\n1 2 0 10 5 1 1\n2 4 0 10 1 1 1\n];\n",
-                  NG_EINVAL, 6, "joined to junction 3 have no receipt");
+  translate_fails(SMALL_HEAD JUNCTION(1) JUNCTION(2) JUNCTION(3)
+                      JUNCTION(4) "];\nmgc.pipe = [\n" PIPE(1, 1, 2)
+                          PIPE(2, 3, 4) "];\nmgc.receipt = [\n1 1 0 10 5 1 1\n];\n"
+                                        "mgc.delivery = [\n1 2 0 10 5 1 1\n2 4 0 10 1 1 1\n];\n",
+                  NG_EINVAL, 7, "joined to junction 3 have no receipt");
 }
 
 static void test_gas_leaves_out_a_lone_idle_junction(void **state) {
   (void)state;
-  static const char text[] = "function mgc = lone\nmgc.units = 'si';\n"
-                             "mgc.junction = [\n1 1e6 6e6 1e6 0 1\n2 1e6 6e6 1e6 0 1\n"
-                             "3 1e6 6e6 1e6 0 1\n];\n"
-                             "mgc.pipe = [\n1 1 2 0.5 1000 0.01 0 0 1\n];\n"
-                             "mgc.receipt = [\n1 1 0 10 5 1 1\n];\n"
-                             "mgc.delivery = [\n1 2 0 10 5 1 1\n];\n";
+  static const char text[] = SMALL_HEAD JUNCTION(1) JUNCTION(2)
+      JUNCTION(3) "];\nmgc.pipe = [\n" PIPE(1, 1, 2) "];\nmgc.receipt = [\n1 1 0 10 5 1 1\n];\n"
+                                                     "mgc.delivery = [\n1 2 0 10 5 1 1\n];\n";
   translated t;
   translate_ok(text, &t);
   assert_int_equal(t.im.net.n_gas_nodes, 2);
-  assert_true(warned(&t, 6, "junction 3 is connected to nothing"));
+  assert_true(warned(&t, 7, "junction 3 is connected to nothing"));
   release(&t);
 }
 
 static void test_gas_refuses_a_pipe_without_a_diameter(void **state) {
   (void)state;
-  translate_fails("function mgc = flat\nmgc.units = 'si';\n"
-                  "mgc.junction = [\n1 1e6 6e6 1e6 0 1\n2 1e6 6e6 1e6 0 1\n];\n"
-                  "mgc.pipe = [\n1 1 2 0 1000 0.01 0 0 1\n];\n"
-                  "mgc.receipt = [\n1 1 0 10 5 1 1\n];\n",
-                  NG_EINVAL, 8, "pipe 1 needs a positive diameter");
+  translate_fails(SMALL_HEAD JUNCTION(1) JUNCTION(2) "];\nmgc.pipe = [\n1 1 2 0 1000 0.01 0 0 1\n"
+                                                     "];\nmgc.receipt = [\n1 1 0 10 5 1 1\n];\n",
+                  NG_EINVAL, 9, "pipe 1 needs a positive diameter");
 }
 
 static void test_gas_refuses_a_per_unit_file_without_bases(void **state) {
@@ -696,11 +632,10 @@ static void test_gas_refuses_a_per_unit_file_without_bases(void **state) {
  * delivery would have to be imaginary. */
 static void test_gas_refuses_a_steady_state_that_fails_with_its_residual(void **state) {
   (void)state;
-  translate_fails("function mgc = thin\nmgc.units = 'si';\n"
-                  "mgc.junction = [\n1 1e6 6e6 1e6 0 1\n2 1e6 6e6 1e6 0 1\n];\n"
-                  "mgc.pipe = [\n1 1 2 0.1 100000 0.01 0 0 1\n];\n"
-                  "mgc.receipt = [\n1 1 0 1000 500 1 1\n];\n"
-                  "mgc.delivery = [\n1 2 0 1000 500 1 1\n];\n",
+  translate_fails(SMALL_HEAD JUNCTION(1)
+                      JUNCTION(2) "];\nmgc.pipe = [\n1 1 2 0.1 100000 0.01 0 0 1\n];\n"
+                                  "mgc.receipt = [\n1 1 0 1000 500 1 1\n];\n"
+                                  "mgc.delivery = [\n1 2 0 1000 500 1 1\n];\n",
                   NG_EINVAL, 0, "kg/s");
 }
 
