@@ -30,18 +30,23 @@ typedef struct translated {
   double ms; /* time of ng_import_gas */
 } translated;
 
-/* Parses text and translates it with the default parameters; rc and err say how it went. */
-static void translate_text(const char *text, size_t len, translated *t) {
+/* Parses text and translates it with parameters p (NULL: the defaults); rc and err say how it
+ * went. */
+static void translate_with(const char *text, size_t len, const ng_import_params *p, translated *t) {
   memset(t, 0, sizeof *t);
   ng_error_init(&t->err);
   ng_import_init(&t->im);
   if (ng_matgas_parse(text, len, &t->mg, &t->w, &t->err) != NG_OK)
     fail_msg("parse: line %ld: %s", t->err.line, t->err.message);
-  ng_import_params p;
-  ng_import_params_init(&p);
+  ng_import_params dflt;
+  ng_import_params_init(&dflt);
   double t0 = ng_clock_s();
-  t->rc = ng_import_gas(&t->im, &t->mg, &p, &t->err);
+  t->rc = ng_import_gas(&t->im, &t->mg, p ? p : &dflt, &t->err);
   t->ms = (ng_clock_s() - t0) * 1e3;
+}
+
+static void translate_text(const char *text, size_t len, translated *t) {
+  translate_with(text, len, NULL, t);
 }
 
 static void translate_ok(const char *text, translated *t) {
@@ -569,6 +574,41 @@ static void test_gas_ng146_translates_to_a_balanced_model(void **state) {
   release(&t);
 }
 
+/* Subsystems: one "gas" by default; by parts, the METIS parts of the translated graph; areas and
+ * zones are MATPOWER's and refused. */
+static void test_gas_subsystems_are_one_or_parts_of_the_network(void **state) {
+  (void)state;
+  size_t len;
+  char *text = ng_test_read_data("gas/gaslib-40-E.m", &len);
+  assert_non_null(text);
+  ng_import_params p;
+  ng_import_params_init(&p);
+  translated t;
+  translate_with(text, len, &p, &t);
+  assert_int_equal(t.rc, NG_OK);
+  for (size_t i = 0; i < t.im.net.n_gas_nodes; i++)
+    assert_string_equal(t.im.net.gas_nodes[i].subsystem, "gas");
+  release(&t);
+  p.gas.by = NG_SUBSYSTEMS_PARTS;
+  p.gas.parts = 3;
+  translate_with(text, len, &p, &t);
+  assert_int_equal(t.rc, NG_OK);
+  size_t in[3] = {0, 0, 0};
+  for (size_t i = 0; i < t.im.net.n_gas_nodes; i++) {
+    const char *sub = t.im.net.gas_nodes[i].subsystem;
+    assert_true(strncmp(sub, "gas-part-", 9) == 0 && sub[9] >= '1' && sub[9] <= '3' && !sub[10]);
+    in[sub[9] - '1']++;
+  }
+  assert_true(in[0] > 0 && in[1] > 0 && in[2] > 0 && in[0] + in[1] + in[2] == 40);
+  release(&t);
+  p.gas.by = NG_SUBSYSTEMS_AREA;
+  translate_with(text, len, &p, &t);
+  assert_int_equal(t.rc, NG_EINVAL);
+  assert_non_null(strstr(t.err.message, "MATPOWER's"));
+  release(&t);
+  free(text);
+}
+
 /* ---- hostile and degenerate files -------------------------------------------------------------
  */
 
@@ -702,6 +742,7 @@ int main(void) {
       cmocka_unit_test(test_gas_gaslib40_translates_to_a_balanced_model),
       cmocka_unit_test(test_gas_belgian_translates_to_a_balanced_model),
       cmocka_unit_test(test_gas_ng146_translates_to_a_balanced_model),
+      cmocka_unit_test(test_gas_subsystems_are_one_or_parts_of_the_network),
       cmocka_unit_test(test_gas_refuses_a_network_without_a_receipt),
       cmocka_unit_test(test_gas_refuses_a_disconnected_group_without_a_receipt),
       cmocka_unit_test(test_gas_leaves_out_a_lone_idle_junction),
