@@ -1,5 +1,5 @@
 /* gas.h: a Matgas case (GasModels) translated into the gas part of a component network, with its
- * steady state as the operating point (docs/modelling.md §2.1, "Gas (Matgas)"). */
+ * steady state as the operating point (docs/modelling.md §2.3, "Gas (Matgas)"). */
 #ifndef NG_IO_GAS_H
 #define NG_IO_GAS_H
 

@@ -45,6 +45,7 @@ void ng_import_free(ng_import *im) {
   free(im->derived);
   free(im->sources);
   free(im->warnings);
+  free(im->gen_pg_mw);
   free(im->bus_angles);
   free(im->branch_flows);
   free(im->gas_pressures);

@@ -98,6 +98,9 @@ typedef struct ng_import {
   ng_import_warning *warnings;
   size_t n_warnings, cap_warnings;
   bool has_power, has_gas, has_water;
+  double *gen_pg_mw; /* n_gen_pg: each mpc.gen row's output at the operating point (MW): PG, or
+                       the dispatch of an undispatched case (io/power.h) */
+  size_t n_gen_pg;
   ng_import_bus_angle *bus_angles;
   size_t n_bus_angles;
   ng_import_branch_flow *branch_flows;

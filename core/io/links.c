@@ -54,6 +54,15 @@ static long index_in(const char *component, const char *prefix) {
   return *end == '\0' && k >= 0 ? k : -1;
 }
 
+/* The operating output (MW) of the generator of mpc.gen row id ("54"); 0 for no such row. */
+static double pg_of(const ng_import *im, const ng_matpower_case *mp, const char *id) {
+  char *end;
+  long row = strtol(id, &end, 10);
+  if (*end != '\0' || row < 1 || (size_t)row > mp->n_gen)
+    return 0.0;
+  return (size_t)row <= im->n_gen_pg ? im->gen_pg_mw[row - 1] : mp->gen[row - 1].pg;
+}
+
 static double pu_base(const ng_matpower_case *mp) {
   return mp ? mp->base_mva : 100.0;
 }
@@ -168,11 +177,7 @@ static int apply_delivery_gen(ng_import *im, const ng_links *links, const ng_lin
   if (mg->is_per_unit == 1 && mg->base_flow > 0.0)
     f *= mg->base_flow;
   /* The delivery's flow is shared by the generators it fuels, by their heat-rate energy. */
-  const ng_matpower_gen *gen = NULL;
-  long grow = strtol(l->b, &end, 10);
-  if (*end == '\0' && grow >= 1 && (size_t)grow <= mp->n_gen)
-    gen = &mp->gen[grow - 1];
-  double P = gen ? gen->pg : 0.0;
+  double P = pg_of(im, mp, l->b);
   double E = l->heat_rate[0] * P * P + l->heat_rate[1] * P + l->heat_rate[2];
   double dE = 2.0 * l->heat_rate[0] * P + l->heat_rate[1];
   double total = 0.0;
@@ -180,10 +185,15 @@ static int apply_delivery_gen(ng_import *im, const ng_links *links, const ng_lin
     const ng_link *o = &links->items[k];
     if (o->kind != NG_LINK_DELIVERY_GEN || !o->active || strcmp(o->a, l->a) != 0)
       continue;
-    long orow = strtol(o->b, &end, 10);
-    double Po = *end == '\0' && orow >= 1 && (size_t)orow <= mp->n_gen ? mp->gen[orow - 1].pg : 0;
+    double Po = pg_of(im, mp, o->b);
     total += o->heat_rate[0] * Po * Po + o->heat_rate[1] * Po + o->heat_rate[2];
   }
+  if (f == 0.0)
+    return ng_import_warn(im, err, "links", 0,
+                          "link %s: delivery %s withdraws nothing at the gas operating point, so "
+                          "generator %s draws no fuel there and the link has no linear effect; "
+                          "left out",
+                          l->key, l->a, l->b);
   if (!p0 || !(p0->value > 0.0) || !(f > 0.0) || !(E > 0.0) || !(dE > 0.0) || !(total > 0.0))
     return ng_error_set(err, NG_EINVAL, ptr,
                         "link %s cannot be linearised: it needs a positive delivery withdrawal "
@@ -231,9 +241,7 @@ static int apply_gen_cooling(ng_import *im, const ng_link *l, const ng_matpower_
   int rc = water_draw(im, en, l, at, &node, &intake, err);
   if (rc != NG_OK)
     return rc;
-  char *end;
-  long grow = strtol(l->b, &end, 10);
-  double P = mp->gen[grow - 1].pg;
+  double P = pg_of(im, mp, l->b);
   ng_net_generator *ng = &im->net.generators[g];
   ng->has_water = true;
   snprintf(ng->water_node, sizeof ng->water_node, "%s", im->net.water_nodes[node].id);

@@ -210,9 +210,9 @@ static int add_generator(ng_import *im, const ng_matpower_case *mp, const ng_dyr
   const char *csrc = "no gencost: 1 $/MWh, so costs are in MW of output";
   char cbuf[96];
   if (mp->n_gencost == mp->n_gen && mp->n_gencost > 0) {
-    mc = marginal_cost(&mp->gencost[g], gen->pg);
+    mc = marginal_cost(&mp->gencost[g], im->gen_pg_mw[g]);
     snprintf(cbuf, sizeof cbuf, "marginal cost %g $/MWh of gencost row %zu at PG = %g MW", mc,
-             g + 1, gen->pg);
+             g + 1, im->gen_pg_mw[g]);
     csrc = cbuf;
   }
   ng->cost_angle = mc * mp->base_mva / ng->reactance;
@@ -307,7 +307,7 @@ static int dc_power_flow(ng_import *im, const ng_matpower_case *mp, const size_t
       P[bus_comp[i]] -= (mp->bus[i].pd + mp->bus[i].gs) / mp->base_mva;
   for (size_t g = 0; g < mp->n_gen; g++)
     if (gen_in_service(mp, g))
-      P[bus_comp[ng_matpower_bus_index(mp, mp->gen[g].bus)]] += mp->gen[g].pg / mp->base_mva;
+      P[bus_comp[ng_matpower_bus_index(mp, mp->gen[g].bus)]] += im->gen_pg_mw[g] / mp->base_mva;
   for (size_t l = 0; l < mp->n_branch; l++) {
     const ng_matpower_branch *br = &mp->branch[l];
     if (!branch_in_service(mp, l))
@@ -360,20 +360,62 @@ fail:
   return rc;
 }
 
+/* Each generator's output at the operating point: its PG; but a case that is not dispatched
+ * (every PG of the generators in service 0, as optimal power flow inputs are) while it has load
+ * is dispatched in proportion to PMAX so that the generators meet the load, PG = PMAX x
+ * (sum PD + GS) / (sum PMAX), with a warning and a derived entry per generator. */
+static int dispatch(ng_import *im, const ng_matpower_case *mp, ng_error *err) {
+  im->gen_pg_mw = ng_calloc(mp->n_gen, sizeof *im->gen_pg_mw);
+  if (!im->gen_pg_mw)
+    return ng_error_set(err, NG_ENOMEM, "/power", "out of memory for %zu generators", mp->n_gen);
+  im->n_gen_pg = mp->n_gen;
+  double pg = 0.0, pmax = 0.0, load = 0.0;
+  for (size_t g = 0; g < mp->n_gen; g++) {
+    im->gen_pg_mw[g] = mp->gen[g].pg;
+    if (gen_in_service(mp, g)) {
+      pg += fabs(mp->gen[g].pg);
+      pmax += fmax(mp->gen[g].pmax, 0.0);
+    }
+  }
+  for (size_t i = 0; i < mp->n_bus; i++)
+    if (bus_in_service(&mp->bus[i]))
+      load += mp->bus[i].pd + mp->bus[i].gs;
+  if (pg != 0.0 || !(load > 0.0) || !(pmax > 0.0))
+    return NG_OK;
+  int rc = ng_import_warn(im, err, "power", 0,
+                          "the case is not dispatched (every PG is 0): its generators are "
+                          "dispatched in proportion to PMAX to meet the load of %g MW",
+                          load);
+  size_t k = 0;
+  char ptr[NG_POINTER_MAX];
+  for (size_t g = 0; g < mp->n_gen && rc == NG_OK; g++) {
+    if (!gen_in_service(mp, g))
+      continue;
+    im->gen_pg_mw[g] = fmax(mp->gen[g].pmax, 0.0) * load / pmax;
+    PTR(ptr, "/power/generators/%zu", k++);
+    rc = ng_import_derive(im, err, ptr, im->gen_pg_mw[g],
+                          "operating output PG = PMAX x load / sum PMAX = %g x %g / %g; MW",
+                          mp->gen[g].pmax, load, pmax);
+  }
+  return rc;
+}
+
 int ng_import_power(ng_import *im, const ng_matpower_case *mp, const ng_dyr *dyr,
                     const ng_import_params *p, ng_error *err) {
   size_t *bus_comp = ng_calloc(mp->n_bus, sizeof *bus_comp);
   if (!bus_comp)
     return ng_error_set(err, NG_ENOMEM, "/power", "out of memory for %zu buses", mp->n_bus);
   im->has_power = true;
-  int rc = add_buses(im, mp, p, NULL, bus_comp, err);
+  int rc = dispatch(im, mp, err);
+  if (rc == NG_OK)
+    rc = add_buses(im, mp, p, NULL, bus_comp, err);
   double nominal = 0.0;
   for (size_t g = 0; g < mp->n_gen && rc == NG_OK; g++) {
     if (!gen_in_service(mp, g))
       continue;
     rc = add_generator(im, mp, dyr, p, g, bus_comp, err);
     if (mp->n_gencost == mp->n_gen && mp->n_gencost > 0)
-      nominal += cost_at(&mp->gencost[g], mp->gen[g].pg);
+      nominal += cost_at(&mp->gencost[g], im->gen_pg_mw[g]);
   }
   if (rc == NG_OK)
     rc = add_lines(im, mp, bus_comp, err);

@@ -1,5 +1,5 @@
 /* power.h: a MATPOWER case (and optionally its PSS/E dynamics) translated into the power part of a
- * component network, with the DC power flow as its operating point (docs/modelling.md §2). */
+ * component network, with the DC power flow as its operating point (docs/modelling.md §2.2). */
 #ifndef NG_IO_POWER_H
 #define NG_IO_POWER_H
 
