@@ -148,6 +148,102 @@ static int check_params(const ng_solver_params *p, ng_error *err) {
   return NG_OK;
 }
 
+/* The method p asks for, auto resolved: the compact LP for separable and signed impacts; for
+ * joint, the matrix LP when its matrix fits p->matrix_limit_bytes, else fictitious play. */
+static ng_method choose(const ng_game *g, const ng_solver_params *p) {
+  if (p->method != NG_METHOD_AUTO)
+    return p->method;
+  if (g->impact != NG_IMPACT_JOINT)
+    return NG_METHOD_COMPACT_LP;
+  return matrix_fits(g, p->matrix_limit_bytes) ? NG_METHOD_MATRIX_LP : NG_METHOD_FICTITIOUS_PLAY;
+}
+
+/* Runs method once, before deadline (an LP within three quarters of the time left when a
+ * fallback may follow, the rest being the fallback's); pm keeps the lists or matrix it built for
+ * the fallback and the certificate. On error s is empty and err says why. */
+static int attempt(const ng_game *g, const ng_solver_params *p, ng_method method, double deadline,
+                   ng_payoff_matrix *pm, ng_fictplay_stats *st, ng_solution *s, ng_error *err) {
+  double lp_share = p->allow_fallback ? 0.75 : 1.0;
+  if (remaining(deadline) <= 0.0)
+    return ng_error_set(err, NG_ETIMEOUT, "/solver/time_limit_s",
+                        "the time limit of %g s passed before %s could start", p->time_limit_s,
+                        ng_method_name(method));
+  if (method == NG_METHOD_MATRIX_LP) {
+    int rc = ng_payoff_matrix_build(g, p->matrix_limit_bytes, remaining(deadline), pm, err);
+    if (rc != NG_OK)
+      return rc;
+    return run_matrix_lp(g, pm, ng_clock_s() + lp_share * remaining(deadline), s, err);
+  }
+  if (method == NG_METHOD_COMPACT_LP) {
+    ng_solver_params cp = *p;
+    cp.time_limit_s = lp_share * remaining(deadline);
+    if (!(cp.time_limit_s > 0.0))
+      return ng_error_set(err, NG_ETIMEOUT, "/solver/time_limit_s",
+                          "the time limit passed before compact-lp started");
+    return ng_compact_solve(g, &cp, s, err);
+  }
+  if (g->impact == NG_IMPACT_JOINT) {
+    int rc = prepare_listed(g, p, matrix_fits(g, p->matrix_limit_bytes), deadline, pm, err);
+    if (rc != NG_OK)
+      return rc;
+  }
+  return run_fictplay(g, p, pm, deadline, s, st, err);
+}
+
+/* After an LP that failed numerically or ran out of time (rc, err), fictitious play with the time
+ * left answers instead when p allows it: NG_OK with s marked as a fallback naming the LP's
+ * failure, else rc (s empty, err untouched). */
+static int fall_back(const ng_game *g, const ng_solver_params *p, ng_method method, int rc,
+                     const ng_error *why, double deadline, ng_payoff_matrix *pm,
+                     ng_fictplay_stats *st, ng_solution *s) {
+  bool lp_method = method == NG_METHOD_MATRIX_LP || method == NG_METHOD_COMPACT_LP;
+  if (!lp_method || !p->allow_fallback || (rc != NG_ENUMERIC && rc != NG_ETIMEOUT) ||
+      remaining(deadline) <= 0.0)
+    return rc;
+  ng_solution_free(s);
+  ng_error again;
+  ng_error_init(&again);
+  int rc2 = NG_OK;
+  if (g->impact == NG_IMPACT_JOINT && !pm->rows.n)
+    rc2 = prepare_listed(g, p, false, deadline, pm, &again);
+  if (rc2 == NG_OK)
+    rc2 = run_fictplay(g, p, pm, deadline, s, st, &again);
+  if (rc2 != NG_OK)
+    return rc;
+  s->fallback = true;
+  snprintf(s->fallback_reason, sizeof s->fallback_reason, "%s failed (%s): %.100s",
+           ng_method_name(method), ng_strerror(rc), why->message);
+  return NG_OK;
+}
+
+/* Certifies the answer s of method used: from the built matrix when there is one, else from the
+ * oracles (joint: by enumerating best responses, or, after fictitious play on the lists, from the
+ * exact best-response payoffs st of its last round). Then settles s->value: the midpoint of the
+ * bounds for fictitious play, the LP's value otherwise, moved into the certificate. */
+static int certify(const ng_game *g, ng_method used, const ng_payoff_matrix *pm,
+                   const ng_fictplay_stats *st, ng_solution *s, ng_error *err) {
+  double value = s->value;
+  int rc = NG_OK;
+  if (g->impact == NG_IMPACT_JOINT && !pm->P && used == NG_METHOD_FICTITIOUS_PLAY)
+    /* Recomputing these bounds would evaluate every joint damage of a row and a column again. */
+    ng_solution_set_bounds(s, st->lower, st->upper, ng_game_payoff_scale(g));
+  else if (g->impact == NG_IMPACT_JOINT)
+    rc = ng_solution_certify_listed(g, pm, s, err);
+  else
+    rc = ng_solution_certify(g, s, err);
+  ng_solution_summarise(s);
+  if (rc != NG_OK)
+    return rc;
+  s->value = used == NG_METHOD_FICTITIOUS_PLAY ? 0.5 * (s->lower + s->upper) : value;
+  /* The LP value carries the simplex's rounding (a few ulps); the certificate brackets the value
+   * of the game, so a value outside it is moved onto the nearer bound. */
+  if (s->value > s->upper)
+    s->value = s->upper;
+  if (s->value < s->lower)
+    s->value = s->lower;
+  return NG_OK;
+}
+
 int ng_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s, ng_error *err) {
   double start = ng_clock_s();
   memset(s, 0, sizeof *s);
@@ -160,97 +256,31 @@ int ng_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s, ng_err
   /* A table that outgrew double precision cannot be certified by any method (nor by fallback). */
   if ((rc = ng_game_check_table(g, err)) != NG_OK)
     return rc;
-  bool joint = g->impact == NG_IMPACT_JOINT;
-  ng_method method = p->method;
-  if (method == NG_METHOD_AUTO)
-    method = !joint                                  ? NG_METHOD_COMPACT_LP
-             : matrix_fits(g, p->matrix_limit_bytes) ? NG_METHOD_MATRIX_LP
-                                                     : NG_METHOD_FICTITIOUS_PLAY;
-  if (method == NG_METHOD_COMPACT_LP && joint)
+  ng_method method = choose(g, p);
+  if (method == NG_METHOD_COMPACT_LP && g->impact == NG_IMPACT_JOINT)
     return ng_error_set(err, NG_EUNSUPPORTED, "/solver/method",
                         "compact-lp needs separable or signed impact; the joint impact is solved "
                         "by matrix-lp or fictitious-play");
-
   ng_payoff_matrix pm;
+  ng_fictplay_stats st;
   memset(&pm, 0, sizeof pm);
-  ng_fictplay_stats fp_stats;
-  memset(&fp_stats, 0, sizeof fp_stats);
-  ng_error attempt;
-  ng_error_init(&attempt);
-  bool lp_method = method == NG_METHOD_MATRIX_LP || method == NG_METHOD_COMPACT_LP;
-  /* With fallback allowed an LP gets three quarters of the time: the rest is the fallback's. */
-  double lp_share = p->allow_fallback ? 0.75 : 1.0;
-  if (remaining(deadline) <= 0.0) {
-    rc = ng_error_set(&attempt, NG_ETIMEOUT, "/solver/time_limit_s",
-                      "the time limit of %g s passed before %s could start", p->time_limit_s,
-                      ng_method_name(method));
-  } else if (method == NG_METHOD_MATRIX_LP) {
-    rc = ng_payoff_matrix_build(g, p->matrix_limit_bytes, remaining(deadline), &pm, &attempt);
-    if (rc == NG_OK)
-      rc = run_matrix_lp(g, &pm, ng_clock_s() + lp_share * remaining(deadline), s, &attempt);
-  } else if (method == NG_METHOD_COMPACT_LP) {
-    ng_solver_params cp = *p;
-    cp.time_limit_s = lp_share * remaining(deadline);
-    rc = cp.time_limit_s > 0.0 ? ng_compact_solve(g, &cp, s, &attempt)
-                               : ng_error_set(&attempt, NG_ETIMEOUT, "/solver/time_limit_s",
-                                              "the time limit passed before compact-lp started");
-  } else {
-    if (joint)
-      rc = prepare_listed(g, p, matrix_fits(g, p->matrix_limit_bytes), deadline, &pm, &attempt);
-    if (rc == NG_OK)
-      rc = run_fictplay(g, p, &pm, deadline, s, &fp_stats, &attempt);
-  }
+  memset(&st, 0, sizeof st);
+  ng_error why;
+  ng_error_init(&why);
   ng_method used = method;
-  /* An LP that failed numerically or ran out of time falls back to fictitious play. */
-  if (rc != NG_OK && lp_method && p->allow_fallback && (rc == NG_ENUMERIC || rc == NG_ETIMEOUT) &&
-      remaining(deadline) > 0.0) {
-    ng_solution_free(s);
-    ng_error again;
-    ng_error_init(&again);
-    int rc2 = NG_OK;
-    if (joint && !pm.rows.n)
-      rc2 = prepare_listed(g, p, false, deadline, &pm, &again);
-    if (rc2 == NG_OK)
-      rc2 = run_fictplay(g, p, &pm, deadline, s, &fp_stats, &again);
-    if (rc2 == NG_OK) {
-      s->fallback = true;
-      snprintf(s->fallback_reason, sizeof s->fallback_reason, "%s failed (%s): %.100s",
-               ng_method_name(method), ng_strerror(rc), attempt.message);
-      used = NG_METHOD_FICTITIOUS_PLAY;
-      rc = NG_OK;
-    }
+  rc = attempt(g, p, method, deadline, &pm, &st, s, &why);
+  if (rc != NG_OK && (rc = fall_back(g, p, method, rc, &why, deadline, &pm, &st, s)) == NG_OK)
+    used = NG_METHOD_FICTITIOUS_PLAY;
+  if (rc == NG_OK) {
+    ng_error_init(&why);
+    rc = certify(g, used, &pm, &st, s, &why);
   }
-  if (rc != NG_OK) {
-    ng_payoff_matrix_free(&pm);
-    ng_solution_free(s);
-    ng_error_set(err, attempt.code, attempt.pointer, "%s", attempt.message);
-    return rc;
-  }
-  /* The certificate: from the built matrix when there is one, else from the oracles (joint:
-   * by enumerating best responses). */
-  double value = s->value;
-  if (joint && !pm.P && used == NG_METHOD_FICTITIOUS_PLAY) {
-    /* Without a matrix the run's last bounds are the exact best-response payoffs against its
-     * mixtures: recomputing them would evaluate every joint damage of a row and a column again. */
-    ng_solution_set_bounds(s, fp_stats.lower, fp_stats.upper, ng_game_payoff_scale(g));
-  } else if (joint)
-    rc = ng_solution_certify_listed(g, &pm, s, &attempt);
-  else
-    rc = ng_solution_certify(g, s, &attempt);
-  ng_solution_summarise(s);
   ng_payoff_matrix_free(&pm);
   if (rc != NG_OK) {
     ng_solution_free(s);
-    ng_error_set(err, attempt.code, attempt.pointer, "%s", attempt.message);
+    ng_error_set(err, why.code, why.pointer, "%s", why.message);
     return rc;
   }
-  s->value = used == NG_METHOD_FICTITIOUS_PLAY ? 0.5 * (s->lower + s->upper) : value;
-  /* The LP value carries the simplex's rounding (a few ulps); the certificate brackets the value
-   * of the game, so a value outside it is moved onto the nearer bound. */
-  if (s->value > s->upper)
-    s->value = s->upper;
-  if (s->value < s->lower)
-    s->value = s->lower;
   s->method = used;
   s->elapsed_ms = 1e3 * (ng_clock_s() - start);
   return NG_OK;
