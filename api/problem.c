@@ -188,7 +188,28 @@ int ng_problem_status_of(int code) {
   }
 }
 
-void ng_problem_from_error(ng_problem *p, const ng_error *err, const char *prefix) {
+void ng_problem_pointer(char *buf, size_t size, const ng_error *err, const char *input) {
+  const char *base = "";
+  switch (err->base) {
+  case NG_BASE_INPUT:
+    base = input ? input : "";
+    break;
+  case NG_BASE_GAME:
+    base = "/game";
+    break;
+  case NG_BASE_SOLVER:
+    base = "/solver";
+    break;
+  case NG_BASE_DEADLINE:
+    base = "/solver/time_limit_s";
+    break;
+  case NG_BASE_NONE:
+    break;
+  }
+  snprintf(buf, size, "%s%s", base, err->pointer);
+}
+
+void ng_problem_from_error(ng_problem *p, const ng_error *err, const char *input) {
   if (!err || err->code == NG_OK)
     return;
   const char *slug = NULL;
@@ -212,7 +233,7 @@ void ng_problem_from_error(ng_problem *p, const ng_error *err, const char *prefi
     break;
   }
   char pointer[NG_POINTER_MAX + 256];
-  snprintf(pointer, sizeof pointer, "%s%s", prefix ? prefix : "", err->pointer);
+  ng_problem_pointer(pointer, sizeof pointer, err, input);
   const char *message = err->message[0] ? err->message : ng_strerror(err->code);
   ng_problem_add_typed(p, ng_problem_status_of(err->code), slug, pointer, "%s", message);
 }

@@ -41,10 +41,19 @@ void ng_problem_add_typed(ng_problem *p, int status, const char *slug, const cha
 #endif
     ;
 
-/* Adds a core ng_error under a pointer prefix (prefix + err->pointer); nothing when err is NG_OK.
- * Status 422 for NG_EINVAL, NG_ESINGULAR, NG_ENOTFOUND, NG_ETOOBIG (its message names the limit)
- * and NG_EUNSUPPORTED; 504 for NG_ETIMEOUT; 500 for NG_ENOMEM, NG_ENUMERIC and unknown codes. */
-void ng_problem_from_error(ng_problem *p, const ng_error *err, const char *prefix);
+/* The request pointer of a core error, into buf (truncated, always terminated): the member of
+ * the request that holds what err->pointer is relative to (err->base, core/base/error.h), then
+ * err->pointer. The one table of those members: NG_BASE_INPUT is input, the member the caller
+ * took the failing function's input from (NULL: the request itself); NG_BASE_GAME is /game;
+ * NG_BASE_SOLVER is /solver; NG_BASE_DEADLINE is /solver/time_limit_s (the time limit sets every
+ * deadline of a request); NG_BASE_NONE is the request itself. */
+void ng_problem_pointer(char *buf, size_t size, const ng_error *err, const char *input);
+
+/* Adds a core ng_error at its request pointer (ng_problem_pointer with input); nothing when err is
+ * NG_OK. Status 422 for NG_EINVAL, NG_ESINGULAR, NG_ENOTFOUND, NG_ETOOBIG (its message names the
+ * limit) and NG_EUNSUPPORTED; 504 for NG_ETIMEOUT; 500 for NG_ENOMEM, NG_ENUMERIC and unknown
+ * codes. */
+void ng_problem_from_error(ng_problem *p, const ng_error *err, const char *input);
 
 /* The HTTP status ng_problem_from_error gives a core error code. */
 int ng_problem_status_of(int code);
