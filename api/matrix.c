@@ -195,7 +195,7 @@ void ng_api_matrix_solve(json_t *request, const ng_api_config *cfg, ng_api_respo
     ng_error err;
     ng_error_init(&err);
     if (ng_lp_matrix_game(r.payoff, r.rows, r.cols, &r.lp, &s, &err) != NG_OK) {
-      ng_problem_from_error(&p, &err, err.code == NG_EINVAL && !r.from_nfg ? "/payoffs" : "");
+      ng_problem_from_error(&p, &err, r.from_nfg ? "" : "/payoffs");
     } else {
       out->body = encode_answer(&r, &s, now_ms() - t0);
       if (!out->body)

@@ -327,7 +327,7 @@ static json_t *encode_baselines(ng_problem *p, solve_ctx *c) {
     bool skip = rc != NG_OK && !c->explicit_baselines &&
                 (rc == NG_ETOOBIG || rc == NG_EUNSUPPORTED || rc == NG_ETIMEOUT);
     if (rc != NG_OK && !skip) {
-      ng_problem_from_error(p, &err, rc == NG_ETIMEOUT ? "" : "/report/baselines");
+      ng_problem_from_error(p, &err, "/report/baselines");
       json_decref(out);
       return NULL;
     }
@@ -350,10 +350,10 @@ static json_t *encode_baselines(ng_problem *p, solve_ctx *c) {
        * that the request's remaining time cannot solve. */
       if (!c->explicit_baselines)
         continue;
-      char msg[NG_MESSAGE_MAX + 64];
+      char msg[NG_MESSAGE_MAX + 64], where[NG_POINTER_MAX + 64];
       snprintf(msg, sizeof msg, "%s: %s", baseline_names[k], err.message);
-      ng_problem_add_typed(p, ng_problem_status_of(err.code), NULL,
-                           err.code == NG_ETIMEOUT ? err.pointer : "/report/baselines", "%s", msg);
+      ng_problem_pointer(where, sizeof where, &err, "/report/baselines");
+      ng_problem_add_typed(p, ng_problem_status_of(err.code), NULL, where, "%s", msg);
       json_decref(out);
       return NULL;
     }
@@ -440,7 +440,7 @@ json_t *ng_api_solve_request(ng_problem *p, json_t *request, const ng_api_config
   ng_error err;
   ng_error_init(&err);
   if (ng_game_init(&c.g, &c.m, &c.gp, &err) != NG_OK) {
-    ng_problem_from_error(p, &err, err.code == NG_ETIMEOUT ? "" : "/game");
+    ng_problem_from_error(p, &err, "/game");
     goto done;
   }
   if (!damage_finite(&c.g)) {
@@ -448,7 +448,7 @@ json_t *ng_api_solve_request(ng_problem *p, json_t *request, const ng_api_config
     goto done;
   }
   if (ng_solve(&c.g, &c.sp, &c.s, &err) != NG_OK) {
-    ng_problem_from_error(p, &err, "");
+    ng_problem_from_error(p, &err, NULL); /* ng_solve names the game or the solver, no input */
     goto done;
   }
   if (!isfinite(c.s.value) || !isfinite(c.s.lower) || !isfinite(c.s.upper)) {

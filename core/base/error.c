@@ -76,6 +76,12 @@ int ng_error_copy(ng_error *err, const ng_error *from) {
   return ng_error_forward(err, from, from->base, NULL);
 }
 
+int ng_error_adopt(ng_error *err, const ng_error *from, ng_error_base base, const char *pointer) {
+  if (from->base != NG_BASE_INPUT)
+    return ng_error_copy(err, from);
+  return ng_error_forward(err, from, base, pointer);
+}
+
 void ng_error_prefix(ng_error *err, const char *prefix) {
   if (!err || err->code == NG_OK || !prefix || !*prefix)
     return;

@@ -81,11 +81,14 @@ int ng_error_timeout(ng_error *err, const char *fmt, ...)
 #endif
     ;
 
-/* Makes a callee's error (from, set; a local ng_error the callee filled) the caller's: copies code,
- * line and message into err with base and pointer (NULL: from's pointer) replaced, unless err is
- * already set. ng_error_copy keeps from's base and pointer too. Both return from->code. */
-int ng_error_forward(ng_error *err, const ng_error *from, ng_error_base base, const char *pointer);
+/* Makes a callee's error (from, set; a local ng_error the callee filled) the caller's, unless err
+ * is already set: code, line and message are copied. ng_error_copy keeps from's base and pointer;
+ * ng_error_forward replaces them with base and pointer (NULL: from's pointer); ng_error_adopt
+ * replaces them only when from is relative to the callee's input (NG_BASE_INPUT), which is the
+ * rule above. All return from->code. */
 int ng_error_copy(ng_error *err, const ng_error *from);
+int ng_error_forward(ng_error *err, const ng_error *from, ng_error_base base, const char *pointer);
+int ng_error_adopt(ng_error *err, const ng_error *from, ng_error_base base, const char *pointer);
 
 /* As ng_error_set, and records the 1-based line of a text input that is to blame (readers of
  * network files: the pointer then names the file's member of the request, "" in core/io). */

@@ -31,7 +31,7 @@ int ng_payoff_matrix_bytes(const ng_game *g, size_t *rows, size_t *cols, size_t 
   ng_game_count_allocations(g, &cc);
   *rows = *cols = *bytes = 0;
   if (!ca.fits_u64 || ca.u64 > SIZE_MAX || !cc.fits_u64 || cc.u64 > SIZE_MAX)
-    return ng_error_set(err, NG_ETOOBIG, "/solver/method",
+    return ng_error_set(err, NG_ETOOBIG, "",
                         "the payoff matrix would have %s x %s entries, beyond any memory; use "
                         "compact-lp (separable or signed impact) or fictitious-play",
                         ca.decimal, cc.decimal);
@@ -48,7 +48,7 @@ int ng_payoff_matrix_bytes(const ng_game *g, size_t *rows, size_t *cols, size_t 
   *rows = r;
   *cols = c;
   if (!ok)
-    return ng_error_set(err, NG_ETOOBIG, "/solver/method",
+    return ng_error_set(err, NG_ETOOBIG, "",
                         "the payoff matrix of %zu x %zu entries would overflow memory sizes; use "
                         "compact-lp (separable or signed impact) or fictitious-play",
                         r, c);
@@ -93,10 +93,10 @@ int ng_enumerate_attacks(const ng_game *g, ng_attack_list *a, ng_error *err) {
   memset(a, 0, sizeof *a);
   size_t rows;
   if (!count_attacks(g, &rows))
-    return ng_error_set(err, NG_ETOOBIG, "/solver/method", "too many attack sets to list");
+    return ng_error_set(err, NG_ETOOBIG, "", "too many attack sets to list");
   size_t K = g->K, n = g->n_targets, cells, bytes;
   if (!ng_size_mul(rows, K ? K : 1, &cells) || !ng_size_mul(cells, sizeof(size_t), &bytes))
-    return ng_error_set(err, NG_ENOMEM, "/solver/method", "too many attack sets to list");
+    return ng_error_set(err, NG_ENOMEM, "", "too many attack sets to list");
   a->K = K;
   a->size = ng_calloc(rows, sizeof *a->size);
   a->set = ng_calloc(cells, sizeof *a->set);
@@ -106,7 +106,8 @@ int ng_enumerate_attacks(const ng_game *g, ng_attack_list *a, ng_error *err) {
     free(cur);
     free(idx);
     ng_attack_list_free(a);
-    return ng_error_set(err, NG_ENOMEM, "", "out of memory listing %zu attack sets", rows);
+    return ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "",
+                           "out of memory listing %zu attack sets", rows);
   }
   /* Depth-first: cur[0..d-1] is the current set, idx[d] its row; cur[d] the next candidate. */
   size_t r = 0;
@@ -148,17 +149,18 @@ int ng_enumerate_allocations(const ng_game *g, ng_alloc_list *l, ng_error *err) 
   memset(l, 0, sizeof *l);
   size_t cols;
   if (!count_allocations(g, &cols))
-    return ng_error_set(err, NG_ETOOBIG, "/solver/method", "too many allocations to list");
+    return ng_error_set(err, NG_ETOOBIG, "", "too many allocations to list");
   size_t N = g->n_subsystems, cells, bytes;
   if (!ng_size_mul(cols, N, &cells) || !ng_size_mul(cells, sizeof(long), &bytes))
-    return ng_error_set(err, NG_ENOMEM, "/solver/method", "too many allocations to list");
+    return ng_error_set(err, NG_ENOMEM, "", "too many allocations to list");
   l->n_subsystems = N;
   l->alloc = ng_calloc(cells, sizeof *l->alloc);
   size_t *a = ng_calloc(N, sizeof *a);
   if (!l->alloc || !a) {
     free(a);
     ng_alloc_list_free(l);
-    return ng_error_set(err, NG_ENOMEM, "", "out of memory listing %zu allocations", cols);
+    return ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "",
+                           "out of memory listing %zu allocations", cols);
   }
   size_t S = g->n_levels - 1, sum = 0, c = 0;
   while (true) {
@@ -227,7 +229,8 @@ static int build_joint(const ng_game *g, ng_payoff_matrix *pm, double deadline, 
   double *mag = ng_calloc(jc.width, sizeof *mag), *taus = ng_calloc(jc.width, sizeof *taus);
   int rc = NG_OK;
   if (!jc.levels || !jc.value || !jc.used || !key || !states || !mag || !taus) {
-    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the joint payoff cache");
+    rc = ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "",
+                         "out of memory for the joint payoff cache");
     goto done;
   }
   for (size_t r = 0; r < R && rc == NG_OK; r++) {
@@ -258,16 +261,16 @@ static int build_joint(const ng_game *g, ng_payoff_matrix *pm, double deadline, 
         rc = ng_damage_joint_until(g->model, states, mag, taus, k, g->window_s, deadline,
                                    &jc.value[h], &inner);
         if (rc != NG_OK && rc != NG_ETIMEOUT) {
-          ng_error_set(err, inner.code, inner.pointer, "%s", inner.message);
+          ng_game_damage_error(err, &inner);
           break;
         }
         memcpy(jc.levels + h * jc.width, key, k * sizeof *key);
         jc.used[h] = 1;
         if (rc == NG_ETIMEOUT || (deadline > 0.0 && ng_clock_s() > deadline)) {
-          rc = ng_error_set(err, NG_ETIMEOUT, "/solver/time_limit_s",
-                            "the time limit passed while building the joint payoff matrix (row "
-                            "%zu of %zu); raise solver.time_limit_s",
-                            r, R);
+          rc = ng_error_timeout(err,
+                                "the time limit passed while building the joint payoff matrix (row "
+                                "%zu of %zu); raise solver.time_limit_s",
+                                r, R);
           break;
         }
       }
@@ -291,7 +294,7 @@ static int build_table(const ng_game *g, ng_payoff_matrix *pm, ng_error *err) {
   size_t R = pm->rows.n, C = pm->cols.n, n = g->n_targets, N = g->n_subsystems, K = g->K;
   double *E = ng_calloc2(n, C, sizeof *E);
   if (!E)
-    return ng_error_set(err, NG_ENOMEM, "", "out of memory for the payoff build");
+    return ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "", "out of memory for the payoff build");
   for (size_t c = 0; c < C; c++) {
     const long *m = pm->cols.alloc + c * N;
     for (size_t j = 0; j < n; j++) {
@@ -321,7 +324,7 @@ int ng_payoff_matrix_build(const ng_game *g, size_t limit_bytes, double time_lim
   if (rc != NG_OK)
     return rc;
   if (bytes > limit_bytes)
-    return ng_error_set(err, NG_ETOOBIG, "/solver/method",
+    return ng_error_set(err, NG_ETOOBIG, "",
                         "the payoff matrix of %zu attack sets x %zu allocations needs %.1f MiB, "
                         "over the matrix limit of %.1f MiB; use compact-lp (separable or signed "
                         "impact) or fictitious-play, or raise the limit",
@@ -333,7 +336,8 @@ int ng_payoff_matrix_build(const ng_game *g, size_t limit_bytes, double time_lim
     goto fail;
   pm->P = ng_calloc2(R, C, sizeof *pm->P);
   if (!pm->P) {
-    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the %zu x %zu payoff matrix", R, C);
+    rc = ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "",
+                         "out of memory for the %zu x %zu payoff matrix", R, C);
     goto fail;
   }
   rc = g->impact == NG_IMPACT_JOINT ? build_joint(g, pm, deadline, err) : build_table(g, pm, err);

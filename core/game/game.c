@@ -35,35 +35,52 @@ void ng_game_free(ng_game *g) {
   memset(g, 0, sizeof *g);
 }
 
+int ng_game_damage_error(ng_error *err, const ng_error *inner) {
+  if (inner->base == NG_BASE_DEADLINE || inner->base == NG_BASE_NONE)
+    return ng_error_copy(err, inner);
+  return ng_error_forward(err, inner, NG_BASE_GAME, inner->code == NG_ETOOBIG ? "/window_s" : "");
+}
+
+/* ng_game_damage_error for ng_game_init, whose every error is the game's or the deadline's: an
+ * allocation failure of its damages is the game's size (NG_BASE_GAME ""). */
+static int init_error(ng_error *err, const ng_error *inner) {
+  if (inner->base == NG_BASE_NONE)
+    return ng_error_forward(err, inner, NG_BASE_GAME, "");
+  return ng_game_damage_error(err, inner);
+}
+
 /* Refuses a model or params no game can be built from, each at the member to blame. */
 static int check_params(const ng_model *m, const ng_game_params *p, ng_error *err) {
   if (!m || !m->d)
-    return ng_error_set(err, NG_EINVAL, "", "the game needs an analysed model");
+    return ng_error_set_at(err, NG_EINVAL, NG_BASE_GAME, "", "the game needs an analysed model");
   if (!p)
-    return ng_error_set(err, NG_EINVAL, "", "the game needs parameters");
+    return ng_error_set_at(err, NG_EINVAL, NG_BASE_GAME, "", "the game needs parameters");
   if (p->max_attacked < 1)
-    return ng_error_set(err, NG_EINVAL, "/max_attacked_states",
-                        "max_attacked_states must be at least 1");
+    return ng_error_set_at(err, NG_EINVAL, NG_BASE_GAME, "/max_attacked_states",
+                           "max_attacked_states must be at least 1");
   if (!(p->window_s > 0.0) || !isfinite(p->window_s))
-    return ng_error_set(err, NG_EINVAL, "/window_s", "window_s must be a finite number > 0");
+    return ng_error_set_at(err, NG_EINVAL, NG_BASE_GAME, "/window_s",
+                           "window_s must be a finite number > 0");
   if (p->quantum < 1)
-    return ng_error_set(err, NG_EINVAL, "/allocation_quantum",
-                        "allocation_quantum must be an integer >= 1 (got %ld)", p->quantum);
+    return ng_error_set_at(err, NG_EINVAL, NG_BASE_GAME, "/allocation_quantum",
+                           "allocation_quantum must be an integer >= 1 (got %ld)", p->quantum);
   if (!isfinite(p->attack_magnitude) || p->attack_magnitude == 0.0)
-    return ng_error_set(err, NG_EINVAL, "/attack_magnitude",
-                        "attack_magnitude must be a finite non-zero number");
+    return ng_error_set_at(err, NG_EINVAL, NG_BASE_GAME, "/attack_magnitude",
+                           "attack_magnitude must be a finite non-zero number");
   if (p->impact != NG_IMPACT_SEPARABLE && p->impact != NG_IMPACT_SIGNED &&
       p->impact != NG_IMPACT_JOINT)
-    return ng_error_set(err, NG_EINVAL, "/impact", "impact must be separable, signed or joint");
+    return ng_error_set_at(err, NG_EINVAL, NG_BASE_GAME, "/impact",
+                           "impact must be separable, signed or joint");
   size_t N = m->d->n_subsystems;
   if (N == 0)
-    return ng_error_set(err, NG_EINVAL, "", "the model has no subsystems to defend");
+    return ng_error_set_at(err, NG_EINVAL, NG_BASE_GAME, "",
+                           "the model has no subsystems to defend");
   /* B >= N q, computed without overflow: B / q >= N. */
   if (p->connections < p->quantum || (unsigned long)(p->connections / p->quantum) < N)
-    return ng_error_set(err, NG_EINVAL, "/connections",
-                        "connections (%ld) must be at least subsystems x allocation_quantum "
-                        "(%zu x %ld): every subsystem gets at least one quantum",
-                        p->connections, N, p->quantum);
+    return ng_error_set_at(err, NG_EINVAL, NG_BASE_GAME, "/connections",
+                           "connections (%ld) must be at least subsystems x allocation_quantum "
+                           "(%zu x %ld): every subsystem gets at least one quantum",
+                           p->connections, N, p->quantum);
   return NG_OK;
 }
 
@@ -76,8 +93,8 @@ static int pick_targets(ng_game *g, const ng_descriptor *d, const ng_game_params
     if (p->attackable ? p->attackable[i] : d->states[i].attackable)
       n_targets++;
   if (n_targets == 0)
-    return ng_error_set(err, NG_EINVAL, "/max_attacked_states",
-                        "no state is attackable: the attacker has no targets");
+    return ng_error_set_at(err, NG_EINVAL, NG_BASE_GAME, "/max_attacked_states",
+                           "no state is attackable: the attacker has no targets");
   g->n_targets = n_targets;
   g->K = p->max_attacked < n_targets ? p->max_attacked : n_targets;
   g->target_state = ng_calloc(n_targets, sizeof *g->target_state);
@@ -85,13 +102,14 @@ static int pick_targets(ng_game *g, const ng_descriptor *d, const ng_game_params
   g->magnitude = ng_calloc(n_targets, sizeof *g->magnitude);
   g->defended = ng_calloc(N, sizeof *g->defended);
   if (!g->target_state || !g->target_subsystem || !g->magnitude || !g->defended)
-    return ng_error_set(err, NG_ENOMEM, "", "out of memory for the game's %zu targets", n_targets);
+    return ng_error_set_at(err, NG_ENOMEM, NG_BASE_GAME, "",
+                           "out of memory for the game's %zu targets", n_targets);
   for (size_t i = 0, t = 0; i < d->n; i++) {
     if (!(p->attackable ? p->attackable[i] : d->states[i].attackable))
       continue;
     if (d->states[i].subsystem >= N)
-      return ng_error_set(err, NG_EINVAL, "", "state %zu names subsystem %zu of %zu", i,
-                          d->states[i].subsystem, N);
+      return ng_error_set_at(err, NG_EINVAL, NG_BASE_GAME, "",
+                             "state %zu names subsystem %zu of %zu", i, d->states[i].subsystem, N);
     g->target_state[t] = i;
     g->target_subsystem[t] = d->states[i].subsystem;
     g->magnitude[t] = p->attack_magnitude;
@@ -109,24 +127,26 @@ static int pick_targets(ng_game *g, const ng_descriptor *d, const ng_game_params
 static int check_work(const ng_game *g, const ng_model *m, ng_error *err) {
   bool joint = g->impact == NG_IMPACT_JOINT;
   double span = joint ? g->window_s : g->window_s / (double)g->q, steps;
-  int rc = ng_damage_grid_steps(m, span, &steps, err);
-  if (rc != NG_OK)
-    return rc;
+  ng_error inner;
+  ng_error_init(&inner);
+  if (ng_damage_grid_steps(m, span, &steps, &inner) != NG_OK)
+    return init_error(err, &inner);
   if (steps * (double)g->n_targets > NG_GAME_MAX_DAMAGE_STEPS)
-    return ng_error_set(err, NG_ETOOBIG, "/window_s",
-                        "window_s %g needs about %.3g time steps for the damage integrals (%zu "
-                        "targets x %.3g steps over %g s, from the model's fastest oscillation and "
-                        "decay), over the limit of %.0e; shorten window_s%s",
-                        g->window_s, steps * (double)g->n_targets, g->n_targets, steps, span,
-                        NG_GAME_MAX_DAMAGE_STEPS, joint ? "" : " or raise allocation_quantum");
+    return ng_error_set_at(
+        err, NG_ETOOBIG, NG_BASE_GAME, "/window_s",
+        "window_s %g needs about %.3g time steps for the damage integrals (%zu "
+        "targets x %.3g steps over %g s, from the model's fastest oscillation and "
+        "decay), over the limit of %.0e; shorten window_s%s",
+        g->window_s, steps * (double)g->n_targets, g->n_targets, steps, span,
+        NG_GAME_MAX_DAMAGE_STEPS, joint ? "" : " or raise allocation_quantum");
   size_t levels = g->n_levels;
   double dp_ops = (double)g->n_subsystems * (double)levels * (double)levels;
   if (!joint && dp_ops > NG_GAME_MAX_BEST_RESPONSE_OPS)
-    return ng_error_set(err, NG_ETOOBIG, "/connections",
-                        "connections %ld in quanta of %ld give %zu allocation levels per "
-                        "subsystem: an exact defender best response would take about %.3g "
-                        "operations, over the limit of %.0e; raise allocation_quantum",
-                        g->B, g->q, levels, dp_ops, NG_GAME_MAX_BEST_RESPONSE_OPS);
+    return ng_error_set_at(err, NG_ETOOBIG, NG_BASE_GAME, "/connections",
+                           "connections %ld in quanta of %ld give %zu allocation levels per "
+                           "subsystem: an exact defender best response would take about %.3g "
+                           "operations, over the limit of %.0e; raise allocation_quantum",
+                           g->B, g->q, levels, dp_ops, NG_GAME_MAX_BEST_RESPONSE_OPS);
   return NG_OK;
 }
 
@@ -136,26 +156,31 @@ static int check_work(const ng_game *g, const ng_model *m, ng_error *err) {
 static int fill_table(ng_game *g, const ng_model *m, ng_error *err) {
   size_t n_targets = g->n_targets, L = g->n_levels, nt = L + 1, bytes;
   if (L == SIZE_MAX || !ng_size_mul3(n_targets, nt, sizeof(double), &bytes))
-    return ng_error_set(err, NG_ENOMEM, "/connections",
-                        "the damage table of %zu targets x %zu levels is too large", n_targets, L);
+    return ng_error_set_at(err, NG_ENOMEM, NG_BASE_GAME, "/connections",
+                           "the damage table of %zu targets x %zu levels is too large", n_targets,
+                           L);
   double *taus = ng_calloc(nt, sizeof *taus);
   double *all = ng_calloc2(n_targets, nt, sizeof *all);
   g->damage = ng_calloc2(n_targets, L, sizeof *g->damage);
   g->equal_damage = ng_calloc(n_targets, sizeof *g->equal_damage);
   int rc = NG_OK;
   if (!taus || !all || !g->damage || !g->equal_damage) {
-    rc = ng_error_set(err, NG_ENOMEM, "/connections",
-                      "out of memory for the damage table of %zu targets x %zu levels", n_targets,
-                      L);
+    rc = ng_error_set_at(err, NG_ENOMEM, NG_BASE_GAME, "/connections",
+                         "out of memory for the damage table of %zu targets x %zu levels",
+                         n_targets, L);
     goto done;
   }
   for (size_t l = 0; l < L; l++)
     taus[l] = g->window_s / ((double)(l + 1) * (double)g->q);
   taus[L] = g->window_s * (double)g->n_subsystems / (double)g->B;
+  ng_error inner;
+  ng_error_init(&inner);
   rc = ng_damage_table_until(m, g->impact, g->target_state, g->magnitude, n_targets, taus, nt,
-                             g->deadline_s, all, err);
-  if (rc != NG_OK)
+                             g->deadline_s, all, &inner);
+  if (rc != NG_OK) {
+    init_error(err, &inner);
     goto done;
+  }
   for (size_t j = 0; j < n_targets; j++) {
     memcpy(g->damage + j * L, all + j * nt, L * sizeof *all);
     g->equal_damage[j] = all[j * nt + L];
@@ -202,7 +227,7 @@ int ng_game_init_restricted(ng_game *g, const ng_game *parent, const bool *attac
   for (size_t t = 0; t < parent->n_targets; t++)
     n += !attackable || attackable[parent->target_state[t]];
   if (n == 0)
-    return ng_error_set(err, NG_EINVAL, "/attackable_states",
+    return ng_error_set(err, NG_EINVAL, "/attackable",
                         "no target of the game is left attackable: the restricted game is empty");
   *g = *parent;
   g->target_state = g->target_subsystem = NULL;
@@ -222,7 +247,8 @@ int ng_game_init_restricted(ng_game *g, const ng_game *parent, const bool *attac
   if (!g->target_state || !g->target_subsystem || !g->magnitude || !g->defended ||
       (table && !g->damage) || (equal && !g->equal_damage)) {
     ng_game_free(g);
-    return ng_error_set(err, NG_ENOMEM, "", "out of memory for the restricted game");
+    return ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "",
+                           "out of memory for the restricted game");
   }
   for (size_t t = 0, r = 0; t < parent->n_targets; t++) {
     if (attackable && !attackable[parent->target_state[t]])
@@ -440,16 +466,17 @@ int ng_game_check_table(const ng_game *g, ng_error *err) {
     return NG_OK;
   for (size_t k = 0; k < g->n_targets * g->n_levels; k++)
     if (!isfinite(g->damage[k]))
-      return ng_error_set(err, NG_ETOOBIG, "/window_s",
-                          "the damage of target %zu at level %zu is not finite in double "
-                          "precision; shorten window_s or reduce attack_magnitude",
-                          k / g->n_levels, k % g->n_levels);
+      return ng_error_set_at(err, NG_ETOOBIG, NG_BASE_GAME, "/window_s",
+                             "the damage of target %zu at level %zu is not finite in double "
+                             "precision; shorten window_s or reduce attack_magnitude",
+                             k / g->n_levels, k % g->n_levels);
   if (!isfinite(ng_game_payoff_scale(g)))
-    return ng_error_set(err, NG_ETOOBIG, "/window_s",
-                        "the payoff of %zu attacked states at the largest damage overflows double "
-                        "precision; shorten window_s, reduce attack_magnitude or "
-                        "max_attacked_states",
-                        g->K);
+    return ng_error_set_at(
+        err, NG_ETOOBIG, NG_BASE_GAME, "/window_s",
+        "the payoff of %zu attacked states at the largest damage overflows double "
+        "precision; shorten window_s, reduce attack_magnitude or "
+        "max_attacked_states",
+        g->K);
   return NG_OK;
 }
 
@@ -501,22 +528,27 @@ int ng_game_payoff(const ng_game *g, const size_t *set, size_t k, const long *al
   if (k == 0)
     return NG_OK;
   if (!g->model)
-    return ng_error_set(err, NG_EINVAL, "", "the joint impact needs the game's model");
+    return ng_error_set_at(err, NG_EINVAL, NG_BASE_GAME, "",
+                           "the joint impact needs the game's model");
   /* k <= K <= n_targets: the game's own arrays of n_targets entries bound these sizes */
   size_t *states = ng_calloc(k, sizeof *states);
   double *mag = ng_calloc(k, sizeof *mag);
   double *taus = ng_calloc(k, sizeof *taus);
   int rc = NG_OK;
   if (!states || !mag || !taus) {
-    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for a joint payoff");
+    rc = ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "", "out of memory for a joint payoff");
   } else {
     for (size_t r = 0; r < k; r++) {
       states[r] = g->target_state[set[r]];
       mag[r] = g->magnitude[set[r]];
       taus[r] = g->window_s / (double)alloc[g->target_subsystem[set[r]]];
     }
-    rc =
-        ng_damage_joint_until(g->model, states, mag, taus, k, g->window_s, g->deadline_s, out, err);
+    ng_error inner;
+    ng_error_init(&inner);
+    rc = ng_damage_joint_until(g->model, states, mag, taus, k, g->window_s, g->deadline_s, out,
+                               &inner);
+    if (rc != NG_OK)
+      ng_game_damage_error(err, &inner);
   }
   free(states);
   free(mag);

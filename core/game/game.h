@@ -1,4 +1,8 @@
-/* game.h: the security game: players' strategy spaces, their counts, damage tables, payoffs. */
+/* game.h: the security game: players' strategy spaces, their counts, damage tables, payoffs.
+ *
+ * Errors about the game are at NG_BASE_GAME (core/base/error.h): relative to ng_game_params, or
+ * to the ng_game built from them, its members named as the request names them ("/window_s",
+ * "/connections", "" for the game as a whole). */
 #ifndef NG_GAME_H
 #define NG_GAME_H
 
@@ -31,7 +35,8 @@ typedef struct ng_game_params {
 #define NG_GAME_MAX_DAMAGE_STEPS 1e7
 /* Most operations one exact defender best response may take (N x n_levels^2 for the dynamic
  * programme of core/oracle.h; about 0.25 s here): beyond it no exact solve of a separable or
- * signed game fits a request, so the game is refused (NG_ETOOBIG, pointer "/connections"). */
+ * signed game fits a request, so the game is refused (NG_ETOOBIG at NG_BASE_GAME "/connections").
+ */
 #define NG_GAME_MAX_BEST_RESPONSE_OPS 5e8
 
 /* K = 5, T = 5 s, B = 12, q = 1, separable, v = 1, attackable/defended from the model, no
@@ -64,13 +69,14 @@ typedef struct ng_game {
 } ng_game;
 
 /* Builds g from an analysed model and params: picks targets, checks the budget (B >= N q, else
- * NG_EINVAL with pointer "/connections"), K >= 1 and at least one target ("/max_attacked_states"),
- * refuses damage integrals of more than NG_GAME_MAX_DAMAGE_STEPS grid steps (NG_ETOOBIG, pointer
+ * NG_EINVAL at "/connections"), K >= 1 and at least one target ("/max_attacked_states"),
+ * refuses damage integrals of more than NG_GAME_MAX_DAMAGE_STEPS grid steps (NG_ETOOBIG at
  * "/window_s", the message naming the limit), and computes the damage table in one
- * ng_damage_table_until call bounded by p->deadline_s (NG_ETIMEOUT, pointer
- * "/solver/time_limit_s"). A table with a damage that is not finite, or whose payoff scale
- * K max|D| is not, is refused (NG_ETOOBIG, pointer "/window_s"): the response outgrew double
- * precision. On error g is empty and safe to free. */
+ * ng_damage_table_until call bounded by p->deadline_s (NG_ETIMEOUT at NG_BASE_DEADLINE). A table
+ * with a damage that is not finite, or whose payoff scale K max|D| is not, is refused
+ * (NG_ETOOBIG at "/window_s"): the response outgrew double precision. Every other error is at
+ * NG_BASE_GAME too, relative to p ("" for the game as a whole, allocation failures included: the
+ * game's size decides them). On error g is empty and safe to free. */
 int ng_game_init(ng_game *g, const ng_model *m, const ng_game_params *p, ng_error *err);
 void ng_game_free(ng_game *g);
 
@@ -79,9 +85,9 @@ void ng_game_free(ng_game *g);
  * defended when it is in the parent and defended[subsystem] (NULL: as in the parent), and the
  * damage rows are copied from the parent's table. K = min(parent K, targets), so g equals the game
  * ng_game_init builds from the parent's params with these attackable/defended flags ANDed in.
- * NG_EINVAL ("/attackable_states") when no target remains, NG_ENOMEM; on error g is empty and safe
- * to free. g borrows the parent's model (which may be NULL, as in a game built by hand), not the
- * parent itself. */
+ * NG_EINVAL at "/attackable" (NG_BASE_INPUT: the argument) when no target remains, "" for a parent
+ * that is not built; NG_ENOMEM at NG_BASE_NONE. On error g is empty and safe to free. g borrows the
+ * parent's model (which may be NULL, as in a game built by hand), not the parent itself. */
 int ng_game_init_restricted(ng_game *g, const ng_game *parent, const bool *attackable,
                             const bool *defended, ng_error *err);
 
@@ -104,13 +110,24 @@ void ng_game_count_allocations(const ng_game *g, ng_count *c);
 double ng_game_payoff_scale(const ng_game *g);
 
 /* NG_OK when the damage table of a separable or signed game (also one built by hand) and its
- * payoff scale are finite, else NG_ETOOBIG (pointer "/window_s", naming the entry): no solver
- * can certify a game whose payoffs outgrew double precision. Joint games: NG_OK. */
+ * payoff scale are finite, else NG_ETOOBIG (NG_BASE_GAME "/window_s", naming the entry): no
+ * solver can certify a game whose payoffs outgrew double precision. Joint games: NG_OK. */
 int ng_game_check_table(const ng_game *g, ng_error *err);
+
+/* Makes an error of the damage evaluators (model/damage.h; inner, set) the game's: the deadline
+ * and failures without blame (NG_BASE_DEADLINE, NG_BASE_NONE) as they are; a damage that is not
+ * finite or cannot be integrated (NG_ETOOBIG) at the window (NG_BASE_GAME "/window_s": every
+ * damage integral of the game runs over it and shortening it is the remedy); any other at the game
+ * as a whole (NG_BASE_GAME ""), since the game chose the damages' arguments. Copies inner into err
+ * (first error wins) and returns inner->code. */
+int ng_game_damage_error(ng_error *err, const ng_error *inner);
 
 /* Payoff of one pure profile: attack set (target indices, size k <= K) against an allocation (m_i
  * connections per subsystem). Separable/signed from the table; joint by ng_damage_joint_until
- * with g->deadline_s (NG_ETIMEOUT once it has passed). */
+ * with g->deadline_s (NG_ETIMEOUT at NG_BASE_DEADLINE once it has passed; its other errors as
+ * ng_game_damage_error makes them). An invalid profile is NG_EINVAL relative to the arguments
+ * (NG_BASE_INPUT: "/set/1", "/alloc/0", "/alloc"); a joint game without its model is NG_EINVAL at
+ * NG_BASE_GAME "". */
 int ng_game_payoff(const ng_game *g, const size_t *set, size_t k, const long *alloc, double *out,
                    ng_error *err);
 

@@ -221,7 +221,8 @@ static int seg_alloc(seg *s, const spec *sp, ng_error *err) {
   }
   if (!ok) {
     seg_free(s);
-    return ng_error_set(err, NG_ENOMEM, "", "out of memory for the damage evaluator");
+    return ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "",
+                           "out of memory for the damage evaluator");
   }
   return NG_OK;
 }
@@ -420,16 +421,16 @@ double ng_damage_clock_s(void) {
   return ng_clock_s();
 }
 
-/* NG_ETIMEOUT (pointer "/solver/time_limit_s", message naming w->what) when the deadline of w
- * has passed, else NG_OK. */
+/* NG_ETIMEOUT (at the deadline, NG_BASE_DEADLINE, the message naming w->what) when the deadline
+ * of w has passed, else NG_OK. */
 static int run_check(run *w, ng_error *err) {
   if (w->deadline <= 0.0 || ng_clock_s() <= w->deadline)
     return NG_OK;
-  return ng_error_set(err, NG_ETIMEOUT, "/solver/time_limit_s",
-                      "the time limit passed while computing %s; raise solver.time_limit_s or "
-                      "make the game smaller (a shorter game.window_s, fewer connections or a "
-                      "larger allocation_quantum)",
-                      w->what[0] ? w->what : "attack damages");
+  return ng_error_timeout(err,
+                          "the time limit passed while computing %s; raise solver.time_limit_s or "
+                          "make the game smaller (a shorter game.window_s, fewer connections or a "
+                          "larger allocation_quantum)",
+                          w->what[0] ? w->what : "attack damages");
 }
 
 /* Every 256th call reads the clock: NG_ETIMEOUT (with w->what in the message) once the deadline
@@ -764,7 +765,8 @@ static int run_alloc(run *w, const spec *sp, ng_error *err) {
   w->csign = sp->csign;
   double *buf = ng_calloc2(nw ? nw : 1, 8, sizeof(double));
   if (!buf)
-    return ng_error_set(err, NG_ENOMEM, "", "out of memory for the damage evaluator");
+    return ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "",
+                           "out of memory for the damage evaluator");
   w->buf = buf;
   double **v[8] = {&w->ya, &w->da, &w->ia, &w->yb, &w->db, &w->ib, &w->prev_i, &w->cum};
   for (size_t k = 0; k < 8; k++)
@@ -782,11 +784,13 @@ static int keyed_cmp(const void *x, const void *y) {
   return a < b ? -1 : a > b ? 1 : 0;
 }
 
-/* NG_ETOOBIG (pointer "/window_s") for a damage that is not finite: the response outgrew double
- * precision (an unstable model over a long window, or a huge attack magnitude). */
-static int overflow_error(const ng_model *m, size_t state, size_t k, double span_s, ng_error *err) {
+/* NG_ETOOBIG at ptr (the span of the integral that overflowed: a detection time, or the window)
+ * for a damage that is not finite: the response outgrew double precision (an unstable model over
+ * a long window, or a huge attack magnitude). */
+static int overflow_error(const ng_model *m, size_t state, size_t k, double span_s, const char *ptr,
+                          ng_error *err) {
   return ng_error_set(
-      err, NG_ETOOBIG, "/window_s",
+      err, NG_ETOOBIG, ptr,
       "the damage of attacking \"%s\"%s over %g s is not finite: it overflows double "
       "precision (the model's spectral abscissa is %g); shorten window_s or reduce "
       "attack_magnitude",
@@ -854,7 +858,7 @@ int ng_damage_table_until(const ng_model *m, ng_impact impact, const size_t *sta
   q = ng_calloc2(n_taus, 3, sizeof(double));
   u = ng_calloc2(m->n, 2, sizeof(double));
   if (!order || !q || !u) {
-    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for a damage table");
+    rc = ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "", "out of memory for a damage table");
     goto done;
   }
   double *acc_abs = q + n_taus, *acc_signed = acc_abs + n_taus, *x0 = u + m->n;
@@ -884,8 +888,10 @@ int ng_damage_table_until(const ng_model *m, ng_impact impact, const size_t *sta
       rc = seg_run(&s, &w, L, q, n_taus, acc_abs, NULL, NULL, &gc, err);
     for (size_t k = 0; k < n_taus && rc == NG_OK; k++) {
       double v = impact == NG_IMPACT_SIGNED ? acc_signed[k] : acc_abs[k];
-      if (!isfinite(v))
-        rc = overflow_error(m, states[r], 1, q[k], err);
+      if (!isfinite(v)) {
+        snprintf(ptr, sizeof ptr, "/taus_s/%zu", order[k].k);
+        rc = overflow_error(m, states[r], 1, q[k], ptr, err);
+      }
       out[r * n_taus + order[k].k] = v;
     }
   }
@@ -937,7 +943,7 @@ int ng_damage_joint_until(const ng_model *m, const size_t *states, const double 
   u = ng_calloc(m->n, sizeof(double));
   x = ng_calloc2(m->nd, 2, sizeof(double));
   if (!stop || !u || !x) {
-    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for a joint damage");
+    rc = ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "", "out of memory for a joint damage");
     goto done;
   }
   w.deadline = deadline_s;
@@ -975,7 +981,7 @@ int ng_damage_joint_until(const ng_model *m, const size_t *states, const double 
     t0 = t1;
   }
   if (rc == NG_OK && !isfinite(total))
-    rc = overflow_error(m, states[0], k, window_s, err);
+    rc = overflow_error(m, states[0], k, window_s, "/window_s", err);
   if (rc == NG_OK)
     *out = total;
 done:
@@ -991,8 +997,7 @@ done:
 int ng_damage_grid_steps(const ng_model *m, double L_s, double *steps, ng_error *err) {
   *steps = 0.0;
   if (!isfinite(L_s) || L_s < 0.0)
-    return ng_error_set(err, NG_EINVAL, "/window_s", "the time span %g must be finite and >= 0",
-                        L_s);
+    return ng_error_set(err, NG_EINVAL, "/L_s", "the time span %g must be finite and >= 0", L_s);
   if (L_s == 0.0)
     return NG_OK;
   spec sp;

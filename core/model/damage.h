@@ -35,19 +35,23 @@ int ng_damage_joint(const ng_model *m, const size_t *states, const double *magni
  * for existing callers. */
 double ng_damage_clock_s(void);
 
-/* Both evaluators refuse a damage that is not finite (the response outgrew double precision: an
- * unstable model over a long window, or a huge magnitude) with NG_ETOOBIG, pointer "/window_s",
- * the message naming the state; the table's out is then partly written, the joint *out 0. */
+/* Errors of the evaluators. Pointers are relative to their arguments (NG_BASE_INPUT): an invalid
+ * argument at its name ("/states/1", "/magnitude/0", "/taus_s/2", "/impact", "/window_s"). A
+ * damage that is not finite (the response outgrew double precision: an unstable model over a
+ * long window, or a huge magnitude) is NG_ETOOBIG at the span that overflowed ("/taus_s/<k>" of
+ * the table, "/window_s" of the joint damage), the message naming the state; the table's out is
+ * then partly written, the joint *out 0. A deadline that passed is NG_ETIMEOUT at
+ * NG_BASE_DEADLINE; an allocation failure NG_ENOMEM at NG_BASE_NONE. */
 
 /* ng_damage_table with a deadline, checked every 256 grid steps and between states: once it has
- * passed the call stops with NG_ETIMEOUT (pointer "/solver/time_limit_s", the message naming the
- * table and how far it got) and out is partly written. deadline_s 0: ng_damage_table exactly. */
+ * passed the call stops with NG_ETIMEOUT (NG_BASE_DEADLINE, the message naming the table and how
+ * far it got) and out is partly written. deadline_s 0: ng_damage_table exactly. */
 int ng_damage_table_until(const ng_model *m, ng_impact impact, const size_t *states,
                           const double *magnitude, size_t n_states, const double *taus_s,
                           size_t n_taus, double deadline_s, double *out, ng_error *err);
 
 /* ng_damage_joint with a deadline, checked every 256 grid steps of each segment: NG_ETIMEOUT
- * (pointer "/solver/time_limit_s") once it has passed, *out then 0. deadline_s 0: none. */
+ * (NG_BASE_DEADLINE) once it has passed, *out then 0. deadline_s 0: none. */
 int ng_damage_joint_until(const ng_model *m, const size_t *states, const double *magnitude,
                           const double *taus_s, size_t k, double window_s, double deadline_s,
                           double *out, ng_error *err);
@@ -56,7 +60,8 @@ int ng_damage_joint_until(const ng_model *m, const size_t *states, const double 
  * evaluator takes for a single segment of length L_s (the ramp from a tiny first step plus L_s /
  * h_max, h_max = min(L_s / 16, 1 / omega), from the model's spectrum as the evaluator does), not
  * counting the extra points of detection times. About L_s omega for long windows. NG_EINVAL for a
- * negative or non-finite L_s; NG_ENOMEM when the model's modes must be computed and cannot be. */
+ * negative or non-finite L_s (pointer "/L_s"); NG_ENOMEM when the model's modes must be computed
+ * and cannot be. */
 int ng_damage_grid_steps(const ng_model *m, double L_s, double *steps, ng_error *err);
 
 #endif

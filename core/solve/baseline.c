@@ -10,6 +10,27 @@
 #include "game/enumerate.h"
 #include "game/oracle.h"
 
+/* Makes a callee's error (from) the equal-allocation baseline's: the deadline and the game's
+ * members (a damage that overflowed is the window's) as they are, anything else the baseline's
+ * as a whole (NG_BASE_INPUT ""). */
+static int equal_error(ng_error *err, const ng_error *from) {
+  ng_error own;
+  ng_error_init(&own);
+  ng_game_damage_error(&own, from);
+  if (own.base == NG_BASE_DEADLINE || own.base == NG_BASE_GAME)
+    return ng_error_copy(err, &own);
+  return ng_error_forward(err, &own, NG_BASE_INPUT, "");
+}
+
+/* Makes an error of a restricted game (built, then solved) the restricted baseline's: its deadline
+ * is the caller's, anything else is about a game the caller never gave, so it is the baseline's as
+ * a whole (NG_BASE_INPUT ""). */
+static int restricted_error(ng_error *err, const ng_error *from) {
+  if (from->base == NG_BASE_DEADLINE)
+    return ng_error_copy(err, from);
+  return ng_error_forward(err, from, NG_BASE_INPUT, "");
+}
+
 /* Joint damage of attack set (k targets) when every attack is detected after tau_s, bounded by
  * the game's deadline (NG_ETIMEOUT naming the baseline). */
 static int joint_equal(const ng_game *g, const size_t *set, size_t k, double tau_s, size_t *states,
@@ -27,12 +48,12 @@ static int joint_equal(const ng_game *g, const size_t *set, size_t k, double tau
   int rc = ng_damage_joint_until(g->model, states, mag, taus, k, g->window_s, g->deadline_s, out,
                                  &inner);
   if (rc == NG_ETIMEOUT)
-    return ng_error_set(err, rc, "/solver/time_limit_s",
-                        "the time limit passed while computing the equal-allocation baseline "
-                        "(a joint damage per attack set); raise solver.time_limit_s or leave "
-                        "the baseline out (report.baselines)");
+    return ng_error_timeout(err,
+                            "the time limit passed while computing the equal-allocation "
+                            "baseline (a joint damage per attack set); raise "
+                            "solver.time_limit_s or leave the baseline out (report.baselines)");
   if (rc != NG_OK)
-    ng_error_set(err, inner.code, inner.pointer, "%s", inner.message);
+    equal_error(err, &inner);
   return rc;
 }
 
@@ -41,14 +62,14 @@ static int joint_equal(const ng_game *g, const size_t *set, size_t k, double tau
  * damages. Joint: ng_damage_joint for the mixture's sets and for every attack set (the best
  * response is found by enumeration: NG_ETOOBIG when the sets cannot be counted in size_t,
  * NG_ENOMEM when they cannot be listed, so g->deadline_s is what bounds a large joint game).
- * Damage evaluated after g->deadline_s gives NG_ETIMEOUT (pointer "/solver/time_limit_s"). */
+ * Damage evaluated after g->deadline_s gives NG_ETIMEOUT. */
 int ng_baseline_equal(const ng_game *g, const ng_solution *s, ng_equal_baseline *b, ng_error *err) {
   memset(b, 0, sizeof *b);
   if (!g->model)
     return ng_error_set(err, NG_EINVAL, "", "the equal-allocation baseline needs the game's model");
   if (g->K > sizeof b->best_response / sizeof b->best_response[0])
-    return ng_error_set(err, NG_EUNSUPPORTED, "/max_attacked_states",
-                        "the equal-allocation report holds attack sets of at most 64 states");
+    return ng_error_set_at(err, NG_EUNSUPPORTED, NG_BASE_GAME, "/max_attacked_states",
+                           "the equal-allocation report holds attack sets of at most 64 states");
   if (s->n_targets != g->n_targets || s->K != g->K)
     return ng_error_set(err, NG_EINVAL, "", "the solution does not belong to this game");
   double tau = g->window_s * (double)g->n_subsystems / (double)g->B;
@@ -59,11 +80,13 @@ int ng_baseline_equal(const ng_game *g, const ng_solution *s, ng_equal_baseline 
     double *taus = &tau;
     if (!d)
       return ng_error_set(err, NG_ENOMEM, "", "out of memory for the baseline");
+    ng_error inner;
+    ng_error_init(&inner);
     if (g->equal_damage)
       memcpy(d, g->equal_damage, n * sizeof *d);
-    else
-      rc = ng_damage_table_until(g->model, g->impact, g->target_state, g->magnitude, n, taus, 1,
-                                 g->deadline_s, d, err);
+    else if ((rc = ng_damage_table_until(g->model, g->impact, g->target_state, g->magnitude, n,
+                                         taus, 1, g->deadline_s, d, &inner)) != NG_OK)
+      equal_error(err, &inner);
     if (rc == NG_OK) {
       double v = 0.0;
       for (size_t a = 0; a < s->n_attacks; a++) {
@@ -96,8 +119,12 @@ int ng_baseline_equal(const ng_game *g, const ng_solution *s, ng_equal_baseline 
   if (rc != NG_OK)
     goto done;
   b->vs_equilibrium = v;
-  if ((rc = ng_enumerate_attacks(g, &rows, err)) != NG_OK)
+  ng_error inner;
+  ng_error_init(&inner);
+  if ((rc = ng_enumerate_attacks(g, &rows, &inner)) != NG_OK) {
+    equal_error(err, &inner);
     goto done;
+  }
   double best = 0.0; /* the empty set */
   for (size_t r = 1; r < rows.n && rc == NG_OK; r++) {
     double x;
@@ -151,14 +178,19 @@ int ng_baseline_restricted(const ng_model *m, const ng_game_params *gp, ng_restr
       any += flags[i];
     }
     if (!any) {
-      rc = ng_error_set(err, NG_EINVAL, "/attackable_states",
+      rc = ng_error_set(err, NG_EINVAL, "",
                         "no power state is attackable: the attack-power-only game is empty");
       goto done;
     }
     p.attackable = flags;
   }
-  if ((rc = ng_game_init(&g, m, &p, err)) != NG_OK || (rc = ng_solve(&g, sp, &s, err)) != NG_OK)
+  ng_error inner;
+  ng_error_init(&inner);
+  if ((rc = ng_game_init(&g, m, &p, &inner)) != NG_OK ||
+      (rc = ng_solve(&g, sp, &s, &inner)) != NG_OK) {
+    restricted_error(err, &inner);
     goto done;
+  }
   *value = s.value;
   *exact = s.exact;
 done:
@@ -183,6 +215,8 @@ int ng_baseline_restricted_game(const ng_game *g, ng_restriction r, const ng_sol
   memset(&s, 0, sizeof s);
   bool defend = r == NG_RESTRICT_DEFEND_POWER_ONLY;
   bool *flags = ng_calloc(defend ? d->n_subsystems : d->n, sizeof *flags);
+  ng_error inner;
+  ng_error_init(&inner);
   int rc = NG_OK;
   if (!flags) {
     rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the restricted game");
@@ -191,7 +225,7 @@ int ng_baseline_restricted_game(const ng_game *g, ng_restriction r, const ng_sol
   if (defend) {
     for (size_t i = 0; i < d->n_subsystems; i++)
       flags[i] = d->subsystems[i].infra == NG_INFRA_POWER;
-    rc = ng_game_init_restricted(&sub, g, NULL, flags, err);
+    rc = ng_game_init_restricted(&sub, g, NULL, flags, &inner);
   } else {
     size_t any = 0;
     for (size_t t = 0; t < g->n_targets; t++) {
@@ -200,14 +234,16 @@ int ng_baseline_restricted_game(const ng_game *g, ng_restriction r, const ng_sol
       any += flags[i];
     }
     if (!any) {
-      rc = ng_error_set(err, NG_EINVAL, "/attackable_states",
+      rc = ng_error_set(err, NG_EINVAL, "",
                         "no power state is attackable: the attack-power-only game is empty");
       goto done;
     }
-    rc = ng_game_init_restricted(&sub, g, flags, NULL, err);
+    rc = ng_game_init_restricted(&sub, g, flags, NULL, &inner);
   }
-  if (rc != NG_OK || (rc = ng_solve(&sub, sp, &s, err)) != NG_OK)
+  if (rc != NG_OK || (rc = ng_solve(&sub, sp, &s, &inner)) != NG_OK) {
+    restricted_error(err, &inner);
     goto done;
+  }
   *value = s.value;
   *exact = s.exact;
 done:

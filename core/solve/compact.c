@@ -59,7 +59,7 @@ static void clear_attacker(ng_solution *s) {
  * sum y < K). The selection is constant between the breakpoints frac(S_j), so each such interval
  * of u is one set with probability its length. Accuracy: the marginals are reproduced to a few
  * ulps of K (interval lengths are differences of doubles in [0, 1]). Inputs beyond the bounds by
- * more than 1e-9 are NG_EINVAL (pointer "/<j>" or ""); smaller excursions are clamped and the
+ * more than 1e-9 are NG_EINVAL (pointer "/<j>" of y, or ""); smaller excursions are clamped and the
  * sum rescaled to K. Fills s->K, attack_size/set/prob (merged: each set once), marginal, n_targets;
  * frees what those fields held. On error the attacker part of s is empty. */
 int ng_compact_decompose_marginals(const double *y, size_t n, size_t K, ng_solution *s,
@@ -70,7 +70,8 @@ int ng_compact_decompose_marginals(const double *y, size_t n, size_t K, ng_solut
   size_t bytes;
   if (n > SIZE_MAX - 2 || !ng_size_mul(n + 2, sizeof(double), &bytes) ||
       !ng_size_mul3(n + 1, K, sizeof(size_t), &bytes))
-    return ng_error_set(err, NG_ENOMEM, "", "%zu marginals with K = %zu overflow the sizes", n, K);
+    return ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "",
+                           "%zu marginals with K = %zu overflow the sizes", n, K);
   double *yc = ng_calloc(n, sizeof *yc);
   double *S = ng_calloc(n + 1, sizeof *S);
   double *brk = ng_calloc(n + 2, sizeof *brk);
@@ -82,7 +83,8 @@ int ng_compact_decompose_marginals(const double *y, size_t n, size_t K, ng_solut
   int rc = NG_OK;
   if (!yc || !S || !brk || !tmp || !s->marginal || !s->attack_size || !s->attack_set ||
       !s->attack_prob) {
-    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory decomposing %zu marginals", n);
+    rc = ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "",
+                         "out of memory decomposing %zu marginals", n);
     goto done;
   }
   double sum = 0.0;
@@ -194,11 +196,12 @@ static int master_add(master *mp, const long *alloc, ng_error *err) {
     size_t cap = mp->cap ? 2 * mp->cap : 64;
     size_t bytes;
     if (cap > (size_t)INT_MAX - n - 1 || !ng_size_mul3(cap, N, sizeof(long), &bytes))
-      return ng_error_set(err, NG_ENOMEM, "", "too many master columns (%zu)", mp->n_cols);
+      return ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "", "too many master columns (%zu)",
+                             mp->n_cols);
     long *grown = realloc(mp->cols, bytes);
     if (!grown)
-      return ng_error_set(err, NG_ENOMEM, "", "out of memory growing the master to %zu columns",
-                          cap);
+      return ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "",
+                             "out of memory growing the master to %zu columns", cap);
     mp->cols = grown;
     mp->cap = cap;
   }
@@ -238,7 +241,8 @@ static int master_init(master *mp, const ng_game *g, ng_error *err) {
   mp->val = ng_calloc(n + 2, sizeof *mp->val);
   mp->lp = glp_create_prob();
   if (!mp->ind || !mp->val || !mp->lp)
-    return ng_error_set(err, NG_ENOMEM, "", "out of memory building the master LP");
+    return ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "",
+                           "out of memory building the master LP");
   glp_set_obj_dir(mp->lp, GLP_MIN);
   glp_add_rows(mp->lp, (int)n + 1);
   for (size_t j = 1; j <= n; j++)
@@ -309,17 +313,18 @@ static int master_solve(master *mp, double tol_dj, double remaining_s, ng_error 
   }
   int ret = glp_simplex(mp->lp, &parm);
   if (ret == GLP_ETMLIM)
-    return ng_error_set(err, NG_ETIMEOUT, "/solver/time_limit_s",
-                        "the compact LP exceeded its time limit; raise time_limit_s or use "
-                        "fictitious-play");
+    return ng_error_timeout(err,
+                            "the compact LP exceeded its time limit; raise time_limit_s or use "
+                            "fictitious-play");
   if (ret != 0)
-    return ng_error_set(err, NG_ENUMERIC, "", "GLPK simplex failed on the compact master (code %d)",
-                        ret);
+    return ng_error_set_at(err, NG_ENUMERIC, NG_BASE_NONE, "",
+                           "GLPK simplex failed on the compact master (code %d)", ret);
   int st = glp_get_status(mp->lp);
   if (st != GLP_OPT || glp_get_prim_stat(mp->lp) != GLP_FEAS ||
       glp_get_dual_stat(mp->lp) != GLP_FEAS)
-    return ng_error_set(err, NG_ENUMERIC, "",
-                        "GLPK ended the compact master without an optimal basis (status %d)", st);
+    return ng_error_set_at(err, NG_ENUMERIC, NG_BASE_NONE, "",
+                           "GLPK ended the compact master without an optimal basis (status %d)",
+                           st);
   return NG_OK;
 }
 
@@ -357,7 +362,8 @@ static int fill_defender(const master *mp, const double *p, ng_solution *s, ng_e
   s->alloc_prob = ng_calloc(k, sizeof *s->alloc_prob);
   s->expected_connections = ng_calloc(N, sizeof *s->expected_connections);
   if (!s->alloc || !s->alloc_prob || !s->expected_connections)
-    return ng_error_set(err, NG_ENOMEM, "", "out of memory for %zu allocations", k);
+    return ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "", "out of memory for %zu allocations",
+                           k);
   for (size_t c = 0; c < mp->n_cols; c++) {
     if (!(p[c] > 0.0))
       continue;
@@ -382,20 +388,22 @@ static void clear_solution(ng_solution *s) {
 /* Checks that g carries what the compact solver needs. */
 static int check_game(const ng_game *g, ng_error *err) {
   if (g->impact == NG_IMPACT_JOINT || !g->damage)
-    return ng_error_set(err, NG_EUNSUPPORTED, "/solver/method",
-                        "compact-lp needs a separable or signed impact; use matrix-lp or "
-                        "fictitious-play for joint impact");
+    return ng_error_set_at(err, NG_EUNSUPPORTED, NG_BASE_SOLVER, "/method",
+                           "compact-lp needs a separable or signed impact; use matrix-lp or "
+                           "fictitious-play for joint impact");
   if (g->n_targets == 0 || g->n_subsystems == 0 || g->n_levels == 0 || g->q <= 0)
-    return ng_error_set(err, NG_EINVAL, "", "the game has no targets, subsystems or budget levels");
+    return ng_error_set_at(err, NG_EINVAL, NG_BASE_GAME, "",
+                           "the game has no targets, subsystems or budget levels");
   size_t bytes;
   if (g->n_targets > (size_t)INT_MAX / 2 || g->n_levels > UINT32_MAX ||
       !ng_size_mul3(g->n_targets, g->n_levels, sizeof(double), &bytes))
-    return ng_error_set(err, NG_ETOOBIG, "", "%zu targets are too many for the compact LP",
-                        g->n_targets);
+    return ng_error_set_at(err, NG_ETOOBIG, NG_BASE_GAME, "",
+                           "%zu targets are too many for the compact LP", g->n_targets);
   for (size_t j = 0; j < g->n_targets; j++)
     if (g->target_subsystem[j] >= g->n_subsystems)
-      return ng_error_set(err, NG_EINVAL, "", "target %zu names subsystem %zu of %zu", j,
-                          g->target_subsystem[j], g->n_subsystems);
+      return ng_error_set_at(err, NG_EINVAL, NG_BASE_GAME, "",
+                             "target %zu names subsystem %zu of %zu", j, g->target_subsystem[j],
+                             g->n_subsystems);
   return ng_game_check_table(g, err);
 }
 
@@ -423,7 +431,7 @@ static int column_generation(const ng_game *g, const ng_solver_params *p, double
   long *alloc = wk->alloc = ng_calloc(N, sizeof *alloc);
   rc = master_init(mp, g, err);
   if (rc == NG_OK && (!y || !e || !set || !alloc))
-    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the compact solver");
+    rc = ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "", "out of memory for the compact solver");
   /* Seeds: the equal allocation; best responses to uniform and to damage-weighted marginals. */
   if (rc == NG_OK) {
     equal_allocation(g, alloc);
@@ -438,7 +446,8 @@ static int column_generation(const ng_game *g, const ng_solver_params *p, double
     for (size_t j = 0; j < n; j++)
       y[j] = tot > 0.0 ? fmin(1.0, y[j] * (double)g->K / tot) : 0.0;
     if (isnan(ng_oracle_defender(g, y, alloc)))
-      rc = ng_error_set(err, NG_ENOMEM, "", "out of memory in the defender oracle");
+      rc =
+          ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "", "out of memory in the defender oracle");
     else if (!master_has(mp, alloc))
       rc = master_add(mp, alloc, err);
   }
@@ -448,10 +457,11 @@ static int column_generation(const ng_game *g, const ng_solver_params *p, double
   while (rc == NG_OK) {
     double remaining = limit - (ng_clock_s() - t0);
     if (remaining <= 0.0) {
-      rc = ng_error_set(err, NG_ETIMEOUT, "/solver/time_limit_s",
-                        "the compact LP exceeded its time limit after %ld iterations (gap %.3g); "
-                        "raise time_limit_s or use fictitious-play",
-                        iterations, gap);
+      rc = ng_error_timeout(
+          err,
+          "the compact LP exceeded its time limit after %ld iterations (gap %.3g); "
+          "raise time_limit_s or use fictitious-play",
+          iterations, gap);
       break;
     }
     rc = master_solve(mp, tol_dj, remaining, err);
@@ -461,7 +471,8 @@ static int column_generation(const ng_game *g, const ng_solver_params *p, double
     free(wk->w);
     double *w = wk->w = ng_calloc(mp->n_cols, sizeof *w);
     if (!w) {
-      rc = ng_error_set(err, NG_ENOMEM, "", "out of memory reading %zu master columns", mp->n_cols);
+      rc = ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "",
+                           "out of memory reading %zu master columns", mp->n_cols);
       break;
     }
     master_read(mp, y, w);
@@ -470,7 +481,8 @@ static int column_generation(const ng_game *g, const ng_solver_params *p, double
     upper = ng_oracle_attacker(g, e, set, &k);
     lower = ng_oracle_defender(g, y, alloc);
     if (isnan(lower)) {
-      rc = ng_error_set(err, NG_ENOMEM, "", "out of memory in the defender oracle");
+      rc =
+          ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "", "out of memory in the defender oracle");
       break;
     }
     gap = ng_gap_relative(lower, upper, mp->scale * (double)g->K);
@@ -488,8 +500,13 @@ static int column_generation(const ng_game *g, const ng_solver_params *p, double
     }
     rc = master_add(mp, alloc, err);
   }
-  if (rc == NG_OK)
-    rc = ng_compact_decompose_marginals(y, n, g->K, s, err);
+  if (rc == NG_OK) {
+    /* marginals are the master's duals, not the caller's: one out of range is our failure */
+    ng_error inner;
+    ng_error_init(&inner);
+    if ((rc = ng_compact_decompose_marginals(y, n, g->K, s, &inner)) != NG_OK)
+      ng_error_adopt(err, &inner, NG_BASE_NONE, "");
+  }
   if (rc == NG_OK)
     rc = fill_defender(mp, wk->w, s, err);
   if (rc == NG_OK) {
@@ -514,8 +531,8 @@ static int guarded_column_generation(const ng_game *g, const ng_solver_params *p
   jmp_buf jb;
   if (setjmp(jb)) {
     wk->mp.lp = NULL; /* freed with the environment */
-    return ng_error_set(err, NG_ENUMERIC, NULL,
-                        "GLPK failed internally (probably out of memory) in the compact LP");
+    return ng_error_set_at(err, NG_ENUMERIC, NG_BASE_NONE, "",
+                           "GLPK failed internally (probably out of memory) in the compact LP");
   }
   glp_error_hook(ng_lp_glpk_error_hook, &jb);
   int rc = column_generation(g, p, t0, wk, s, err);
@@ -535,10 +552,10 @@ static int guarded_column_generation(const ng_game *g, const ng_solver_params *p
  * and the master re-solved; at CG_TOL_DJ_MIN the gap reached is reported and exact set from it
  * (measured: at most 1.5e-12 relative on 400 random games). Finite: there are finitely many
  * allocations and a column never enters twice. s->iterations counts master solves.
- * Errors: NG_EUNSUPPORTED (joint impact, pointer "/solver/method"), NG_EINVAL (empty game),
- * NG_ETOOBIG (a non-finite damage or payoff scale, ng_game_check_table), NG_ENUMERIC (GLPK
- * failure), NG_ENOMEM, NG_ETIMEOUT (pointer
- * "/solver/time_limit_s"; the earlier of start + time_limit_s and deadline_s, each <= 0 or p NULL
+ * Errors: NG_EUNSUPPORTED (joint impact, NG_BASE_SOLVER "/method": p's method), NG_EINVAL (an
+ * empty or inconsistent game, NG_BASE_GAME ""), NG_ETOOBIG (a non-finite damage or payoff scale,
+ * ng_game_check_table), NG_ENUMERIC (GLPK failure) and NG_ENOMEM at NG_BASE_NONE, NG_ETIMEOUT
+ * (NG_BASE_DEADLINE; the earlier of start + time_limit_s and deadline_s, each <= 0 or p NULL
  * meaning none); s is then empty. */
 int ng_compact_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s, ng_error *err) {
   double t0 = ng_clock_s();

@@ -11,11 +11,16 @@
  * LP of DESIGN 2.4 where faster; GLPK return codes and statuses checked. Fills s with both
  * mixtures decomposed into pure strategies (systematic sampling of the marginals into attack sets;
  * the master's columns for the defender), value, iterations; the caller certifies. Honors
- * p->time_limit_s from the start and p->deadline_s, whichever is earlier (NG_ETIMEOUT). */
+ * p->time_limit_s from the start and p->deadline_s, whichever is earlier (NG_ETIMEOUT at
+ * NG_BASE_DEADLINE). A joint game is NG_EUNSUPPORTED at NG_BASE_SOLVER "/method"; an empty or
+ * inconsistent game NG_EINVAL at NG_BASE_GAME ""; GLPK and allocation failures are at
+ * NG_BASE_NONE. */
 int ng_compact_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s, ng_error *err);
 
 /* Systematic sampling: splits marginals y (0 <= y_j <= 1, sum y_j <= K) into at most n + 1 sets
- * of size <= K whose mixture has exactly these marginals. Fills the attacker part of s. */
+ * of size <= K whose mixture has exactly these marginals. Fills the attacker part of s. Marginals
+ * out of range are NG_EINVAL relative to y ("/<j>", or "" for their sum); allocation failures
+ * NG_ENOMEM at NG_BASE_NONE. */
 int ng_compact_decompose_marginals(const double *y, size_t n, size_t K, ng_solution *s,
                                    ng_error *err);
 

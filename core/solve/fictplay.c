@@ -121,7 +121,8 @@ static int tables_to_solution(const ng_game *g, const strat_table *att, double n
                               const strat_table *def, double n_def, ng_solution *s, ng_error *err) {
   size_t K = g->K, N = g->n_subsystems;
   if (ng_solution_alloc(s, K, att->n, g->n_targets, N, def->n) != NG_OK)
-    return ng_error_set(err, NG_ENOMEM, "", "out of memory for the fictitious-play mixtures");
+    return ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "",
+                           "out of memory for the fictitious-play mixtures");
   for (size_t a = 0; a < att->n; a++) {
     const uint64_t *k = att->keys + a * att->width;
     s->attack_size[a] = (size_t)k[0];
@@ -173,8 +174,8 @@ int ng_fictplay_implicit(const ng_game *g, const ng_fictplay_params *p, ng_solut
   ng_fictplay_stats *st = stats ? stats : &local;
   stats_start(st);
   if (g->impact == NG_IMPACT_JOINT || !g->damage)
-    return ng_error_set(err, NG_EUNSUPPORTED, "/solver/method",
-                        "implicit fictitious play needs separable or signed impact");
+    return ng_error_set_at(err, NG_EUNSUPPORTED, NG_BASE_GAME, "/impact",
+                           "implicit fictitious play needs separable or signed impact");
   int rc = ng_game_check_table(g, err);
   if (rc != NG_OK)
     return rc;
@@ -187,7 +188,7 @@ int ng_fictplay_implicit(const ng_game *g, const ng_fictplay_params *p, ng_solut
   strat_table att, def;
   bool ok_att = table_init(&att, K + 1), ok_def = table_init(&def, N);
   if (!E || !Y || !v || !set || !alloc || !akey || !dkey || !ok_att || !ok_def) {
-    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for fictitious play");
+    rc = ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "", "out of memory for fictitious play");
     goto done;
   }
   double n_att = 0.0, n_def = 0.0, y0 = (double)K / (double)n;
@@ -195,7 +196,8 @@ int ng_fictplay_implicit(const ng_game *g, const ng_fictplay_params *p, ng_solut
     v[j] = y0 < 1.0 ? y0 : 1.0;
   /* opening play: against uniform marginals */
   if (isnan(ng_oracle_defender(g, v, alloc))) {
-    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the defender's best response");
+    rc = ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "",
+                         "out of memory for the defender's best response");
     goto done;
   }
   size_t set_size = 0;
@@ -204,7 +206,7 @@ int ng_fictplay_implicit(const ng_game *g, const ng_fictplay_params *p, ng_solut
     if (!opening) {
       /* The last round's attacker response (set, set_size) joins the attacker's plays. */
       if (!play_attack(&att, akey, K, set, set_size, Y, &n_att)) {
-        rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for fictitious play");
+        rc = ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "", "out of memory for fictitious play");
         goto done;
       }
     }
@@ -215,7 +217,7 @@ int ng_fictplay_implicit(const ng_game *g, const ng_fictplay_params *p, ng_solut
       E[j] += g->damage[j * L + (size_t)(alloc[g->target_subsystem[j]] / g->q) - 1];
     n_def += 1.0;
     if (!table_add(&def, dkey)) {
-      rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for fictitious play");
+      rc = ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "", "out of memory for fictitious play");
       goto done;
     }
     if (opening) {
@@ -224,7 +226,7 @@ int ng_fictplay_implicit(const ng_game *g, const ng_fictplay_params *p, ng_solut
         v[j] = E[j] / n_def;
       ng_oracle_attacker(g, v, set, &set_size);
       if (!play_attack(&att, akey, K, set, set_size, Y, &n_att)) {
-        rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for fictitious play");
+        rc = ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "", "out of memory for fictitious play");
         goto done;
       }
       opening = false;
@@ -237,7 +239,8 @@ int ng_fictplay_implicit(const ng_game *g, const ng_fictplay_params *p, ng_solut
       v[j] = Y[j] / n_att;
     double lo = ng_oracle_defender(g, v, alloc);
     if (isnan(lo)) {
-      rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the defender's best response");
+      rc = ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "",
+                           "out of memory for the defender's best response");
       goto done;
     }
     if (stats_round(st, p, lo, up, deadline))
@@ -273,7 +276,7 @@ static int computed_payoff(const ng_game *g, const ng_payoff_matrix *pm, size_t 
   int rc = ng_game_payoff(g, pm->rows.set + r * pm->rows.K, pm->rows.size[r],
                           pm->cols.alloc + c * pm->cols.n_subsystems, out, &inner);
   if (rc != NG_OK && rc != NG_ETIMEOUT)
-    ng_error_set(err, inner.code, inner.pointer, "%s", inner.message);
+    ng_error_adopt(err, &inner, NG_BASE_NONE, "");
   return rc;
 }
 
@@ -325,7 +328,7 @@ int ng_fictplay_listed(const ng_game *g, const ng_payoff_matrix *pm, const ng_fi
   double *colbuf = ng_calloc(R, sizeof *colbuf), *rowbuf = ng_calloc(C, sizeof *rowbuf);
   int rc = NG_OK;
   if (!Ru || !Cu || !rcount || !ccount || !colbuf || !rowbuf || R == 0 || C == 0) {
-    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for fictitious play");
+    rc = ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "", "out of memory for fictitious play");
     goto done;
   }
   double n_att = 0.0, n_def = 0.0;
@@ -350,12 +353,13 @@ int ng_fictplay_listed(const ng_game *g, const ng_payoff_matrix *pm, const ng_fi
       break;
     }
     if (rc == NG_ETIMEOUT) {
-      rc = ng_error_set(err, NG_ETIMEOUT, "/solver/time_limit_s",
-                        "the time limit passed during the first round of fictitious play "
-                        "(payoffs of one attack set against %zu allocations, each a joint "
-                        "damage), before any bounds; raise solver.time_limit_s or make the game "
-                        "smaller (fewer connections or a larger allocation_quantum)",
-                        C);
+      rc =
+          ng_error_timeout(err,
+                           "the time limit passed during the first round of fictitious play "
+                           "(payoffs of one attack set against %zu allocations, each a joint "
+                           "damage), before any bounds; raise solver.time_limit_s or make the game "
+                           "smaller (fewer connections or a larger allocation_quantum)",
+                           C);
       goto done;
     }
     if (rc != NG_OK)
@@ -387,7 +391,8 @@ int ng_fictplay_listed(const ng_game *g, const ng_payoff_matrix *pm, const ng_fi
   for (size_t c = 0; c < C; c++)
     nd += ccount[c] > 0.0;
   if (ng_solution_alloc(s, K, na, g->n_targets, N, nd) != NG_OK) {
-    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the fictitious-play mixtures");
+    rc = ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "",
+                         "out of memory for the fictitious-play mixtures");
     goto done;
   }
   for (size_t r = 0, a = 0; r < R; r++) {

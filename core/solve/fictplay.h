@@ -37,10 +37,10 @@ typedef struct ng_fictplay_stats {
  * round costs O(n + N (B/q) n_levels). Converges like O(t^-1/2) or slower, so 1e-9 is reached
  * only on easy games; the caller must certify. Fills the empirical mixtures (distinct pure
  * strategies with their frequencies) into s, s->iterations and s->value (midpoint of the last
- * bounds). NG_EUNSUPPORTED for joint impact; NG_ENOMEM on allocation failure (also of the
- * defender oracle's work arrays; s is then empty). A time limit ends the run with an answer
- * (stats->timed_out), never an error. A table with a non-finite entry is refused as by
- * ng_game_check_table; non-finite bounds never count as converged (core/gap.h). */
+ * bounds). NG_EUNSUPPORTED for joint impact (NG_BASE_GAME "/impact"); NG_ENOMEM (NG_BASE_NONE) on
+ * allocation failure (also of the defender oracle's work arrays; s is then empty). A time limit
+ * ends the run with an answer (stats->timed_out), never an error. A table with a non-finite entry
+ * is refused as by ng_game_check_table; non-finite bounds never count as converged (core/gap.h). */
 int ng_fictplay_implicit(const ng_game *g, const ng_fictplay_params *p, ng_solution *s,
                          ng_fictplay_stats *stats, ng_error *err);
 
@@ -49,11 +49,12 @@ int ng_fictplay_implicit(const ng_game *g, const ng_fictplay_params *p, ng_solut
  * ng_game_payoff (joint impact without a stored matrix; slow). The time limit and g->deadline_s
  * (the earlier of the two) are checked every round and every 16 computed payoffs: a deadline
  * inside a round ends the run with the mixtures and bounds of the last complete round
- * (stats->timed_out), or, when not even the first round completed, with NG_ETIMEOUT (pointer
- * "/solver/time_limit_s"). Without a stored matrix, stats->lower/upper are exactly the
+ * (stats->timed_out), or, when not even the first round completed, with NG_ETIMEOUT
+ * (NG_BASE_DEADLINE). Without a stored matrix, stats->lower/upper are exactly the
  * certificate of the returned mixtures (the cumulative payoffs are sums over all rows and
  * columns), up to the rounding of the summation order. Otherwise the outputs and stopping rules
- * of ng_fictplay_implicit; other errors of ng_game_payoff are passed on. */
+ * of ng_fictplay_implicit; other errors of ng_game_payoff are passed on, those relative to its
+ * arguments (never expected: the profiles come from pm) at NG_BASE_NONE. */
 int ng_fictplay_listed(const ng_game *g, const ng_payoff_matrix *pm, const ng_fictplay_params *p,
                        ng_solution *s, ng_fictplay_stats *stats, ng_error *err);
 

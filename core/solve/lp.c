@@ -197,9 +197,9 @@ static int run_simplex(const double *P, size_t cols, const reduced *r, const ng_
   size_t nr = r->nr, nc = r->nc;
   jmp_buf jb;
   if (setjmp(jb)) /* the hook already freed the GLPK environment with every object of this thread */
-    return ng_error_set(err, NG_ENUMERIC, NULL,
-                        "GLPK failed internally (probably out of memory) on the %zu x %zu game", nr,
-                        nc);
+    return ng_error_set_at(err, NG_ENUMERIC, NG_BASE_NONE, "",
+                           "GLPK failed internally (probably out of memory) on the %zu x %zu game",
+                           nr, nc);
   glp_error_hook(ng_lp_glpk_error_hook, &jb);
   glp_prob *lp = glp_create_prob();
   glp_set_obj_dir(lp, GLP_MAX);
@@ -229,17 +229,18 @@ static int run_simplex(const double *P, size_t cols, const reduced *r, const ng_
   s->iterations = glp_get_it_cnt(lp);
   int rc = NG_OK;
   if (ret == GLP_ETMLIM) {
-    rc = ng_error_set(err, NG_ETIMEOUT, "/solver/time_limit_s",
-                      "the simplex hit the time limit after %ld iterations on the %zu x %zu game; "
-                      "raise time_limit_s",
-                      s->iterations, nr, nc);
+    rc = ng_error_timeout(
+        err,
+        "the simplex hit the time limit after %ld iterations on the %zu x %zu game; "
+        "raise time_limit_s",
+        s->iterations, nr, nc);
   } else if (ret != 0) {
-    rc = ng_error_set(err, NG_ENUMERIC, NULL, "GLPK simplex failed (code %d) on the %zu x %zu game",
-                      ret, nr, nc);
+    rc = ng_error_set_at(err, NG_ENUMERIC, NG_BASE_NONE, "",
+                         "GLPK simplex failed (code %d) on the %zu x %zu game", ret, nr, nc);
   } else if (prim != GLP_OPT || dual != GLP_FEAS) {
-    rc = ng_error_set(err, NG_ENUMERIC, NULL,
-                      "GLPK simplex ended without an optimal basis (status %d, dual status %d)",
-                      prim, dual);
+    rc = ng_error_set_at(err, NG_ENUMERIC, NG_BASE_NONE, "",
+                         "GLPK simplex ended without an optimal basis (status %d, dual status %d)",
+                         prim, dual);
   }
   if (rc == NG_OK) {
     double zsum = 0.0, usum = 0.0;
@@ -257,9 +258,9 @@ static int run_simplex(const double *P, size_t cols, const reduced *r, const ng_
     }
     double obj = glp_get_obj_val(lp);
     if (!(zsum > 0.0) || !(usum > 0.0) || !(obj > 0.0)) {
-      rc = ng_error_set(err, NG_ENUMERIC, NULL,
-                        "GLPK returned a degenerate optimum (objective %g) for the %zu x %zu game",
-                        obj, nr, nc);
+      rc = ng_error_set_at(
+          err, NG_ENUMERIC, NG_BASE_NONE, "",
+          "GLPK returned a degenerate optimum (objective %g) for the %zu x %zu game", obj, nr, nc);
     } else {
       for (size_t b = 0; b < nc; b++)
         s->col[r->cidx[b]] /= zsum;
@@ -295,14 +296,15 @@ static int solve_reduced(const double *P, size_t cols, const reduced *r, const n
     half = 1.0; /* constant game: every mixture is optimal */
   double remaining_ms = (deadline - ng_clock_s()) * 1000.0;
   if (remaining_ms < 1.0)
-    return ng_error_set(err, NG_ETIMEOUT, "/solver/time_limit_s",
-                        "the time limit passed before the simplex started; raise time_limit_s");
+    return ng_error_timeout(err,
+                            "the time limit passed before the simplex started; raise time_limit_s");
   int tm_lim = remaining_ms >= (double)INT_MAX ? INT_MAX : (int)remaining_ms;
   int *ind = ng_calloc(nc + 1, sizeof *ind);
   double *val = ng_calloc(nc + 1, sizeof *val);
   int rc = NG_OK;
   if (!ind || !val)
-    rc = ng_error_set(err, NG_ENOMEM, NULL, "out of memory building the %zu x %zu LP", nr, nc);
+    rc = ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "",
+                         "out of memory building the %zu x %zu LP", nr, nc);
   else
     rc = run_simplex(P, cols, r, p, pmin, half, tm_lim, ind, val, s, err);
   free(ind);
@@ -381,7 +383,7 @@ static void polish_fractions(const double *payoff, ng_matrix_solution *s) {
 int ng_lp_matrix_game(const double *payoff, size_t rows, size_t cols, const ng_lp_params *p,
                       ng_matrix_solution *s, ng_error *err) {
   if (!s)
-    return ng_error_set(err, NG_EINVAL, NULL, "no solution to fill");
+    return ng_error_set(err, NG_EINVAL, "", "no solution to fill");
   memset(s, 0, sizeof *s);
   ng_lp_params defaults;
   if (!p) {
@@ -390,15 +392,15 @@ int ng_lp_matrix_game(const double *payoff, size_t rows, size_t cols, const ng_l
   }
   double t0 = ng_clock_s();
   if (!payoff || rows == 0 || cols == 0)
-    return ng_error_set(err, NG_EINVAL, NULL, "the payoff matrix is empty (%zu x %zu)", rows, cols);
+    return ng_error_set(err, NG_EINVAL, "", "the payoff matrix is empty (%zu x %zu)", rows, cols);
   size_t bytes;
   if (rows >= (size_t)INT_MAX || cols >= (size_t)INT_MAX || !ng_size_mul(rows, cols, &bytes) ||
       !ng_size_mul(rows, sizeof(double), &bytes) || !ng_size_mul(cols, sizeof(double), &bytes))
-    return ng_error_set(err, NG_ETOOBIG, NULL, "a %zu x %zu game is too large for the matrix LP",
+    return ng_error_set(err, NG_ETOOBIG, "", "a %zu x %zu game is too large for the matrix LP",
                         rows, cols);
   if (!(p->time_limit_s > 0.0))
-    return ng_error_set(err, NG_EINVAL, "/solver/time_limit_s",
-                        "time_limit_s must be positive (got %g)", p->time_limit_s);
+    return ng_error_set_at(err, NG_EINVAL, NG_BASE_SOLVER, "/time_limit_s",
+                           "time_limit_s must be positive (got %g)", p->time_limit_s);
   for (size_t i = 0; i < rows; i++)
     for (size_t j = 0; j < cols; j++)
       if (!isfinite(payoff[i * cols + j])) {
@@ -413,7 +415,8 @@ int ng_lp_matrix_game(const double *payoff, size_t rows, size_t cols, const ng_l
   reduced r = {0};
   int rc = (s->row && s->col) ? reduce_game(payoff, rows, cols, &r) : NG_ENOMEM;
   if (rc == NG_ENOMEM)
-    ng_error_set(err, NG_ENOMEM, NULL, "out of memory for the %zu x %zu game", rows, cols);
+    ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "", "out of memory for the %zu x %zu game", rows,
+                    cols);
   if (rc == NG_OK)
     rc = solve_reduced(payoff, cols, &r, p, t0 + p->time_limit_s, s, err);
   free(r.ridx);

@@ -30,7 +30,11 @@ typedef struct ng_matrix_solution {
 /* Solves the game with payoff (rows x cols, row-major) by one LP with GLPK's simplex: the column
  * mixture from the primal, the row mixture from the duals; glp_simplex's return code and the
  * primal and dual statuses are both checked (NG_ENUMERIC otherwise; NG_ETIMEOUT on tm_lim). The
- * certificate is recomputed from the matrix, not taken from GLPK. On error s is empty. */
+ * certificate is recomputed from the matrix, not taken from GLPK. On error s is empty. Errors:
+ * the matrix relative to payoff (NG_BASE_INPUT: "/<row>/<col>" for an entry that is not finite,
+ * "" for an empty matrix or one too large for GLPK's indices); a time limit that is not positive
+ * at NG_BASE_SOLVER "/time_limit_s" (p); the time limit passing NG_ETIMEOUT at
+ * NG_BASE_DEADLINE; GLPK failures (NG_ENUMERIC) and allocation failures at NG_BASE_NONE. */
 int ng_lp_matrix_game(const double *payoff, size_t rows, size_t cols, const ng_lp_params *p,
                       ng_matrix_solution *s, ng_error *err);
 

@@ -110,6 +110,18 @@ static size_t find_col(const ng_alloc_list *cols, const ng_solution *s, size_t b
   return SIZE_MAX;
 }
 
+/* ng_game_payoff of a profile of s: a profile that is not a strategy of g is the solution's
+ * fault (NG_BASE_INPUT ""), the other errors are ng_game_payoff's. */
+static int payoff(const ng_game *g, const size_t *set, size_t k, const long *alloc, double *out,
+                  ng_error *err) {
+  ng_error inner;
+  ng_error_init(&inner);
+  int rc = ng_game_payoff(g, set, k, alloc, out, &inner);
+  if (rc != NG_OK)
+    ng_error_adopt(err, &inner, NG_BASE_INPUT, "");
+  return rc;
+}
+
 /* Certificate over listed strategies: upper = max over rows of the payoff against the defender
  * mixture, lower = min over columns against the attacker mixture; entries from pm->P when built,
  * else by ng_game_payoff (joint: one ng_damage_joint per pair, so slow on large games). */
@@ -119,7 +131,7 @@ int ng_solution_certify_listed(const ng_game *g, const ng_payoff_matrix *pm, ng_
   size_t *ri = ng_calloc(s->n_attacks, sizeof *ri), *ci = ng_calloc(s->n_allocs, sizeof *ci);
   int rc = NG_OK;
   if (!ri || !ci) {
-    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the certificate");
+    rc = ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "", "out of memory for the certificate");
     goto done;
   }
   if (pm->P) {
@@ -138,8 +150,7 @@ int ng_solution_certify_listed(const ng_game *g, const ng_payoff_matrix *pm, ng_
       if (pm->P)
         x = pm->P[r * C + ci[b]];
       else
-        rc = ng_game_payoff(g, pm->rows.set + r * pm->rows.K, pm->rows.size[r], s->alloc + b * N,
-                            &x, err);
+        rc = payoff(g, pm->rows.set + r * pm->rows.K, pm->rows.size[r], s->alloc + b * N, &x, err);
       v += s->alloc_prob[b] * x;
     }
     upper = fmax(upper, v);
@@ -151,8 +162,8 @@ int ng_solution_certify_listed(const ng_game *g, const ng_payoff_matrix *pm, ng_
       if (pm->P)
         x = pm->P[ri[a] * C + c];
       else
-        rc = ng_game_payoff(g, s->attack_set + a * s->K, s->attack_size[a], pm->cols.alloc + c * N,
-                            &x, err);
+        rc =
+            payoff(g, s->attack_set + a * s->K, s->attack_size[a], pm->cols.alloc + c * N, &x, err);
       v += s->attack_prob[a] * x;
     }
     lower = fmin(lower, v);
@@ -174,7 +185,7 @@ static int certify_by_oracles(const ng_game *g, ng_solution *s, ng_error *err) {
   long *alloc = ng_calloc(g->n_subsystems, sizeof *alloc);
   int rc = NG_OK;
   if (!e || !set || !alloc) {
-    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the certificate");
+    rc = ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "", "out of memory for the certificate");
     goto done;
   }
   size_t k;
@@ -183,8 +194,8 @@ static int certify_by_oracles(const ng_game *g, ng_solution *s, ng_error *err) {
   double lower = ng_oracle_defender(g, s->marginal, alloc);
   if (isnan(lower)) {
     s->exact = false;
-    rc = ng_error_set(err, NG_ENOMEM, "",
-                      "out of memory for the defender's best response of the certificate");
+    rc = ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "",
+                         "out of memory for the defender's best response of the certificate");
     goto done;
   }
   ng_solution_set_bounds(s, lower, upper, ng_game_payoff_scale(g));
@@ -203,10 +214,14 @@ int ng_solution_certify(const ng_game *g, ng_solution *s, ng_error *err) {
     return certify_by_oracles(g, s, err);
   ng_payoff_matrix pm;
   memset(&pm, 0, sizeof pm);
-  int rc = ng_enumerate_attacks(g, &pm.rows, err);
+  ng_error inner; /* the lists' refusals are about g, the game: too large to certify by listing */
+  ng_error_init(&inner);
+  int rc = ng_enumerate_attacks(g, &pm.rows, &inner);
   if (rc == NG_OK)
-    rc = ng_enumerate_allocations(g, &pm.cols, err);
-  if (rc == NG_OK)
+    rc = ng_enumerate_allocations(g, &pm.cols, &inner);
+  if (rc != NG_OK)
+    ng_error_adopt(err, &inner, NG_BASE_GAME, "");
+  else
     rc = ng_solution_certify_listed(g, &pm, s, err);
   ng_payoff_matrix_free(&pm);
   return rc;

@@ -65,9 +65,10 @@ typedef struct ng_solution {
 void ng_solution_free(ng_solution *s);
 
 /* Fills lower/upper/gap/exact of s (and its marginals and expected connections) from exact best
- * responses to its two mixtures. Joint impact enumerates both strategy spaces (NG_ETOOBIG beyond
- * size_t, NG_ENOMEM, or the errors of ng_game_payoff). NG_ENOMEM when a best-response oracle
- * cannot get its work arrays; NG_EINVAL when s does not belong to g. */
+ * responses to its two mixtures. Joint impact enumerates both strategy spaces (NG_ETOOBIG or
+ * NG_ENOMEM at NG_BASE_GAME "" beyond size_t) and evaluates payoffs as
+ * ng_solution_certify_listed. NG_ENOMEM (NG_BASE_NONE) when a best-response oracle cannot get
+ * its work arrays; NG_EINVAL at NG_BASE_INPUT "" (s, the input) when s does not belong to g. */
 int ng_solution_certify(const ng_game *g, ng_solution *s, ng_error *err);
 
 /* Allocates the arrays of s for the given sizes (zeroed). NG_OK or NG_ENOMEM. */
@@ -85,8 +86,9 @@ void ng_solution_set_bounds(ng_solution *s, double lower, double upper, double p
 /* The certificate over listed strategies: upper = max over pm's rows of the payoff against the
  * defender mixture, lower = min over its columns against the attacker mixture; entries from pm->P
  * when built, else by ng_game_payoff (joint: one ng_damage_joint per pair, so slow on large
- * games). NG_EINVAL when a strategy of s is not listed in pm, NG_ENOMEM, or ng_game_payoff's
- * errors. */
+ * games). NG_EINVAL at NG_BASE_INPUT "" (s) when a strategy of s is not listed in pm or not one
+ * of g, NG_ENOMEM at NG_BASE_NONE, or ng_game_payoff's other errors (the deadline, a joint damage
+ * as ng_game_damage_error makes it). */
 int ng_solution_certify_listed(const ng_game *g, const ng_payoff_matrix *pm, ng_solution *s,
                                ng_error *err);
 

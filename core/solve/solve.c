@@ -34,9 +34,10 @@ static int matrix_to_solution(const ng_game *g, const ng_payoff_matrix *pm, cons
       sc += col[c];
     }
   if (na == 0 || nd == 0)
-    return ng_error_set(err, NG_ENUMERIC, "", "the matrix LP returned an empty mixture");
+    return ng_error_set_at(err, NG_ENUMERIC, NG_BASE_NONE, "",
+                           "the matrix LP returned an empty mixture");
   if (ng_solution_alloc(s, K, na, g->n_targets, N, nd) != NG_OK)
-    return ng_error_set(err, NG_ENOMEM, "", "out of memory for the solution");
+    return ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "", "out of memory for the solution");
   for (size_t r = 0, a = 0; r < R; r++) {
     if (!(row[r] > 0.0))
       continue;
@@ -66,13 +67,16 @@ static int run_matrix_lp(const ng_game *g, const ng_payoff_matrix *pm, double de
   ng_lp_params_init(&lp);
   lp.time_limit_s = remaining(deadline);
   if (lp.time_limit_s <= 0.0)
-    return ng_error_set(err, NG_ETIMEOUT, "/solver/time_limit_s",
-                        "the time limit passed before the matrix LP could start");
+    return ng_error_timeout(err, "the time limit passed before the matrix LP could start");
   ng_matrix_solution ms;
   memset(&ms, 0, sizeof ms);
-  int rc = ng_lp_matrix_game(pm->P, pm->rows.n, pm->cols.n, &lp, &ms, err);
-  if (rc != NG_OK)
+  ng_error inner; /* the matrix is ours: its faults are no argument's */
+  ng_error_init(&inner);
+  int rc = ng_lp_matrix_game(pm->P, pm->rows.n, pm->cols.n, &lp, &ms, &inner);
+  if (rc != NG_OK) {
+    ng_error_adopt(err, &inner, NG_BASE_NONE, "");
     return rc;
+  }
   rc = matrix_to_solution(g, pm, ms.row, ms.col, s, err);
   if (rc == NG_OK) {
     s->value = ms.value;
@@ -95,31 +99,48 @@ static int run_fictplay(const ng_game *g, const ng_solver_params *p, const ng_pa
                     : pm && pm->P                ? ng_payoff_matrix_scale(pm)
                                                  : 0.0;
   if (fp.time_limit_s <= 0.0)
-    return ng_error_set(err, NG_ETIMEOUT, "/solver/time_limit_s",
-                        "the time limit passed before fictitious play could start");
+    return ng_error_timeout(err, "the time limit passed before fictitious play could start");
   if (g->impact != NG_IMPACT_JOINT)
     return ng_fictplay_implicit(g, &fp, s, st, err);
   return ng_fictplay_listed(g, pm, &fp, s, st, err);
 }
 
+/* ng_payoff_matrix_build for a method that needs the matrix: a game too large to list is that
+ * method's refusal (NG_BASE_SOLVER "/method"). */
+static int build_matrix_for_method(const ng_game *g, const ng_solver_params *p, double deadline,
+                                   ng_payoff_matrix *pm, ng_error *err) {
+  ng_error inner;
+  ng_error_init(&inner);
+  int rc = ng_payoff_matrix_build(g, p->matrix_limit_bytes, remaining(deadline), pm, &inner);
+  if (rc != NG_OK)
+    ng_error_adopt(err, &inner, NG_BASE_SOLVER, "/method");
+  return rc;
+}
+
 /* Lists (and, when build_matrix, fills the matrix of) the joint game for fictitious play or the
- * matrix LP; refuses lists alone larger than the matrix limit. */
+ * matrix LP; refuses lists alone larger than the matrix limit. A game too large to list is the
+ * method's refusal (NG_BASE_SOLVER "/method"). */
 static int prepare_listed(const ng_game *g, const ng_solver_params *p, bool build_matrix,
                           double deadline, ng_payoff_matrix *pm, ng_error *err) {
   if (build_matrix)
-    return ng_payoff_matrix_build(g, p->matrix_limit_bytes, remaining(deadline), pm, err);
+    return build_matrix_for_method(g, p, deadline, pm, err);
   memset(pm, 0, sizeof *pm);
-  int rc = ng_enumerate_attacks(g, &pm->rows, err);
+  ng_error inner;
+  ng_error_init(&inner);
+  int rc = ng_enumerate_attacks(g, &pm->rows, &inner);
   if (rc == NG_OK)
-    rc = ng_enumerate_allocations(g, &pm->cols, err);
+    rc = ng_enumerate_allocations(g, &pm->cols, &inner);
+  if (rc != NG_OK)
+    ng_error_adopt(err, &inner, NG_BASE_SOLVER, "/method");
   if (rc == NG_OK) {
     double list_bytes = (double)pm->rows.n * (double)(g->K + 2) * sizeof(size_t) +
                         (double)pm->cols.n * (double)g->n_subsystems * sizeof(long);
     if (list_bytes > (double)p->matrix_limit_bytes)
-      rc = ng_error_set(err, NG_ETOOBIG, "/solver/method",
-                        "even the strategy lists of this joint game (%.1f MiB) exceed the matrix "
-                        "limit of %.1f MiB; reduce the game or raise the limit",
-                        list_bytes / 1048576.0, (double)p->matrix_limit_bytes / 1048576.0);
+      rc =
+          ng_error_set_at(err, NG_ETOOBIG, NG_BASE_SOLVER, "/method",
+                          "even the strategy lists of this joint game (%.1f MiB) exceed the matrix "
+                          "limit of %.1f MiB; reduce the game or raise the limit",
+                          list_bytes / 1048576.0, (double)p->matrix_limit_bytes / 1048576.0);
   }
   if (rc != NG_OK)
     ng_payoff_matrix_free(pm);
@@ -136,15 +157,17 @@ static bool matrix_fits(const ng_game *g, size_t limit) {
 
 static int check_params(const ng_solver_params *p, ng_error *err) {
   if (p->method < NG_METHOD_AUTO || p->method > NG_METHOD_FICTITIOUS_PLAY)
-    return ng_error_set(err, NG_EINVAL, "/solver/method",
-                        "method must be auto, matrix-lp, compact-lp or fictitious-play");
+    return ng_error_set_at(err, NG_EINVAL, NG_BASE_SOLVER, "/method",
+                           "method must be auto, matrix-lp, compact-lp or fictitious-play");
   if (!(p->tolerance >= 0.0) || !isfinite(p->tolerance))
-    return ng_error_set(err, NG_EINVAL, "/solver/tolerance", "tolerance must be a number >= 0");
+    return ng_error_set_at(err, NG_EINVAL, NG_BASE_SOLVER, "/tolerance",
+                           "tolerance must be a number >= 0");
   if (!(p->time_limit_s > 0.0) || !isfinite(p->time_limit_s))
-    return ng_error_set(err, NG_EINVAL, "/solver/time_limit_s",
-                        "time_limit_s must be a finite number > 0");
+    return ng_error_set_at(err, NG_EINVAL, NG_BASE_SOLVER, "/time_limit_s",
+                           "time_limit_s must be a finite number > 0");
   if (p->max_iterations < 1)
-    return ng_error_set(err, NG_EINVAL, "/solver/max_iterations", "max_iterations must be >= 1");
+    return ng_error_set_at(err, NG_EINVAL, NG_BASE_SOLVER, "/max_iterations",
+                           "max_iterations must be >= 1");
   return NG_OK;
 }
 
@@ -165,11 +188,10 @@ static int attempt(const ng_game *g, const ng_solver_params *p, ng_method method
                    ng_payoff_matrix *pm, ng_fictplay_stats *st, ng_solution *s, ng_error *err) {
   double lp_share = p->allow_fallback ? 0.75 : 1.0;
   if (remaining(deadline) <= 0.0)
-    return ng_error_set(err, NG_ETIMEOUT, "/solver/time_limit_s",
-                        "the time limit of %g s passed before %s could start", p->time_limit_s,
-                        ng_method_name(method));
+    return ng_error_timeout(err, "the time limit of %g s passed before %s could start",
+                            p->time_limit_s, ng_method_name(method));
   if (method == NG_METHOD_MATRIX_LP) {
-    int rc = ng_payoff_matrix_build(g, p->matrix_limit_bytes, remaining(deadline), pm, err);
+    int rc = build_matrix_for_method(g, p, deadline, pm, err);
     if (rc != NG_OK)
       return rc;
     return run_matrix_lp(g, pm, ng_clock_s() + lp_share * remaining(deadline), s, err);
@@ -178,8 +200,7 @@ static int attempt(const ng_game *g, const ng_solver_params *p, ng_method method
     ng_solver_params cp = *p;
     cp.time_limit_s = lp_share * remaining(deadline);
     if (!(cp.time_limit_s > 0.0))
-      return ng_error_set(err, NG_ETIMEOUT, "/solver/time_limit_s",
-                          "the time limit passed before compact-lp started");
+      return ng_error_timeout(err, "the time limit passed before compact-lp started");
     return ng_compact_solve(g, &cp, s, err);
   }
   if (g->impact == NG_IMPACT_JOINT) {
@@ -224,16 +245,20 @@ static int certify(const ng_game *g, ng_method used, const ng_payoff_matrix *pm,
                    const ng_fictplay_stats *st, ng_solution *s, ng_error *err) {
   double value = s->value;
   int rc = NG_OK;
+  ng_error inner; /* s is ours: a fault of it is no argument's */
+  ng_error_init(&inner);
   if (g->impact == NG_IMPACT_JOINT && !pm->P && used == NG_METHOD_FICTITIOUS_PLAY)
     /* Recomputing these bounds would evaluate every joint damage of a row and a column again. */
     ng_solution_set_bounds(s, st->lower, st->upper, ng_game_payoff_scale(g));
   else if (g->impact == NG_IMPACT_JOINT)
-    rc = ng_solution_certify_listed(g, pm, s, err);
+    rc = ng_solution_certify_listed(g, pm, s, &inner);
   else
-    rc = ng_solution_certify(g, s, err);
+    rc = ng_solution_certify(g, s, &inner);
   ng_solution_summarise(s);
-  if (rc != NG_OK)
+  if (rc != NG_OK) {
+    ng_error_adopt(err, &inner, NG_BASE_NONE, "");
     return rc;
+  }
   s->value = used == NG_METHOD_FICTITIOUS_PLAY ? 0.5 * (s->lower + s->upper) : value;
   /* The LP value carries the simplex's rounding (a few ulps); the certificate brackets the value
    * of the game, so a value outside it is moved onto the nearer bound. */
@@ -258,9 +283,10 @@ int ng_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s, ng_err
     return rc;
   ng_method method = choose(g, p);
   if (method == NG_METHOD_COMPACT_LP && g->impact == NG_IMPACT_JOINT)
-    return ng_error_set(err, NG_EUNSUPPORTED, "/solver/method",
-                        "compact-lp needs separable or signed impact; the joint impact is solved "
-                        "by matrix-lp or fictitious-play");
+    return ng_error_set_at(
+        err, NG_EUNSUPPORTED, NG_BASE_SOLVER, "/method",
+        "compact-lp needs separable or signed impact; the joint impact is solved "
+        "by matrix-lp or fictitious-play");
   ng_payoff_matrix pm;
   ng_fictplay_stats st;
   memset(&pm, 0, sizeof pm);
@@ -278,7 +304,7 @@ int ng_solve(const ng_game *g, const ng_solver_params *p, ng_solution *s, ng_err
   ng_payoff_matrix_free(&pm);
   if (rc != NG_OK) {
     ng_solution_free(s);
-    ng_error_set(err, why.code, why.pointer, "%s", why.message);
+    ng_error_copy(err, &why);
     return rc;
   }
   s->method = used;

@@ -235,7 +235,9 @@ static void test_matrix_over_limit_is_refused_naming_compact_lp(void **state) {
   ng_error err;
   ng_error_init(&err);
   assert_int_equal(ng_payoff_matrix_build(&g, 1 << 20, 0.0, &pm, &err), NG_ETOOBIG);
-  assert_string_equal(err.pointer, "/solver/method");
+  /* the game given is too large to list; ng_solve re-points this at its method */
+  assert_int_equal(err.base, NG_BASE_INPUT);
+  assert_string_equal(err.pointer, "");
   assert_non_null(strstr(err.message, "compact-lp"));
   assert_non_null(strstr(err.message, "1.0 MiB"));
   assert_null(pm.P);
@@ -282,7 +284,8 @@ static void test_restricted_game_copies_rows_of_remaining_targets(void **state) 
   memset(att, 0, sizeof att);
   ng_error_init(&err);
   assert_int_equal(ng_game_init_restricted(&r, &g, att, NULL, &err), NG_EINVAL);
-  assert_string_equal(err.pointer, "/attackable_states");
+  assert_int_equal(err.base, NG_BASE_INPUT);
+  assert_string_equal(err.pointer, "/attackable");
   ng_game_free(&r);
   ng_game_free(&g);
 }

@@ -528,7 +528,8 @@ static void test_past_deadline_stops_table_and_joint_with_timeout(void **state) 
   assert_int_equal(
       ng_damage_table_until(&m, NG_IMPACT_SEPARABLE, st, mag, 12, city_taus, 15, past, out, &err),
       NG_ETIMEOUT);
-  assert_string_equal(err.pointer, "/solver/time_limit_s");
+  assert_int_equal(err.base, NG_BASE_DEADLINE);
+  assert_string_equal(err.pointer, "");
   assert_non_null(strstr(err.message, "damage table (state 1 of 12"));
   ng_error_init(&err);
   assert_int_equal(
@@ -537,7 +538,8 @@ static void test_past_deadline_stops_table_and_joint_with_timeout(void **state) 
   double jt[2] = {0.0125, 0.05};
   ng_error_init(&err);
   assert_int_equal(ng_damage_joint_until(&m, st, mag, jt, 2, 5.0, past, &joint, &err), NG_ETIMEOUT);
-  assert_string_equal(err.pointer, "/solver/time_limit_s");
+  assert_int_equal(err.base, NG_BASE_DEADLINE);
+  assert_string_equal(err.pointer, "");
   assert_non_null(strstr(err.message, "joint damage of 2 attacks"));
   assert_true(joint == 0.0);
   ng_model_free(&m);

@@ -465,7 +465,8 @@ static void test_compact_refuses_joint_impact(void **state) {
   ng_error err;
   ng_error_init(&err);
   assert_int_equal(ng_compact_solve(&f.g, &p, &s, &err), NG_EUNSUPPORTED);
-  assert_string_equal(err.pointer, "/solver/method");
+  assert_int_equal(err.base, NG_BASE_SOLVER);
+  assert_string_equal(err.pointer, "/method");
   assert_null(s.alloc);
 }
 

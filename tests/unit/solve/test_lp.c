@@ -220,7 +220,8 @@ static void test_lp_time_limit_reports_timeout_and_empty_solution(void **state) 
   ng_matrix_solution s;
   assert_int_equal(ng_lp_matrix_game(P, m, n, &p, &s, &err), NG_ETIMEOUT);
   assert_int_equal(err.code, NG_ETIMEOUT);
-  assert_string_equal(err.pointer, "/solver/time_limit_s");
+  assert_int_equal(err.base, NG_BASE_DEADLINE);
+  assert_string_equal(err.pointer, "");
   assert_null(s.row);
   assert_null(s.col);
   ng_matrix_solution_free(&s);

@@ -202,7 +202,10 @@ static void test_overflowing_damage_is_refused_at_window_s(void **state) {
   ng_error_init(&err);
   assert_int_equal(ng_damage_table(&f.m, NG_IMPACT_SEPARABLE, &st, &mag, 1, &tau, 1, &out, &err),
                    NG_ETOOBIG);
-  assert_string_equal(err.pointer, "/window_s");
+  /* relative to the table's arguments: the detection time that overflowed (ng_game_init, which
+   * chose it, reports its window) */
+  assert_int_equal(err.base, NG_BASE_INPUT);
+  assert_string_equal(err.pointer, "/taus_s/0");
   ng_error_init(&err);
   assert_int_equal(ng_damage_table(&f.m, NG_IMPACT_SIGNED, &st, &mag, 1, &tau, 1, &out, &err),
                    NG_ETOOBIG);
@@ -289,7 +292,8 @@ static void test_compact_solve_honours_the_request_deadline(void **state) {
   ng_error err;
   ng_error_init(&err);
   assert_int_equal(ng_compact_solve(&g, &p, &s, &err), NG_ETIMEOUT);
-  assert_string_equal(err.pointer, "/solver/time_limit_s");
+  assert_int_equal(err.base, NG_BASE_DEADLINE);
+  assert_string_equal(err.pointer, "");
   assert_int_equal(s.n_attacks, 0);
   /* a generous deadline changes nothing: the value equals the matrix LP's */
   p.deadline_s = ng_clock_s() + 3600.0;

@@ -212,7 +212,8 @@ static void test_errors_name_the_field_and_the_alternative(void **state) {
   p.matrix_limit_bytes = 1 << 20; /* the paper-sized matrix needs ~12 MiB */
   ng_error_init(&err);
   assert_int_equal(ng_solve(&g, &p, &s, &err), NG_ETOOBIG);
-  assert_string_equal(err.pointer, "/solver/method");
+  assert_int_equal(err.base, NG_BASE_SOLVER);
+  assert_string_equal(err.pointer, "/method");
   assert_non_null(strstr(err.message, "compact-lp"));
   assert_null(s.attack_prob);
 
@@ -225,14 +226,16 @@ static void test_errors_name_the_field_and_the_alternative(void **state) {
   p.tolerance = -1.0;
   ng_error_init(&err);
   assert_int_equal(ng_solve(&g, &p, &s, &err), NG_EINVAL);
-  assert_string_equal(err.pointer, "/solver/tolerance");
+  assert_int_equal(err.base, NG_BASE_SOLVER);
+  assert_string_equal(err.pointer, "/tolerance");
 
   g.impact = NG_IMPACT_JOINT; /* compact-lp cannot answer joint impact */
   ng_solver_params_init(&p);
   p.method = NG_METHOD_COMPACT_LP;
   ng_error_init(&err);
   assert_int_equal(ng_solve(&g, &p, &s, &err), NG_EUNSUPPORTED);
-  assert_string_equal(err.pointer, "/solver/method");
+  assert_int_equal(err.base, NG_BASE_SOLVER);
+  assert_string_equal(err.pointer, "/method");
   g.impact = NG_IMPACT_SEPARABLE;
   ng_game_free(&g);
 }
@@ -397,7 +400,8 @@ static void test_past_deadline_makes_game_init_and_solve_time_out(void **state) 
   ng_error err;
   ng_error_init(&err);
   assert_int_equal(ng_game_init(&g, &f.m, &gp, &err), NG_ETIMEOUT);
-  assert_string_equal(err.pointer, "/solver/time_limit_s");
+  assert_int_equal(err.base, NG_BASE_DEADLINE);
+  assert_string_equal(err.pointer, "");
   assert_non_null(strstr(err.message, "damage table"));
   assert_null(g.damage);
   assert_int_equal(g.n_targets, 0);
@@ -411,7 +415,8 @@ static void test_past_deadline_makes_game_init_and_solve_time_out(void **state) 
     ng_solution s;
     ng_error_init(&err);
     assert_int_equal(ng_solve(&g, &p, &s, &err), NG_ETIMEOUT);
-    assert_string_equal(err.pointer, "/solver/time_limit_s");
+    assert_int_equal(err.base, NG_BASE_DEADLINE);
+    assert_string_equal(err.pointer, "");
     assert_int_equal(s.n_attacks, 0);
     assert_null(s.attack_prob);
   }
@@ -519,7 +524,8 @@ static void test_joint_fictitious_play_stopped_by_deadline_certifies_its_mixture
   g.deadline_s = ng_clock_s() - 1.0;
   ng_error_init(&err);
   assert_int_equal(ng_solve(&g, &p, &s, &err), NG_ETIMEOUT);
-  assert_string_equal(err.pointer, "/solver/time_limit_s");
+  assert_int_equal(err.base, NG_BASE_DEADLINE);
+  assert_string_equal(err.pointer, "");
   assert_non_null(strstr(err.message, "first round of fictitious play"));
   g.deadline_s = 0.0;
   ng_solution exact;
@@ -528,7 +534,8 @@ static void test_joint_fictitious_play_stopped_by_deadline_certifies_its_mixture
   ng_equal_baseline b;
   ng_error_init(&err);
   assert_int_equal(ng_baseline_equal(&g, &exact, &b, &err), NG_ETIMEOUT);
-  assert_string_equal(err.pointer, "/solver/time_limit_s");
+  assert_int_equal(err.base, NG_BASE_DEADLINE);
+  assert_string_equal(err.pointer, "");
   assert_non_null(strstr(err.message, "equal-allocation baseline"));
   ng_solution_free(&exact);
   ng_game_free(&g);
