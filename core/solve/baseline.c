@@ -144,6 +144,39 @@ done:
   return rc;
 }
 
+/* Zeroed flags for restriction r: one per subsystem (defend power only) or per state (attack power
+ * only) of d; NULL after setting err (NG_ENOMEM). */
+static bool *restriction_flags(const ng_descriptor *d, ng_restriction r, ng_error *err) {
+  bool *flags =
+      ng_calloc(r == NG_RESTRICT_DEFEND_POWER_ONLY ? d->n_subsystems : d->n, sizeof(bool));
+  if (!flags)
+    ng_error_set(err, NG_ENOMEM, "", "out of memory for the restricted game");
+  return flags;
+}
+
+/* The attack-power-only game of a model without an attackable power state. */
+static int no_power_target(ng_error *err) {
+  return ng_error_set(err, NG_EINVAL, "",
+                      "no power state is attackable: the attack-power-only game is empty");
+}
+
+/* Solves the restricted game sub into *value and *exact; errors as restricted_error makes them. */
+static int solve_restricted(const ng_game *sub, const ng_solver_params *sp, double *value,
+                            bool *exact, ng_error *err) {
+  ng_solution s;
+  ng_error inner;
+  ng_error_init(&inner);
+  int rc = ng_solve(sub, sp, &s, &inner);
+  if (rc == NG_OK) {
+    *value = s.value;
+    *exact = s.exact;
+  } else {
+    restricted_error(err, &inner);
+  }
+  ng_solution_free(&s);
+  return rc;
+}
+
 int ng_baseline_restricted(const ng_model *m, const ng_game_params *gp, ng_restriction r,
                            const ng_solver_params *sp, double *value, bool *exact, ng_error *err) {
   *value = 0.0;
@@ -153,19 +186,12 @@ int ng_baseline_restricted(const ng_model *m, const ng_game_params *gp, ng_restr
   if (r != NG_RESTRICT_DEFEND_POWER_ONLY && r != NG_RESTRICT_ATTACK_POWER_ONLY)
     return ng_error_set(err, NG_EINVAL, "", "unknown restriction %d", (int)r);
   const ng_descriptor *d = m->d;
+  bool *flags = restriction_flags(d, r, err);
+  if (!flags)
+    return NG_ENOMEM;
   ng_game_params p = *gp;
-  ng_game g;
-  ng_solution s;
-  memset(&g, 0, sizeof g);
-  memset(&s, 0, sizeof s);
-  bool defend = r == NG_RESTRICT_DEFEND_POWER_ONLY;
-  bool *flags = ng_calloc(defend ? d->n_subsystems : d->n, sizeof *flags);
   int rc = NG_OK;
-  if (!flags) {
-    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the restricted game");
-    goto done;
-  }
-  if (defend) {
+  if (r == NG_RESTRICT_DEFEND_POWER_ONLY) {
     for (size_t i = 0; i < d->n_subsystems; i++)
       flags[i] =
           (gp->defended ? gp->defended[i] : true) && d->subsystems[i].infra == NG_INFRA_POWER;
@@ -178,24 +204,20 @@ int ng_baseline_restricted(const ng_model *m, const ng_game_params *gp, ng_restr
       any += flags[i];
     }
     if (!any) {
-      rc = ng_error_set(err, NG_EINVAL, "",
-                        "no power state is attackable: the attack-power-only game is empty");
+      rc = no_power_target(err);
       goto done;
     }
     p.attackable = flags;
   }
-  ng_error inner;
-  ng_error_init(&inner);
-  if ((rc = ng_game_init(&g, m, &p, &inner)) != NG_OK ||
-      (rc = ng_solve(&g, sp, &s, &inner)) != NG_OK) {
-    restricted_error(err, &inner);
-    goto done;
-  }
-  *value = s.value;
-  *exact = s.exact;
-done:
-  ng_solution_free(&s);
+  ng_game g;
+  ng_error built;
+  ng_error_init(&built);
+  if ((rc = ng_game_init(&g, m, &p, &built)) == NG_OK)
+    rc = solve_restricted(&g, sp, value, exact, err);
+  else
+    restricted_error(err, &built);
   ng_game_free(&g);
+done:
   free(flags);
   return rc;
 }
@@ -209,23 +231,18 @@ int ng_baseline_restricted_game(const ng_game *g, ng_restriction r, const ng_sol
   if (r != NG_RESTRICT_DEFEND_POWER_ONLY && r != NG_RESTRICT_ATTACK_POWER_ONLY)
     return ng_error_set(err, NG_EINVAL, "", "unknown restriction %d", (int)r);
   const ng_descriptor *d = g->model->d;
+  bool *flags = restriction_flags(d, r, err);
+  if (!flags)
+    return NG_ENOMEM;
   ng_game sub;
-  ng_solution s;
   memset(&sub, 0, sizeof sub);
-  memset(&s, 0, sizeof s);
-  bool defend = r == NG_RESTRICT_DEFEND_POWER_ONLY;
-  bool *flags = ng_calloc(defend ? d->n_subsystems : d->n, sizeof *flags);
-  ng_error inner;
-  ng_error_init(&inner);
-  int rc = NG_OK;
-  if (!flags) {
-    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the restricted game");
-    goto done;
-  }
-  if (defend) {
+  ng_error built;
+  ng_error_init(&built);
+  int rc;
+  if (r == NG_RESTRICT_DEFEND_POWER_ONLY) {
     for (size_t i = 0; i < d->n_subsystems; i++)
       flags[i] = d->subsystems[i].infra == NG_INFRA_POWER;
-    rc = ng_game_init_restricted(&sub, g, NULL, flags, &inner);
+    rc = ng_game_init_restricted(&sub, g, NULL, flags, &built);
   } else {
     size_t any = 0;
     for (size_t t = 0; t < g->n_targets; t++) {
@@ -234,20 +251,16 @@ int ng_baseline_restricted_game(const ng_game *g, ng_restriction r, const ng_sol
       any += flags[i];
     }
     if (!any) {
-      rc = ng_error_set(err, NG_EINVAL, "",
-                        "no power state is attackable: the attack-power-only game is empty");
+      rc = no_power_target(err);
       goto done;
     }
-    rc = ng_game_init_restricted(&sub, g, flags, NULL, &inner);
+    rc = ng_game_init_restricted(&sub, g, flags, NULL, &built);
   }
-  if (rc != NG_OK || (rc = ng_solve(&sub, sp, &s, &inner)) != NG_OK) {
-    restricted_error(err, &inner);
-    goto done;
-  }
-  *value = s.value;
-  *exact = s.exact;
+  if (rc == NG_OK)
+    rc = solve_restricted(&sub, sp, value, exact, err);
+  else
+    restricted_error(err, &built);
 done:
-  ng_solution_free(&s);
   ng_game_free(&sub);
   free(flags);
   return rc;
