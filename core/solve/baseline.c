@@ -57,54 +57,49 @@ static int joint_equal(const ng_game *g, const size_t *set, size_t k, double tau
   return rc;
 }
 
-/* Separable/signed: the damages at tau = T N / B (the game's equal_damage, evaluated with its
- * table; a game without it gets one table evaluation); the best response is the top-K positive
- * damages. Joint: ng_damage_joint for the mixture's sets and for every attack set (the best
- * response is found by enumeration: NG_ETOOBIG when the sets cannot be counted in size_t,
- * NG_ENOMEM when they cannot be listed, so g->deadline_s is what bounds a large joint game).
- * Damage evaluated after g->deadline_s gives NG_ETIMEOUT. */
-int ng_baseline_equal(const ng_game *g, const ng_solution *s, ng_equal_baseline *b, ng_error *err) {
-  memset(b, 0, sizeof *b);
-  if (!g->model)
-    return ng_error_set(err, NG_EINVAL, "", "the equal-allocation baseline needs the game's model");
-  if (g->K > sizeof b->best_response / sizeof b->best_response[0])
-    return ng_error_set_at(err, NG_EUNSUPPORTED, NG_BASE_GAME, "/max_attacked_states",
-                           "the equal-allocation report holds attack sets of at most 64 states");
-  if (s->n_targets != g->n_targets || s->K != g->K)
-    return ng_error_set(err, NG_EINVAL, "", "the solution does not belong to this game");
-  double tau = g->window_s * (double)g->n_subsystems / (double)g->B;
-  size_t n = g->n_targets, K = g->K;
+/* The equal allocation of a separable or signed game: its damages at tau (g->equal_damage, or
+ * one table evaluation for a game built without it) against the mixture of s, and the top-K
+ * positive ones as the attacker's best response. */
+static int equal_separable(const ng_game *g, const ng_solution *s, double tau, ng_equal_baseline *b,
+                           ng_error *err) {
+  size_t n = g->n_targets;
+  double *d = ng_calloc(n, sizeof *d);
+  if (!d)
+    return ng_error_set(err, NG_ENOMEM, "", "out of memory for the baseline");
   int rc = NG_OK;
-  if (g->impact != NG_IMPACT_JOINT) {
-    double *d = ng_calloc(n, sizeof *d);
-    double *taus = &tau;
-    if (!d)
-      return ng_error_set(err, NG_ENOMEM, "", "out of memory for the baseline");
-    ng_error inner;
-    ng_error_init(&inner);
-    if (g->equal_damage)
-      memcpy(d, g->equal_damage, n * sizeof *d);
-    else if ((rc = ng_damage_table_until(g->model, g->impact, g->target_state, g->magnitude, n,
-                                         taus, 1, g->deadline_s, d, &inner)) != NG_OK)
-      equal_error(err, &inner);
-    if (rc == NG_OK) {
-      double v = 0.0;
-      for (size_t a = 0; a < s->n_attacks; a++) {
-        double x = 0.0;
-        for (size_t r = 0; r < s->attack_size[a]; r++)
-          x += d[s->attack_set[a * s->K + r]];
-        v += s->attack_prob[a] * x;
-      }
-      b->vs_equilibrium = v;
-      b->vs_best_response = ng_oracle_attacker(g, d, b->best_response, &b->best_response_size);
-    }
-    free(d);
-    return rc;
+  ng_error inner;
+  ng_error_init(&inner);
+  if (g->equal_damage)
+    memcpy(d, g->equal_damage, n * sizeof *d);
+  else if ((rc = ng_damage_table_until(g->model, g->impact, g->target_state, g->magnitude, n, &tau,
+                                       1, g->deadline_s, d, &inner)) != NG_OK) {
+    equal_error(err, &inner);
+    goto done;
   }
+  double v = 0.0;
+  for (size_t a = 0; a < s->n_attacks; a++) {
+    double x = 0.0;
+    for (size_t r = 0; r < s->attack_size[a]; r++)
+      x += d[s->attack_set[a * s->K + r]];
+    v += s->attack_prob[a] * x;
+  }
+  b->vs_equilibrium = v;
+  b->vs_best_response = ng_oracle_attacker(g, d, b->best_response, &b->best_response_size);
+done:
+  free(d);
+  return rc;
+}
+
+/* The equal allocation of a joint game: one joint damage per attack set of the mixture of s, then
+ * per attack set of g (the best response, by enumeration). */
+static int equal_joint(const ng_game *g, const ng_solution *s, double tau, ng_equal_baseline *b,
+                       ng_error *err) {
+  size_t K = g->K;
   size_t *states = ng_calloc(K, sizeof *states);
   double *mag = ng_calloc(K, sizeof *mag), *taus = ng_calloc(K, sizeof *taus);
   ng_attack_list rows;
   memset(&rows, 0, sizeof rows);
+  int rc = NG_OK;
   if (!states || !mag || !taus) {
     rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the baseline");
     goto done;
@@ -142,6 +137,27 @@ done:
   free(mag);
   free(taus);
   return rc;
+}
+
+/* Separable/signed: the damages at tau = T N / B (the game's equal_damage, evaluated with its
+ * table; a game without it gets one table evaluation); the best response is the top-K positive
+ * damages. Joint: ng_damage_joint for the mixture's sets and for every attack set (the best
+ * response is found by enumeration: NG_ETOOBIG when the sets cannot be counted in size_t,
+ * NG_ENOMEM when they cannot be listed, so g->deadline_s is what bounds a large joint game).
+ * Damage evaluated after g->deadline_s gives NG_ETIMEOUT. */
+int ng_baseline_equal(const ng_game *g, const ng_solution *s, ng_equal_baseline *b, ng_error *err) {
+  memset(b, 0, sizeof *b);
+  if (!g->model)
+    return ng_error_set(err, NG_EINVAL, "", "the equal-allocation baseline needs the game's model");
+  if (g->K > sizeof b->best_response / sizeof b->best_response[0])
+    return ng_error_set_at(err, NG_EUNSUPPORTED, NG_BASE_GAME, "/max_attacked_states",
+                           "the equal-allocation report holds attack sets of at most 64 states");
+  if (s->n_targets != g->n_targets || s->K != g->K)
+    return ng_error_set(err, NG_EINVAL, "", "the solution does not belong to this game");
+  double tau = g->window_s * (double)g->n_subsystems / (double)g->B;
+  if (g->impact != NG_IMPACT_JOINT)
+    return equal_separable(g, s, tau, b, err);
+  return equal_joint(g, s, tau, b, err);
 }
 
 /* Zeroed flags for restriction r: one per subsystem (defend power only) or per state (attack power
