@@ -27,9 +27,10 @@ enum {
  * (the game and the solver's options, say) names the one to blame. The kinds after NG_BASE_INPUT
  * mean the same struct at every level of core/, so a caller forwards them unchanged; an
  * NG_BASE_INPUT error of a callee is relative to the callee's input, which the caller built, so
- * the caller re-points it relative to its own arguments (ng_error_forward). Each header states
- * the base of the errors its functions set. Whoever holds those structs in a bigger document
- * (api/ holds them in a request) adds the prefix of each base in one place. */
+ * the caller re-points it relative to its own arguments (ng_error_adopt). Each header states the
+ * base of the errors its functions set. Whoever holds those structs in a bigger document adds the
+ * prefix of each base in one place (api/: ng_problem_pointer, which puts the game at /game, the
+ * solver's options at /solver and every deadline at /solver/time_limit_s of a request). */
 typedef enum ng_error_base {
   NG_BASE_INPUT = 0, /* the function's input: "/A/2/3" of a descriptor, "/taus_s/3" of the
                         damage table's arguments, "" for the input as a whole */
