@@ -116,7 +116,7 @@ int ng_game_check_table(const ng_game *g, ng_error *err);
 
 /* Makes an error of the damage evaluators (model/damage.h; inner, set) the game's: the deadline
  * and failures without blame (NG_BASE_DEADLINE, NG_BASE_NONE) as they are; a damage that is not
- * finite or cannot be integrated (NG_ETOOBIG) at the window (NG_BASE_GAME "/window_s": every
+ * finite (NG_ETOOBIG at the span that overflowed) at the window (NG_BASE_GAME "/window_s": every
  * damage integral of the game runs over it and shortening it is the remedy); any other at the game
  * as a whole (NG_BASE_GAME ""), since the game chose the damages' arguments. Copies inner into err
  * (first error wins) and returns inner->code. */

@@ -691,11 +691,11 @@ static int seg_run(seg *s, run *w, double L, const double *q, size_t nq, double 
       tmp = s->Z, s->Z = s->Zn, s->Zn = tmp;
     }
   }
-  if (more < 0)
-    return ng_error_set(err, NG_ETOOBIG, "",
-                        "the response oscillates too fast (%g rad/s) for exact damage over "
-                        "%g s",
-                        sp->omega, L);
+  if (more < 0) /* the evaluator's own step limit, no argument's value */
+    return ng_error_set_at(err, NG_ETOOBIG, NG_BASE_NONE, "",
+                           "the response oscillates too fast (%g rad/s) for exact damage over "
+                           "%g s",
+                           sp->omega, L);
   if (x_end) {
     if (sp->eigen)
       rc = seg_eval(s, 0.0, L, w->yb, w->db, w->ib, x_end, err);

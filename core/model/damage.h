@@ -41,7 +41,8 @@ double ng_damage_clock_s(void);
  * long window, or a huge magnitude) is NG_ETOOBIG at the span that overflowed ("/taus_s/<k>" of
  * the table, "/window_s" of the joint damage), the message naming the state; the table's out is
  * then partly written, the joint *out 0. A deadline that passed is NG_ETIMEOUT at
- * NG_BASE_DEADLINE; an allocation failure NG_ENOMEM at NG_BASE_NONE. */
+ * NG_BASE_DEADLINE; an allocation failure (NG_ENOMEM) and a segment beyond the evaluator's grid
+ * step limit (NG_ETOOBIG: the response oscillates too fast for it) are at NG_BASE_NONE. */
 
 /* ng_damage_table with a deadline, checked every 256 grid steps and between states: once it has
  * passed the call stops with NG_ETIMEOUT (NG_BASE_DEADLINE, the message naming the table and how
