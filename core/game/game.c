@@ -41,8 +41,9 @@ int ng_game_damage_error(ng_error *err, const ng_error *inner) {
   return ng_error_forward(err, inner, NG_BASE_GAME, inner->code == NG_ETOOBIG ? "/window_s" : "");
 }
 
-/* ng_game_damage_error for ng_game_init, whose every error is the game's or the deadline's: an
- * allocation failure of its damages is the game's size (NG_BASE_GAME ""). */
+/* ng_game_damage_error for ng_game_init, whose every error is the game's or the deadline's: a
+ * failure of its damages that blames no argument (an allocation, the evaluator's step limit) is
+ * the game's as a whole (NG_BASE_GAME ""), the game's size having decided it. */
 static int init_error(ng_error *err, const ng_error *inner) {
   if (inner->base == NG_BASE_NONE)
     return ng_error_forward(err, inner, NG_BASE_GAME, "");
