@@ -466,7 +466,8 @@ static void test_compact_refuses_joint_impact(void **state) {
   ng_error err;
   ng_error_init(&err);
   assert_int_equal(ng_compact_solve(&f.g, &p, &s, &err), NG_EUNSUPPORTED);
-  assert_string_equal(err.pointer, "/solver/method");
+  assert_int_equal(err.base, NG_BASE_SOLVER);
+  assert_string_equal(err.pointer, "/method");
   assert_null(s.alloc);
 }
 
@@ -499,7 +500,8 @@ static void test_compact_solve_honours_the_request_deadline(void **state) {
   ng_error err;
   ng_error_init(&err);
   assert_int_equal(ng_compact_solve(&g, &p, &s, &err), NG_ETIMEOUT);
-  assert_string_equal(err.pointer, "/solver/time_limit_s");
+  assert_int_equal(err.base, NG_BASE_DEADLINE);
+  assert_string_equal(err.pointer, "");
   assert_int_equal(s.n_attacks, 0);
   /* a generous deadline changes nothing: the value equals the matrix LP's */
   p.deadline_s = ng_clock_s() + 3600.0;
