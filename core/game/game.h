@@ -14,7 +14,7 @@
 #include "model/damage.h"
 #include "model/model.h"
 
-/* What a request fixes about the game (DESIGN 2.3-2.4). Fill with ng_game_params_init(). */
+/* What a request fixes about the game (docs/design.md §5.1). Fill with ng_game_params_init(). */
 typedef struct ng_game_params {
   size_t max_attacked; /* K >= 1 */
   double window_s;     /* T > 0 */

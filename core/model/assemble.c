@@ -1,5 +1,5 @@
 /* assemble.c: component networks linearised at their operating point and assembled into a
- * descriptor model E x' = A x (DESIGN 2.2), with the diagnostics of the operating point. */
+ * descriptor model E x' = A x (docs/design.md §3), with the diagnostics of the operating point. */
 #include "model/network.h"
 
 #include <math.h>

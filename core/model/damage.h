@@ -1,4 +1,4 @@
-/* damage.h: the attack damage of DESIGN 2.3 for the three impact models. */
+/* damage.h: the attack damage of docs/design.md §4.3 for the three impact models. */
 #ifndef NG_DAMAGE_H
 #define NG_DAMAGE_H
 

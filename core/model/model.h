@@ -1,4 +1,4 @@
-/* model.h: validation and index-1 reduction of a descriptor model (DESIGN 2.1). */
+/* model.h: validation and index-1 reduction of a descriptor model (docs/design.md §2.2). */
 #ifndef NG_MODEL_H
 #define NG_MODEL_H
 

@@ -233,7 +233,8 @@ typedef struct ng_network_diag {
 void ng_network_diag_init(ng_network_diag *diag);
 void ng_network_diag_free(ng_network_diag *diag);
 
-/* Linearises net at its operating point and assembles E x' = A x exactly by DESIGN 2.2.
+/* Linearises net at its operating point and assembles E x' = A x exactly as docs/design.md §3
+ * states.
  *
  * States, in this order: delta.<generator> for each generator, omega.<generator> for each
  * generator, theta.<bus> for each bus, head.<node> for each gas node that is not a source, then

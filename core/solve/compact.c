@@ -540,7 +540,7 @@ static int guarded_column_generation(const ng_game *g, const ng_solver_params *p
   return rc;
 }
 
-/* Column generation (DESIGN 2.4, issue 3). The master is the defender's LP restricted to a set of
+/* Column generation (docs/design.md §6.3). The master is the defender's LP restricted to a set of
  * allocations with the attacker's best response written compactly by LP duality:
  *   min K z + sum_j w_j  s.t.  z + w_j >= sum_a p_a D_j(a),  sum_a p_a = 1,  p, z, w >= 0.
  * Its value is the attacker's best response against the mixture p (an upper bound on the game
