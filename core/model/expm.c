@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/alloc.h"
 #include "base/linalg.h"
 
 /* theta_m of Higham (2005), table 2.3: the largest 1-norm for which the [m/m] Pade approximant
@@ -93,21 +94,21 @@ static void pade_uv(const double *A, size_t n, int m, double *U, double *V, doub
 int ng_expm(const double *A, size_t n, double *out, ng_error *err) {
   if (n == 0)
     return NG_OK;
-  if (n > (size_t)INT32_MAX || n > SIZE_MAX / sizeof(double) / n)
+  size_t bytes;
+  if (n > (size_t)INT32_MAX || !ng_size_mul3(n, n, sizeof(double), &bytes))
     return ng_error_set(err, NG_ENOMEM, "", "a %zu x %zu matrix exponential is too large", n, n);
   size_t nn = n * n;
   for (size_t k = 0; k < nn; k++)
     if (!isfinite(A[k]))
       return ng_error_set(err, NG_EINVAL, "", "matrix entry (%zu, %zu) is not finite", k / n,
                           k % n);
-  double *work = ng_linalg_calloc(9, nn, 1, sizeof(double));
-  lapack_int *ipiv = ng_linalg_calloc(n, 1, 1, sizeof(lapack_int));
-  double *dscale = ng_linalg_calloc(n, 1, 1, sizeof(double));
+  double *work = ng_calloc2(9, nn, sizeof(double));
+  lapack_int *ipiv = ng_calloc(n, sizeof(lapack_int));
+  double *dscale = ng_calloc(n, sizeof(double));
+  int rc = NG_OK;
   if (!work || !ipiv || !dscale) {
-    free(work);
-    free(ipiv);
-    free(dscale);
-    return ng_error_set(err, NG_ENOMEM, "", "out of memory for a %zu x %zu exponential", n, n);
+    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for a %zu x %zu exponential", n, n);
+    goto done;
   }
   double *As = work, *U = work + nn, *V = work + 2 * nn, *P = work + 3 * nn; /* P: 5 nn */
   double *N = work + 8 * nn;
@@ -152,11 +153,9 @@ int ng_expm(const double *A, size_t n, double *out, ng_error *err) {
   lapack_int info = LAPACKE_dgesv(LAPACK_ROW_MAJOR, (lapack_int)n, (lapack_int)n, P, (lapack_int)n,
                                   ipiv, N, (lapack_int)n);
   if (info != 0) {
-    free(work);
-    free(ipiv);
-    free(dscale);
-    return ng_error_set(err, NG_ENUMERIC, "", "the Pade denominator solve failed (info %d)",
-                        (int)info);
+    rc = ng_error_set(err, NG_ENUMERIC, "", "the Pade denominator solve failed (info %d)",
+                      (int)info);
+    goto done;
   }
   double *R = N, *S = U;
   for (int i = 0; i < s; i++) {
@@ -165,7 +164,6 @@ int ng_expm(const double *A, size_t n, double *out, ng_error *err) {
     R = S;
     S = t;
   }
-  int rc = NG_OK;
   for (size_t k = 0; k < nn; k++) {
     if (!isfinite(R[k])) {
       rc = ng_error_set(err, NG_ENUMERIC, "", "the exponential overflows (1-norm %g)", norm);
@@ -177,6 +175,7 @@ int ng_expm(const double *A, size_t n, double *out, ng_error *err) {
     for (size_t i = 0; i < n; i++)
       for (size_t j = 0; j < n; j++)
         out[i * n + j] *= dscale[i] / dscale[j];
+done:
   free(work);
   free(ipiv);
   free(dscale);
@@ -188,7 +187,7 @@ int ng_expm_step(const double *F, const double *g, size_t n, double h, double *P
   if (!isfinite(h))
     return ng_error_set(err, NG_EINVAL, "", "the step %g is not finite", h);
   size_t N = n + 1;
-  double *M = ng_linalg_calloc(N, N, 2, sizeof(double));
+  double *M = ng_calloc2(N, N, 2 * sizeof(double));
   if (!M)
     return ng_error_set(err, NG_ENOMEM, "", "out of memory for a %zu-state step", n);
   double *X = M + N * N;

@@ -49,21 +49,16 @@ void ng_solution_free(ng_solution *s) {
 int ng_solution_alloc(ng_solution *s, size_t K, size_t n_attacks, size_t n_targets,
                       size_t n_subsystems, size_t n_allocs) {
   memset(s, 0, sizeof *s);
-  size_t set_cells, alloc_cells;
-  if ((K && n_attacks > SIZE_MAX / K) || (n_subsystems && n_allocs > SIZE_MAX / n_subsystems))
-    return NG_ENOMEM;
-  set_cells = n_attacks * K;
-  alloc_cells = n_allocs * n_subsystems;
   s->K = K;
   s->n_attacks = n_attacks;
   s->n_targets = n_targets;
   s->n_subsystems = n_subsystems;
   s->n_allocs = n_allocs;
   s->attack_size = ng_calloc(n_attacks, sizeof *s->attack_size);
-  s->attack_set = ng_calloc(set_cells, sizeof *s->attack_set);
+  s->attack_set = ng_calloc2(n_attacks, K, sizeof *s->attack_set);
   s->attack_prob = ng_calloc(n_attacks, sizeof *s->attack_prob);
   s->marginal = ng_calloc(n_targets, sizeof *s->marginal);
-  s->alloc = ng_calloc(alloc_cells, sizeof *s->alloc);
+  s->alloc = ng_calloc2(n_allocs, n_subsystems, sizeof *s->alloc);
   s->alloc_prob = ng_calloc(n_allocs, sizeof *s->alloc_prob);
   s->expected_connections = ng_calloc(n_subsystems, sizeof *s->expected_connections);
   if (!s->attack_size || !s->attack_set || !s->attack_prob || !s->marginal || !s->alloc ||
@@ -171,35 +166,41 @@ done:
   return rc;
 }
 
+/* The certificate of a separable or signed answer from the exact best responses of the oracles:
+ * the attacker's against the defender mixture, the defender's against the attack marginals. */
+static int certify_by_oracles(const ng_game *g, ng_solution *s, ng_error *err) {
+  double *e = ng_calloc(g->n_targets, sizeof *e);
+  size_t *set = ng_calloc(g->K, sizeof *set);
+  long *alloc = ng_calloc(g->n_subsystems, sizeof *alloc);
+  int rc = NG_OK;
+  if (!e || !set || !alloc) {
+    rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the certificate");
+    goto done;
+  }
+  size_t k;
+  ng_oracle_expected_damage(g, s->alloc, s->alloc_prob, s->n_allocs, e);
+  double upper = ng_oracle_attacker(g, e, set, &k);
+  double lower = ng_oracle_defender(g, s->marginal, alloc);
+  if (isnan(lower)) {
+    s->exact = false;
+    rc = ng_error_set(err, NG_ENOMEM, "",
+                      "out of memory for the defender's best response of the certificate");
+    goto done;
+  }
+  ng_solution_set_bounds(s, lower, upper, ng_game_payoff_scale(g));
+done:
+  free(e);
+  free(set);
+  free(alloc);
+  return rc;
+}
+
 int ng_solution_certify(const ng_game *g, ng_solution *s, ng_error *err) {
   if (s->n_targets != g->n_targets || s->n_subsystems != g->n_subsystems || s->K != g->K)
     return ng_error_set(err, NG_EINVAL, "", "the solution does not belong to this game");
   ng_solution_summarise(s);
-  if (g->impact != NG_IMPACT_JOINT) {
-    double *e = ng_calloc(g->n_targets, sizeof *e);
-    size_t *set = ng_calloc(g->K, sizeof *set);
-    long *alloc = ng_calloc(g->n_subsystems, sizeof *alloc);
-    if (!e || !set || !alloc) {
-      free(e);
-      free(set);
-      free(alloc);
-      return ng_error_set(err, NG_ENOMEM, "", "out of memory for the certificate");
-    }
-    size_t k;
-    ng_oracle_expected_damage(g, s->alloc, s->alloc_prob, s->n_allocs, e);
-    double upper = ng_oracle_attacker(g, e, set, &k);
-    double lower = ng_oracle_defender(g, s->marginal, alloc);
-    free(e);
-    free(set);
-    free(alloc);
-    if (isnan(lower)) {
-      s->exact = false;
-      return ng_error_set(err, NG_ENOMEM, "",
-                          "out of memory for the defender's best response of the certificate");
-    }
-    ng_solution_set_bounds(s, lower, upper, ng_game_payoff_scale(g));
-    return NG_OK;
-  }
+  if (g->impact != NG_IMPACT_JOINT)
+    return certify_by_oracles(g, s, err);
   ng_payoff_matrix pm;
   memset(&pm, 0, sizeof pm);
   int rc = ng_enumerate_attacks(g, &pm.rows, err);
