@@ -118,6 +118,51 @@ static int add_flows(const ng_network *net, ng_infra infra, const ng_net_node *n
   return NG_OK;
 }
 
+/* Adds the linearised pump flows to the balances of their water nodes (widx: node -> state, -1
+ * for reservoirs) and each pump's electric load power_per_flow * dQ to the theta row of its bus.
+ * Refuses a pump at or beyond its shutoff head (pointer of the pump): its flow is 0 there and
+ * has no derivative. */
+static int add_pump_flows(const ng_network *net, const ng_net_node *nodes, const long *widx,
+                          size_t theta0, ng_descriptor *d, ng_error *err) {
+  size_t n = d->n, nn = net->n_water_nodes;
+  char p[NG_POINTER_MAX];
+  for (size_t e = 0; e < net->n_pumps; e++) {
+    const ng_net_pump *u = &net->pumps[e];
+    size_t a = (size_t)ng_network_node_index(nodes, nn, u->from),
+           b = (size_t)ng_network_node_index(nodes, nn, u->to);
+    double da, db;
+    ng_pump_flow(u->shutoff_head, u->coefficient, u->exponent, nodes[a].head, nodes[b].head, &da,
+                 &db);
+    double gain = nodes[b].head - nodes[a].head;
+    if (!(gain < u->shutoff_head)) {
+      snprintf(p, sizeof p, "/water/pumps/%zu", e);
+      return ng_error_set(err, NG_EINVAL, p,
+                          "pump \"%s\" lifts %g at the operating point, at or beyond its shutoff "
+                          "head %g: it delivers no flow and its law has no derivative there",
+                          u->id, gain, u->shutoff_head);
+    }
+    long sa = widx[a], sb = widx[b];
+    if (sa >= 0) {
+      d->A[(size_t)sa * n + (size_t)sa] -= da;
+      if (sb >= 0)
+        d->A[(size_t)sa * n + (size_t)sb] -= db;
+    }
+    if (sb >= 0) {
+      d->A[(size_t)sb * n + (size_t)sb] += db;
+      if (sa >= 0)
+        d->A[(size_t)sb * n + (size_t)sa] += da;
+    }
+    if (u->has_bus) {
+      size_t tb = theta0 + (size_t)ng_network_bus_index(net, u->bus);
+      if (sa >= 0)
+        d->A[tb * n + (size_t)sa] -= u->power_per_flow * da;
+      if (sb >= 0)
+        d->A[tb * n + (size_t)sb] -= u->power_per_flow * db;
+    }
+  }
+  return NG_OK;
+}
+
 /* Adds one edge of susceptance b between graph nodes u and v (row, column of each) to -L phi. */
 static void add_edge(ng_descriptor *d, size_t ru, size_t cu, size_t rv, size_t cv, double b) {
   size_t n = d->n;
@@ -151,7 +196,7 @@ static int fill_imbalances(const ng_network *net, const ng_net_node *gas, const 
     if (nn > 0)
       ng_network_balances(infra, nodes, nn, w ? net->water_pipes : net->gas_pipes,
                           w ? net->n_water_pipes : net->n_gas_pipes, net->compressors,
-                          w ? 0 : net->n_compressors, h, f);
+                          w ? 0 : net->n_compressors, net->pumps, w ? net->n_pumps : 0, h, f);
     for (size_t k = 0; k < nn; k++) {
       if (nodes[k].kind == NG_NODE_SOURCE)
         continue;
@@ -209,12 +254,13 @@ static int solve_heads(const ng_network *net, assembly *a, ng_network_diag *diag
     diag->solved_heads += !a->water[k].has_head;
   double res;
   int rc = ng_network_steady_state(NG_INFRA_GAS, a->gas, ng, net->gas_pipes, net->n_gas_pipes,
-                                   net->compressors, net->n_compressors, &sp,
+                                   net->compressors, net->n_compressors, NULL, 0, &sp,
                                    &diag->newton_iterations_gas, &res, err);
   diag->newton_residual = res;
   if (rc == NG_OK)
     rc = ng_network_steady_state(NG_INFRA_WATER, a->water, nw, net->water_pipes, net->n_water_pipes,
-                                 NULL, 0, &sp, &diag->newton_iterations_water, &res, err);
+                                 NULL, 0, net->pumps, net->n_pumps, &sp,
+                                 &diag->newton_iterations_water, &res, err);
   if (res > diag->newton_residual)
     diag->newton_residual = res;
   return rc;
@@ -346,7 +392,8 @@ int ng_network_assemble(const ng_network *net, ng_descriptor *out, ng_network_di
     goto fail;
   add_power(net, &a, out);
   if ((rc = add_flows(net, NG_INFRA_GAS, a.gas, a.gidx, a.theta0, out, err)) != NG_OK ||
-      (rc = add_flows(net, NG_INFRA_WATER, a.water, a.widx, a.theta0, out, err)) != NG_OK)
+      (rc = add_flows(net, NG_INFRA_WATER, a.water, a.widx, a.theta0, out, err)) != NG_OK ||
+      (rc = add_pump_flows(net, a.water, a.widx, a.theta0, out, err)) != NG_OK)
     goto fail;
   add_couplings(net, &a, out);
   if ((rc = fill_imbalances(net, a.gas, a.water, &local, err)) != NG_OK)

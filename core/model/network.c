@@ -276,6 +276,50 @@ static int validate_edges(const ng_network *net, ng_infra infra, ng_error *err) 
   return rc;
 }
 
+/* Water pumps: ids unique among pumps, two different water nodes, a law with positive parameters
+ * and an electric load only at a known bus. */
+static int validate_pumps(const ng_network *net, ng_error *err) {
+  const ng_net_node *nodes = net->water_nodes;
+  size_t nn = net->n_water_nodes;
+  char p[NG_POINTER_MAX];
+  int rc = NG_OK;
+  for (size_t i = 0; i < net->n_pumps && rc == NG_OK; i++) {
+    const ng_net_pump *u = &net->pumps[i];
+    PTR(p, "/water/pumps/%zu/id", i);
+    rc = check_id(u->id, p, err);
+    for (size_t j = 0; j < i && rc == NG_OK; j++)
+      if (strcmp(net->pumps[j].id, u->id) == 0)
+        rc = ng_error_set(err, NG_EINVAL, p, "duplicate pump id \"%s\" (also /water/pumps/%zu)",
+                          u->id, j);
+    PTR(p, "/water/pumps/%zu/from", i);
+    if (rc == NG_OK && ng_network_node_index(nodes, nn, u->from) < 0)
+      rc = ng_error_set(err, NG_ENOTFOUND, p, "unknown water node \"%s\"", u->from);
+    PTR(p, "/water/pumps/%zu/to", i);
+    if (rc == NG_OK && ng_network_node_index(nodes, nn, u->to) < 0)
+      rc = ng_error_set(err, NG_ENOTFOUND, p, "unknown water node \"%s\"", u->to);
+    if (rc == NG_OK && strcmp(u->from, u->to) == 0)
+      rc = ng_error_set(err, NG_EINVAL, p, "a pump must join two different nodes");
+    PTR(p, "/water/pumps/%zu/shutoff_head", i);
+    if (rc == NG_OK)
+      rc = check_pos(u->shutoff_head, true, p, "shutoff_head", err);
+    PTR(p, "/water/pumps/%zu/coefficient", i);
+    if (rc == NG_OK)
+      rc = check_pos(u->coefficient, true, p, "coefficient", err);
+    PTR(p, "/water/pumps/%zu/exponent", i);
+    if (rc == NG_OK)
+      rc = check_pos(u->exponent, true, p, "exponent", err);
+    PTR(p, "/water/pumps/%zu/bus", i);
+    if (rc == NG_OK && u->has_bus && ng_network_bus_index(net, u->bus) < 0)
+      rc = ng_error_set(err, NG_ENOTFOUND, p, "unknown bus \"%s\"", u->bus);
+    PTR(p, "/water/pumps/%zu/power_per_flow", i);
+    if (rc == NG_OK)
+      rc = check_pos(u->power_per_flow, false, p, "power_per_flow", err);
+    if (rc == NG_OK && !u->has_bus && u->power_per_flow != 0)
+      rc = ng_error_set(err, NG_EINVAL, p, "a pump's power_per_flow needs its bus");
+  }
+  return rc;
+}
+
 /* ---- union-find for the reference checks --------------------------------------------------- */
 
 static size_t uf_find(size_t *parent, size_t i) {
@@ -331,6 +375,32 @@ done:
   return rc;
 }
 
+/* Pumps join their junctions into one group (as pipes do), and a pump touching a reservoir or
+ * tank gives its group a reference. */
+static void join_pump_junctions(const ng_network *net, size_t *parent) {
+  const ng_net_node *nodes = net->water_nodes;
+  size_t nn = net->n_water_nodes;
+  for (size_t i = 0; i < net->n_pumps; i++) {
+    size_t a = (size_t)ng_network_node_index(nodes, nn, net->pumps[i].from),
+           b = (size_t)ng_network_node_index(nodes, nn, net->pumps[i].to);
+    if (nodes[a].kind == NG_NODE_JUNCTION && nodes[b].kind == NG_NODE_JUNCTION)
+      uf_join(parent, a, b);
+  }
+}
+
+static void mark_pump_references(const ng_network *net, size_t *parent, bool *ref) {
+  const ng_net_node *nodes = net->water_nodes;
+  size_t nn = net->n_water_nodes;
+  for (size_t i = 0; i < net->n_pumps; i++) {
+    size_t a = (size_t)ng_network_node_index(nodes, nn, net->pumps[i].from),
+           b = (size_t)ng_network_node_index(nodes, nn, net->pumps[i].to);
+    if (nodes[a].kind != NG_NODE_JUNCTION || nodes[b].kind != NG_NODE_JUNCTION) {
+      ref[uf_find(parent, a)] = true;
+      ref[uf_find(parent, b)] = true;
+    }
+  }
+}
+
 /* Every group of junctions joined by pipes or compressors needs an edge to a source or storage
  * node, or a consumer with positive intake; otherwise the group's rows of A_aa have zero column
  * sums and A_aa is singular. */
@@ -361,6 +431,8 @@ static int check_junction_groups(const ng_network *net, ng_infra infra, ng_error
     if (nodes[a].kind == NG_NODE_JUNCTION && nodes[b].kind == NG_NODE_JUNCTION)
       uf_join(parent, a, b);
   }
+  if (infra == NG_INFRA_WATER)
+    join_pump_junctions(net, parent);
   /* pass 2: references */
   for (size_t e = 0; e < np + nc; e++) {
     const char *f = e < np ? pipes[e].from : net->compressors[e - np].from;
@@ -372,6 +444,8 @@ static int check_junction_groups(const ng_network *net, ng_infra infra, ng_error
       ref[uf_find(parent, b)] = true;
     }
   }
+  if (infra == NG_INFRA_WATER)
+    mark_pump_references(net, parent, ref);
   for (size_t i = 0; i < net->n_generators; i++) {
     const ng_net_generator *g = &net->generators[i];
     if (infra == NG_INFRA_GAS && g->has_gas && g->gas_intake > 0)
@@ -411,6 +485,8 @@ int ng_network_validate(const ng_network *net, ng_error *err) {
     rc = validate_edges(net, NG_INFRA_GAS, err);
   if (rc == NG_OK)
     rc = validate_edges(net, NG_INFRA_WATER, err);
+  if (rc == NG_OK)
+    rc = validate_pumps(net, err);
   if (rc == NG_OK)
     rc = check_bus_groups(net, err);
   if (rc == NG_OK)

@@ -118,6 +118,23 @@ typedef struct ng_net_plant {
   double power_per_flow; /* >= 0 */
 } ng_net_plant;
 
+/* A water pump from `from` (suction) to `to` (discharge): the head gain
+ * h_to - h_from = shutoff_head - coefficient * Q^exponent for its flow Q >= 0, so
+ * Q = ((shutoff_head - (h_to - h_from)) / coefficient)^(1 / exponent) while the gain is below the
+ * shutoff head and Q = 0 beyond it (the pump cannot lift more; it never runs backwards). With a
+ * bus, an electric load there of power_per_flow * dQ (as a compressor's). */
+typedef struct ng_net_pump {
+  char id[NG_NAME_MAX];
+  char from[NG_NAME_MAX];
+  char to[NG_NAME_MAX];
+  double shutoff_head; /* > 0, m */
+  double coefficient;  /* > 0, m / (m^3/s)^exponent */
+  double exponent;     /* > 0 */
+  bool has_bus;
+  char bus[NG_NAME_MAX];
+  double power_per_flow; /* >= 0, p.u. / (m^3/s); only with a bus */
+} ng_net_pump;
+
 /* A component network; all arrays borrowed (the caller owns them). Heads are absolute values at
  * the operating point; everything assembled is a deviation from it. */
 typedef struct ng_network {
@@ -141,6 +158,8 @@ typedef struct ng_network {
   size_t n_water_pipes;
   ng_net_plant *plants;
   size_t n_plants;
+  ng_net_pump *pumps;
+  size_t n_pumps;
   double nominal_cost; /* 0 when unknown */
 } ng_network;
 
@@ -151,12 +170,14 @@ long ng_network_bus_index(const ng_network *net, const char *id);
 long ng_network_node_index(const ng_net_node *nodes, size_t n, const char *id);
 
 /* Checks every value, id and reference of net: ids non-empty, at most NG_NETWORK_ID_MAX long and
- * unique (node ids across gas and water), references to known buses and nodes, physical values in
- * range, a capacity exactly for storages and tanks; then that every group of buses joined by lines
- * has a generator or a grid tie and every group of junctions an edge to a fixed or stored head or
- * a consumer (else the algebraic block is singular). NG_EINVAL for a bad value, NG_ENOTFOUND for
- * an unknown id, NG_ESINGULAR for a group without a reference (pointer of its first bus or
- * junction), NG_ENOMEM; the pointer names the component member to blame. */
+ * unique (node ids across gas and water, pump ids among pumps), references to known buses and
+ * nodes, physical values in range, a capacity exactly for storages and tanks, a pump's
+ * power_per_flow only with a bus; then that every group of buses joined by lines has a generator
+ * or a grid tie and every group of junctions (joined by pipes, compressors and pumps) an edge to
+ * a fixed or stored head or a consumer (else the algebraic block is singular). NG_EINVAL for a
+ * bad value, NG_ENOTFOUND for an unknown id, NG_ESINGULAR for a group without a reference
+ * (pointer of its first bus or junction), NG_ENOMEM; the pointer names the component member to
+ * blame. */
 int ng_network_validate(const ng_network *net, ng_error *err);
 
 /* ---- the nonlinear laws and the steady state (steady.c) ------------------------------------ */
@@ -171,26 +192,29 @@ void ng_steady_params_init(ng_steady_params *p);
 
 /* Solves the balances inflow - outflow - demand = 0 of the junctions of one network (gas when
  * infra is NG_INFRA_GAS, else water) whose has_head is false, by damped Newton on the nonlinear
- * pipe and compressor laws (the Jacobian solved by LAPACKE dgesv, steps halved until the residual
- * decreases; a drop that vanishes is regularised while iterating). Writes the heads into nodes
- * (has_head set) and the iterations into *iterations and the final residual into *residual.
- * Converges quadratically near a regular solution; NG_EINVAL with pointer "/gas" or "/water" and a
- * message naming the network when it fails within max_iterations, no step reduces the imbalance
- * or the Jacobian is singular (the demands cannot be met: a property of the input). nodes must
- * already be validated. */
+ * pipe, compressor and pump laws (the Jacobian solved by LAPACKE dgesv, steps halved until the
+ * residual decreases; a drop that vanishes, or a pump at its shutoff head, is regularised while
+ * iterating). Pumps are water components: pass NULL, 0 for gas (and compressors NULL, 0 for
+ * water). Writes the heads into nodes (has_head set) and the iterations into *iterations and the
+ * final residual into *residual. Converges quadratically near a regular solution; NG_EINVAL with
+ * pointer "/gas" or "/water" and a message naming the network when it fails within
+ * max_iterations, no step reduces the imbalance or the Jacobian is singular (the demands cannot
+ * be met: a property of the input). nodes must already be validated. */
 int ng_network_steady_state(ng_infra infra, ng_net_node *nodes, size_t n_nodes,
                             const ng_net_pipe *pipes, size_t n_pipes,
                             const ng_net_compressor *compressors, size_t n_compressors,
+                            const ng_net_pump *pumps, size_t n_pumps,
                             const ng_steady_params *params, int *iterations, double *residual,
                             ng_error *err);
 
 /* The balance inflow - outflow - demand of every node (validated) of one network at heads
- * (n_nodes), into f (n_nodes), by the exact laws. False when a law is undefined at these heads (a
- * non-positive gas head, a compressor beyond its ratio): f is then only partly written. */
+ * (n_nodes), into f (n_nodes), by the exact laws (pumps as for ng_network_steady_state). False
+ * when a law is undefined at these heads (a non-positive gas head, a compressor beyond its
+ * ratio): f is then only partly written. */
 bool ng_network_balances(ng_infra infra, const ng_net_node *nodes, size_t n_nodes,
                          const ng_net_pipe *pipes, size_t n_pipes,
                          const ng_net_compressor *compressors, size_t n_compressors,
-                         const double *heads, double *f);
+                         const ng_net_pump *pumps, size_t n_pumps, const double *heads, double *f);
 
 /* The nonlinear laws and their derivatives (flow from `from` to `to` and d flow / d h_from,
  * d flow / d h_to; either pointer may be NULL). Gas pipe and water pipe derivatives are infinite
@@ -201,6 +225,13 @@ double ng_water_pipe_flow(double c, double e, double h_from, double h_to, double
                           double *d_to);
 double ng_compressor_flow(double power, double k1, double k2, double alpha, double h_from,
                           double h_to, double *d_from, double *d_to);
+
+/* The pump law (ng_net_pump): Q = ((s - (h_to - h_from)) / coefficient)^(1 / exponent) when the
+ * margin s - (h_to - h_from) is positive, with d Q / d h_from = -d Q / d h_to =
+ * Q / (exponent * margin); Q = 0 and both derivatives 0 when the margin is negative. At a zero
+ * margin the derivative is infinite for exponent > 1 (callers refuse that point). */
+double ng_pump_flow(double shutoff_head, double coefficient, double exponent, double h_from,
+                    double h_to, double *d_from, double *d_to);
 
 /* ---- assembly and its diagnostics (assemble.c) --------------------------------------------- */
 
@@ -239,12 +270,14 @@ void ng_network_diag_free(ng_network_diag *diag);
  * cost_angle / cost_speed as cost weights; all other cost weights are 0. Differential states are
  * attackable, algebraic ones not. Subsystems are listed in order of first appearance over buses,
  * gas nodes, water nodes, keeping only those that own a state; a subsystem name belongs to one
- * infrastructure.
+ * infrastructure. A pump's linearised flow enters the balances of its two nodes as a pipe's does,
+ * and its electric load (when it has a bus) the theta row of that bus as a compressor's does.
  *
  * Junctions without a head are solved first by ng_network_steady_state. On error (NG_EINVAL for a
- * bad value or zero pressure drop, NG_ENOTFOUND for an unknown id, NG_ESINGULAR for a junction or
- * bus group without a reference, NG_EINVAL at "/gas" or "/water" when Newton fails, NG_ENOMEM)
- * err->pointer is relative to the components object ("/gas/pipes/2",
+ * bad value, a zero pressure drop or a pump at or beyond its shutoff head, NG_ENOTFOUND for an
+ * unknown id, NG_ESINGULAR for a junction or bus group without a reference, NG_EINVAL at "/gas" or
+ * "/water" when Newton fails, NG_ENOMEM) err->pointer is relative to the components object
+ * ("/gas/pipes/2",
  * "/power/generators/0/inertia"), out is left empty and diag (may be NULL) is emptied. */
 int ng_network_assemble(const ng_network *net, ng_descriptor *out, ng_network_diag *diag,
                         ng_error *err);

@@ -76,6 +76,22 @@ static double compressor(double p, double k1, double k2, double alpha, double hf
   return s * p / den;
 }
 
+/* Pump law with its derivatives; eps > 0 floors the margin s - (h_t - h_f) in the derivatives
+ * (Newton iterates only, so that a pump at or beyond its shutoff head can start again), eps = 0
+ * gives the exact derivatives (0 beyond the shutoff head, infinite at it for exponent > 1). */
+static double pump_law(double s, double k, double n, double hf, double ht, double eps, double *df) {
+  double margin = s - (ht - hf);
+  double q = margin > 0 ? pow(margin / k, 1.0 / n) : 0.0;
+  double m = margin > eps ? margin : eps;
+  if (m > 0)
+    *df = pow(m / k, 1.0 / n) / (n * m);
+  else if (margin < 0)
+    *df = 0.0;
+  else
+    *df = n > 1 ? INFINITY : (n == 1 ? 1.0 / k : 0.0);
+  return q;
+}
+
 double ng_gas_pipe_flow(double c, double h_from, double h_to, double *d_from, double *d_to) {
   double a, b;
   double q = gas_pipe(c, h_from, h_to, 0, &a, &b);
@@ -108,11 +124,54 @@ double ng_compressor_flow(double power, double k1, double k2, double alpha, doub
   return q;
 }
 
+double ng_pump_flow(double shutoff_head, double coefficient, double exponent, double h_from,
+                    double h_to, double *d_from, double *d_to) {
+  double d;
+  double q = pump_law(shutoff_head, coefficient, exponent, h_from, h_to, 0, &d);
+  if (d_from)
+    *d_from = d;
+  if (d_to)
+    *d_to = -d;
+  return q;
+}
+
 /* ---- steady state -------------------------------------------------------------------------- */
 
 void ng_steady_params_init(ng_steady_params *p) {
   p->max_iterations = 100;
   p->tolerance = 1e-12;
+}
+
+/* The pumps' flows into f and J (laid out as balances() below lays them out); raises *max_flow
+ * to the largest pump flow. A pump's flow depends on its two heads through the margin only, so
+ * d q / d h_from = -d q / d h_to = d. */
+static void pump_balances(const ng_net_node *nodes, size_t nn, const ng_net_pump *pumps, size_t npu,
+                          const double *h, const long *col, size_t nu, double eps, double *f,
+                          double *J, double *max_flow) {
+  for (size_t e = 0; e < npu; e++) {
+    const ng_net_pump *u = &pumps[e];
+    size_t a = (size_t)ng_network_node_index(nodes, nn, u->from),
+           b = (size_t)ng_network_node_index(nodes, nn, u->to);
+    double d;
+    double q = pump_law(u->shutoff_head, u->coefficient, u->exponent, h[a], h[b], eps, &d);
+    if (q > *max_flow)
+      *max_flow = q;
+    f[a] -= q;
+    f[b] += q;
+    if (!J)
+      continue;
+    long ca = col[a], cb = col[b];
+    if (ca >= 0) {
+      J[(size_t)ca * nu + (size_t)ca] -= d;
+      if (cb >= 0)
+        J[(size_t)cb * nu + (size_t)ca] += d;
+    }
+    if (cb >= 0) {
+      J[(size_t)cb * nu + (size_t)cb] -= d;
+      if (ca >= 0)
+        J[(size_t)ca * nu + (size_t)cb] += d;
+    }
+  }
 }
 
 /* Balance inflow - outflow - demand of every node at heads h (length n_nodes) into f, with the
@@ -121,9 +180,9 @@ void ng_steady_params_init(ng_steady_params *p) {
  * a law is undefined at h (non-positive gas head, compressor beyond its ratio). *max_flow gets the
  * largest |flow|. */
 static bool balances(ng_infra infra, const ng_net_node *nodes, size_t nn, const ng_net_pipe *pipes,
-                     size_t np, const ng_net_compressor *comps, size_t nc, const double *h,
-                     const long *col, size_t nu, double eps, double *f, double *J,
-                     double *max_flow) {
+                     size_t np, const ng_net_compressor *comps, size_t nc, const ng_net_pump *pumps,
+                     size_t npu, const double *h, const long *col, size_t nu, double eps, double *f,
+                     double *J, double *max_flow) {
   double mf = 0;
   for (size_t k = 0; k < nn; k++)
     f[k] = -nodes[k].demand;
@@ -164,6 +223,7 @@ static bool balances(ng_infra infra, const ng_net_node *nodes, size_t nn, const 
       }
     }
   }
+  pump_balances(nodes, nn, pumps, npu, h, col, nu, eps, f, J, &mf);
   if (max_flow)
     *max_flow = mf;
   return true;
@@ -172,9 +232,9 @@ static bool balances(ng_infra infra, const ng_net_node *nodes, size_t nn, const 
 bool ng_network_balances(ng_infra infra, const ng_net_node *nodes, size_t n_nodes,
                          const ng_net_pipe *pipes, size_t n_pipes,
                          const ng_net_compressor *compressors, size_t n_compressors,
-                         const double *heads, double *f) {
-  return balances(infra, nodes, n_nodes, pipes, n_pipes, compressors, n_compressors, heads, NULL, 0,
-                  0, f, NULL, NULL);
+                         const ng_net_pump *pumps, size_t n_pumps, const double *heads, double *f) {
+  return balances(infra, nodes, n_nodes, pipes, n_pipes, compressors, n_compressors, pumps, n_pumps,
+                  heads, NULL, 0, 0, f, NULL, NULL);
 }
 
 static double unknown_norm(const double *f, const long *col, size_t nn) {
@@ -187,8 +247,8 @@ static double unknown_norm(const double *f, const long *col, size_t nn) {
 
 int ng_network_steady_state(ng_infra infra, ng_net_node *nodes, size_t nn, const ng_net_pipe *pipes,
                             size_t np, const ng_net_compressor *comps, size_t nc,
-                            const ng_steady_params *params, int *iterations, double *residual,
-                            ng_error *err) {
+                            const ng_net_pump *pumps, size_t npu, const ng_steady_params *params,
+                            int *iterations, double *residual, ng_error *err) {
   const char *net_name = ng_infra_name(infra);
   size_t nu = 0;
   *iterations = 0;
@@ -268,7 +328,7 @@ int ng_network_steady_state(ng_infra infra, ng_net_node *nodes, size_t nn, const
       h[k] *= 1 - 1e-6 * (double)(col[k] + 1) / (double)(nu + 1);
   double eps = 1e-9 * (scale > 1 ? scale : 1);
   double mf = 0;
-  if (!balances(infra, nodes, nn, pipes, np, comps, nc, h, col, nu, eps, f, J, &mf)) {
+  if (!balances(infra, nodes, nn, pipes, np, comps, nc, pumps, npu, h, col, nu, eps, f, J, &mf)) {
     rc = ng_error_set(err, NG_EINVAL, infra == NG_INFRA_GAS ? "/gas" : "/water",
                       "the %s network's steady state could not be started: a law is undefined at "
                       "the initial heads",
@@ -304,7 +364,8 @@ int ng_network_steady_state(ng_infra infra, ng_net_node *nodes, size_t nn, const
       for (size_t k = 0; k < nn; k++)
         ht[k] = col[k] >= 0 ? h[k] + t * dx[col[k]] : h[k];
       double mft;
-      if (!balances(infra, nodes, nn, pipes, np, comps, nc, ht, col, nu, eps, ft, NULL, &mft))
+      if (!balances(infra, nodes, nn, pipes, np, comps, nc, pumps, npu, ht, col, nu, eps, ft, NULL,
+                    &mft))
         continue;
       double nt = unknown_norm(ft, col, nn);
       if (nt < norm || nt <= params->tolerance * (1 + mft))
@@ -319,7 +380,7 @@ int ng_network_steady_state(ng_infra infra, ng_net_node *nodes, size_t nn, const
       goto done;
     }
     memcpy(h, ht, nn * sizeof *h);
-    balances(infra, nodes, nn, pipes, np, comps, nc, h, col, nu, eps, f, J, &mf);
+    balances(infra, nodes, nn, pipes, np, comps, nc, pumps, npu, h, col, nu, eps, f, J, &mf);
     norm = unknown_norm(f, col, nn);
   }
   for (size_t k = 0; k < nn; k++)

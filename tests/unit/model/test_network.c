@@ -265,9 +265,9 @@ static void test_newton_recovers_known_steady_state(void **state) {
   double res;
   ng_error err;
   ng_error_init(&err);
-  assert_int_equal(
-      ng_network_steady_state(NG_INFRA_GAS, nodes, 5, pipes, 4, &comp, 1, &sp, &it, &res, &err),
-      NG_OK);
+  assert_int_equal(ng_network_steady_state(NG_INFRA_GAS, nodes, 5, pipes, 4, &comp, 1, NULL, 0, &sp,
+                                           &it, &res, &err),
+                   NG_OK);
   for (int i = 2; i < 5; i++) {
     assert_true(nodes[i].has_head);
     assert_true(fabs(nodes[i].head - heads[i]) <= 1e-9 * heads[i]);
@@ -297,9 +297,170 @@ static void test_newton_recovers_known_steady_state(void **state) {
   wn[2].demand = f1 - f2;
   ng_error_init(&err);
   assert_int_equal(
-      ng_network_steady_state(NG_INFRA_WATER, wn, 4, wp, 3, NULL, 0, &sp, &it, &res, &err), NG_OK);
+      ng_network_steady_state(NG_INFRA_WATER, wn, 4, wp, 3, NULL, 0, NULL, 0, &sp, &it, &res, &err),
+      NG_OK);
   assert_true(fabs(wn[1].head - 37.5) <= 1e-9 * 37.5);
   assert_true(fabs(wn[2].head - 33.25) <= 1e-9 * 33.25);
+}
+
+static double pump_fn(const double *par, double hf, double ht) {
+  return ng_pump_flow(par[0], par[1], par[2], hf, ht, NULL, NULL);
+}
+
+/* Q = ((s - (h_to - h_from)) / k)^(1/n) below the shutoff head, 0 beyond it. */
+static void test_pump_law_and_derivatives_match_closed_form(void **state) {
+  (void)state;
+  const double par[] = {50.0, 5.0, 2.0};
+  /* lifting 30 of 50: margin 20, Q = (20 / 5)^(1/2) = 2, dQ/dh_from = Q / (n margin) = 0.05 */
+  double df, dt;
+  double q = ng_pump_flow(50, 5, 2, 10, 40, &df, &dt);
+  assert_true(fabs(q - 2.0) <= 1e-15);
+  assert_true(fabs(df - 0.05) <= 1e-16 && dt == -df);
+  const double pts[][2] = {{10, 40}, {40, 10}, {0, 49}};
+  for (size_t i = 0; i < 3; i++) {
+    ng_pump_flow(par[0], par[1], par[2], pts[i][0], pts[i][1], &df, &dt);
+    check_fd(pump_fn, par, pts[i][0], pts[i][1], df, dt);
+  }
+  /* beyond the shutoff head: no flow, no slope; at it: an infinite slope for n > 1 */
+  assert_true(ng_pump_flow(50, 5, 2, 0, 60, &df, &dt) == 0 && df == 0 && dt == 0);
+  ng_pump_flow(50, 5, 2, 0, 50, &df, NULL);
+  assert_true(isinf(df));
+  ng_pump_flow(50, 5, 1, 0, 50, &df, NULL);
+  assert_true(df == 0.2);
+}
+
+/* Reservoir r (head 10) -> pump -> junction j -> pipe -> reservoir t (head 30), the pump fed by
+ * bus b (grid tie). At h_j = 40 the pump lifts 30: Q = 2; the demand is set so that h_j = 40 is
+ * the steady state, which the solve recovers, and the assembled rows are the hand derivatives. */
+static void test_pump_between_reservoirs_matches_hand_steady_state_and_matrices(void **state) {
+  (void)state;
+  ng_net_node wn[3];
+  memset(wn, 0, sizeof wn);
+  const char *ids[] = {"r", "j", "t"};
+  const ng_node_kind kinds[] = {NG_NODE_SOURCE, NG_NODE_JUNCTION, NG_NODE_SOURCE};
+  const double heads[] = {10, 40, 30};
+  for (int i = 0; i < 3; i++) {
+    fill_id(wn[i].id, ids[i]);
+    fill_id(wn[i].subsystem, "W");
+    wn[i].kind = kinds[i];
+    wn[i].has_head = i != 1;
+    wn[i].head = i == 1 ? 0 : heads[i];
+  }
+  const double e = NG_WATER_EXPONENT_DEFAULT;
+  ng_net_pipe pipe = {"j", "t", 0.3, e};
+  ng_net_pump pump;
+  memset(&pump, 0, sizeof pump);
+  fill_id(pump.id, "P1");
+  fill_id(pump.from, "r");
+  fill_id(pump.to, "j");
+  pump.shutoff_head = 50;
+  pump.coefficient = 5;
+  pump.exponent = 2;
+  double qp = 2.0, qpipe = 0.3 * pow(10.0, e);
+  wn[1].demand = qp - qpipe;
+  ng_steady_params sp;
+  ng_steady_params_init(&sp);
+  int it;
+  double res;
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_network_steady_state(NG_INFRA_WATER, wn, 3, &pipe, 1, NULL, 0, &pump, 1, &sp,
+                                           &it, &res, &err),
+                   NG_OK);
+  assert_true(fabs(wn[1].head - 40) <= 1e-9 * 40);
+  assert_true(it > 0 && res <= 1e-12 * (1 + qp));
+
+  /* assembled: states theta.b, head.j; the pump adds -dQ/dh_j = 0.05 / ... to row j */
+  ng_net_bus bus;
+  memset(&bus, 0, sizeof bus);
+  fill_id(bus.id, "b");
+  fill_id(bus.subsystem, "E");
+  ng_net_tie tie = {"b", 2};
+  pump.has_bus = true;
+  fill_id(pump.bus, "b");
+  pump.power_per_flow = 0.7;
+  ng_network net;
+  memset(&net, 0, sizeof net);
+  net.buses = &bus;
+  net.n_buses = 1;
+  net.ties = &tie;
+  net.n_ties = 1;
+  net.water_nodes = wn;
+  net.n_water_nodes = 3;
+  net.water_pipes = &pipe;
+  net.n_water_pipes = 1;
+  net.pumps = &pump;
+  net.n_pumps = 1;
+  ng_descriptor d;
+  ng_network_diag diag;
+  ng_error_init(&err);
+  assert_int_equal(ng_network_assemble(&net, &d, &diag, &err), NG_OK);
+  assert_int_equal(d.n, 2);
+  assert_string_equal(d.states[1].name, "head.j");
+  double dpump = qp / (2 * 20);              /* dQ/dh_from = -dQ/dh_j */
+  double dpipe = e * 0.3 * pow(10.0, e - 1); /* dQ_pipe/dh_j */
+  assert_true(fabs(d.A[1 * 2 + 1] - (-dpump - dpipe)) <= 1e-15);
+  assert_true(fabs(d.A[0 * 2 + 1] - 0.7 * dpump) <= 1e-15); /* load -ppf dQ on theta.b */
+  assert_true(d.A[0] == -2);
+  assert_true(fabs(diag.max_junction_imbalance) <= 1e-12);
+  ng_descriptor_free(&d);
+  ng_network_diag_free(&diag);
+
+  /* the operating point must leave the pump a margin below its shutoff head */
+  wn[1].head = 60;
+  ng_error_init(&err);
+  assert_int_equal(ng_network_assemble(&net, &d, NULL, &err), NG_EINVAL);
+  assert_string_equal(err.pointer, "/water/pumps/0");
+  wn[1].head = 40;
+  /* a load without a bus, and an unknown bus, are refused */
+  pump.has_bus = false;
+  ng_error_init(&err);
+  assert_int_equal(ng_network_validate(&net, &err), NG_EINVAL);
+  assert_string_equal(err.pointer, "/water/pumps/0/power_per_flow");
+  pump.has_bus = true;
+  fill_id(pump.bus, "nowhere");
+  ng_error_init(&err);
+  assert_int_equal(ng_network_validate(&net, &err), NG_ENOTFOUND);
+  assert_string_equal(err.pointer, "/water/pumps/0/bus");
+}
+
+/* A junction reached only through a pump still has a reference when the pump touches a
+ * reservoir; two junctions joined only by a pump, neither touching one, do not. */
+static void test_pump_joins_junction_groups(void **state) {
+  (void)state;
+  ng_net_node wn[3];
+  memset(wn, 0, sizeof wn);
+  const char *ids[] = {"j1", "j2", "r"};
+  for (int i = 0; i < 3; i++) {
+    fill_id(wn[i].id, ids[i]);
+    fill_id(wn[i].subsystem, "W");
+    wn[i].kind = i == 2 ? NG_NODE_SOURCE : NG_NODE_JUNCTION;
+    wn[i].has_head = true;
+    wn[i].head = 10 + i;
+  }
+  ng_net_pump pump;
+  memset(&pump, 0, sizeof pump);
+  fill_id(pump.id, "P");
+  fill_id(pump.from, "j1");
+  fill_id(pump.to, "j2");
+  pump.shutoff_head = 5;
+  pump.coefficient = 1;
+  pump.exponent = 2;
+  ng_network net;
+  memset(&net, 0, sizeof net);
+  net.water_nodes = wn;
+  net.n_water_nodes = 3;
+  net.pumps = &pump;
+  net.n_pumps = 1;
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_network_validate(&net, &err), NG_ESINGULAR);
+  assert_string_equal(err.pointer, "/water/nodes/0");
+  ng_net_pipe pipe = {"j2", "r", 1, 1};
+  net.water_pipes = &pipe;
+  net.n_water_pipes = 1;
+  ng_error_init(&err);
+  assert_int_equal(ng_network_validate(&net, &err), NG_OK);
 }
 
 /* Decodes the embedded city through the API decoder. */
@@ -497,6 +658,9 @@ int main(void) {
       cmocka_unit_test(test_two_bus_power_network_matches_hand_matrices),
       cmocka_unit_test(test_three_node_gas_network_matches_hand_matrices),
       cmocka_unit_test(test_newton_recovers_known_steady_state),
+      cmocka_unit_test(test_pump_law_and_derivatives_match_closed_form),
+      cmocka_unit_test(test_pump_between_reservoirs_matches_hand_steady_state_and_matrices),
+      cmocka_unit_test(test_pump_joins_junction_groups),
       cmocka_unit_test(test_city_has_12_attackable_states_6_subsystems_and_is_stable),
       cmocka_unit_test(test_simulate_matches_response_sample_on_city),
       cmocka_unit_test(test_simulate_scalar_tank_matches_closed_form),
