@@ -239,8 +239,43 @@ static bool dec_gas(ng_problem *p, json_t *gas, const char *ptr, ng_network *net
   return ok;
 }
 
+/* water.pumps[]: id, from, to, the gain law, and an optional bus with its power_per_flow. */
+static bool dec_pumps(ng_problem *p, json_t *water, const char *ptr, ng_network *net) {
+  static const char *const uk[] = {
+      "id", "from", "to", "shutoff_head", "coefficient", "exponent", "bus", "power_per_flow", NULL};
+  char ap[NG_POINTER_MAX], ip[NG_POINTER_MAX + 32];
+  json_t *arr, *it;
+  size_t i;
+  bool ok = true;
+  if (!dec_list(p, water, ptr, "pumps", false, sizeof *net->pumps, (void **)&net->pumps,
+                &net->n_pumps, &arr, ap, sizeof ap))
+    return false;
+  json_array_foreach(arr, i, it) {
+    ng_net_pump *u = &net->pumps[i];
+    ng_ptr_index(ip, sizeof ip, ap, i);
+    if (!ng_dec_object(p, it, ip, uk)) {
+      ok = false;
+      continue;
+    }
+    ok = dec_id(p, it, ip, "id", u->id) && ok;
+    ok = dec_id(p, it, ip, "from", u->from) && ok;
+    ok = dec_id(p, it, ip, "to", u->to) && ok;
+    ok = ng_dec_number(p, it, ip, "shutoff_head", true, -DBL_MAX, DBL_MAX, 0, &u->shutoff_head) &&
+         ok;
+    ok = ng_dec_number(p, it, ip, "coefficient", true, -DBL_MAX, DBL_MAX, 0, &u->coefficient) && ok;
+    ok = ng_dec_number(p, it, ip, "exponent", true, -DBL_MAX, DBL_MAX, 0, &u->exponent) && ok;
+    u->has_bus = json_object_get(it, "bus") != NULL;
+    if (u->has_bus)
+      ok = dec_id(p, it, ip, "bus", u->bus) && ok;
+    ok = ng_dec_number(p, it, ip, "power_per_flow", false, -DBL_MAX, DBL_MAX, 0,
+                       &u->power_per_flow) &&
+         ok;
+  }
+  return ok;
+}
+
 static bool dec_water(ng_problem *p, json_t *water, const char *ptr, ng_network *net) {
-  static const char *const allowed[] = {"nodes", "pipes", "treatment_plants", NULL};
+  static const char *const allowed[] = {"nodes", "pipes", "treatment_plants", "pumps", NULL};
   if (!ng_dec_object(p, water, ptr, allowed))
     return false;
   if (!dec_nodes(p, water, ptr, false, &net->water_nodes, &net->n_water_nodes) ||
@@ -264,10 +299,10 @@ static bool dec_water(ng_problem *p, json_t *water, const char *ptr, ng_network 
                        &t->power_per_flow) &&
          ok;
   }
-  return ok;
+  return dec_pumps(p, water, ptr, net) && ok;
 }
 
-static void network_release(ng_network *net) {
+void ng_api_network_free(ng_network *net) {
   free(net->buses);
   free(net->generators);
   free(net->lines);
@@ -278,6 +313,7 @@ static void network_release(ng_network *net) {
   free(net->water_nodes);
   free(net->water_pipes);
   free(net->plants);
+  free(net->pumps);
   memset(net, 0, sizeof *net);
 }
 
@@ -311,18 +347,10 @@ static json_t *encode_diag(const ng_network_diag *diag) {
                    diag->newton_residual);
 }
 
-bool ng_api_decode_components(ng_problem *p, json_t *components, const char *ptr,
-                              ng_descriptor *out, json_t **diagnostics, double *nominal_cost) {
+bool ng_api_decode_network_components(ng_problem *p, json_t *components, const char *ptr,
+                                      ng_network *net) {
   static const char *const allowed[] = {"power", "gas", "water", "nominal_cost", NULL};
-  ng_network net;
-  memset(&net, 0, sizeof net);
-  ng_network_diag diag;
-  memset(&diag, 0, sizeof diag);
-  memset(out, 0, sizeof *out);
-  if (diagnostics)
-    *diagnostics = NULL;
-  if (nominal_cost)
-    *nominal_cost = 0;
+  memset(net, 0, sizeof *net);
   if (!ng_dec_object(p, components, ptr, allowed))
     return false;
   char sp[NG_POINTER_MAX + 32];
@@ -333,23 +361,38 @@ bool ng_api_decode_components(ng_problem *p, json_t *components, const char *ptr
     ng_problem_add(p, 400, sp, "missing required member \"power\"");
     ok = false;
   } else {
-    ok = dec_power(p, power, sp, &net) && ok;
+    ok = dec_power(p, power, sp, net) && ok;
   }
   json_t *gas = json_object_get(components, "gas");
   if (gas) {
     ng_ptr_key(sp, sizeof sp, ptr, "gas");
-    ok = dec_gas(p, gas, sp, &net) && ok;
+    ok = dec_gas(p, gas, sp, net) && ok;
   }
   json_t *water = json_object_get(components, "water");
   if (water) {
     ng_ptr_key(sp, sizeof sp, ptr, "water");
-    ok = dec_water(p, water, sp, &net) && ok;
+    ok = dec_water(p, water, sp, net) && ok;
   }
   ok = ng_dec_number(p, components, ptr, "nominal_cost", false, DBL_MIN, DBL_MAX, 0,
-                     &net.nominal_cost) &&
+                     &net->nominal_cost) &&
        ok;
   if (!ok)
-    goto fail;
+    ng_api_network_free(net);
+  return ok;
+}
+
+bool ng_api_decode_components(ng_problem *p, json_t *components, const char *ptr,
+                              ng_descriptor *out, json_t **diagnostics, double *nominal_cost) {
+  ng_network net;
+  ng_network_diag diag;
+  memset(&diag, 0, sizeof diag);
+  memset(out, 0, sizeof *out);
+  if (diagnostics)
+    *diagnostics = NULL;
+  if (nominal_cost)
+    *nominal_cost = 0;
+  if (!ng_api_decode_network_components(p, components, ptr, &net))
+    return false;
   size_t states = 2 * net.n_generators + net.n_buses + net.n_gas_nodes + net.n_water_nodes;
   if (states > NG_API_MAX_STATES) {
     ng_problem_add(p, 422, ptr, "the network would have up to %zu states; at most %d are accepted",
@@ -371,12 +414,171 @@ bool ng_api_decode_components(ng_problem *p, json_t *components, const char *ptr
   }
   if (nominal_cost)
     *nominal_cost = net.nominal_cost;
-  network_release(&net);
+  ng_api_network_free(&net);
   ng_network_diag_free(&diag);
   return true;
 fail:
-  network_release(&net);
+  ng_api_network_free(&net);
   ng_network_diag_free(&diag);
   ng_descriptor_free(out);
   return false;
+}
+
+/* ---- encoding: the exact inverse of the decoder ------------------------------------------ */
+
+/* The helpers steal what they are given: jansson releases a value it could not store. */
+
+/* Sets obj[key] to the new value v; false when v is NULL or out of memory. */
+static bool put(json_t *obj, const char *key, json_t *v) {
+  return v && json_object_set_new(obj, key, v) == 0;
+}
+
+/* Sets obj[key] to the real v; false when out of memory or v is not finite. */
+static bool put_real(json_t *obj, const char *key, double v) {
+  return put(obj, key, json_real(v));
+}
+
+/* Appends the new value item to list; false when item is NULL or out of memory. */
+static bool append(json_t *list, json_t *item) {
+  return item && json_array_append_new(list, item) == 0;
+}
+
+/* A new array stored at obj[key] (borrowed from obj), or NULL. */
+static json_t *put_list(json_t *obj, const char *key) {
+  json_t *a = json_array();
+  return put(obj, key, a) ? a : NULL;
+}
+
+static json_t *enc_generator(const ng_net_generator *g) {
+  json_t *o = json_pack("{s:s, s:s, s:f, s:f, s:f, s:f, s:f}", "id", g->id, "bus", g->bus,
+                        "inertia", g->inertia, "damping", g->damping, "reactance", g->reactance,
+                        "cost_angle", g->cost_angle, "cost_speed", g->cost_speed);
+  bool ok = o != NULL;
+  if (ok && g->has_gas)
+    ok = put(o, "gas",
+             json_pack("{s:s, s:f, s:f}", "node", g->gas_node, "intake", g->gas_intake, "heat_rate",
+                       g->gas_heat_rate));
+  if (ok && g->has_water)
+    ok = put(o, "water",
+             json_pack("{s:s, s:f, s:f}", "node", g->water_node, "intake", g->water_intake,
+                       "power_per_flow", g->water_power_per_flow));
+  if (!ok) {
+    json_decref(o);
+    return NULL;
+  }
+  return o;
+}
+
+static bool enc_power(json_t *power, const ng_network *net) {
+  json_t *buses = put_list(power, "buses"), *gens = put_list(power, "generators");
+  bool ok = buses && gens;
+  for (size_t i = 0; ok && i < net->n_buses; i++)
+    ok = append(buses, json_pack("{s:s, s:s}", "id", net->buses[i].id, "subsystem",
+                                 net->buses[i].subsystem));
+  for (size_t i = 0; ok && i < net->n_generators; i++)
+    ok = append(gens, enc_generator(&net->generators[i]));
+  json_t *lines = ok && net->n_lines ? put_list(power, "lines") : NULL;
+  ok = ok && (net->n_lines == 0 || lines);
+  for (size_t i = 0; ok && i < net->n_lines; i++)
+    ok = append(lines, json_pack("{s:s, s:s, s:f}", "from", net->lines[i].from, "to",
+                                 net->lines[i].to, "susceptance", net->lines[i].susceptance));
+  json_t *ties = ok && net->n_ties ? put_list(power, "grid_ties") : NULL;
+  ok = ok && (net->n_ties == 0 || ties);
+  for (size_t i = 0; ok && i < net->n_ties; i++)
+    ok = append(ties, json_pack("{s:s, s:f}", "bus", net->ties[i].bus, "susceptance",
+                                net->ties[i].susceptance));
+  return ok;
+}
+
+static json_t *enc_node(ng_infra infra, const ng_net_node *v) {
+  json_t *o = json_pack("{s:s, s:s, s:s, s:f}", "id", v->id, "kind", kind_name(infra, v->kind),
+                        "subsystem", v->subsystem, "demand", v->demand);
+  bool ok = o != NULL;
+  if (ok && v->has_head)
+    ok = put_real(o, "head", v->head);
+  if (ok && v->has_capacity)
+    ok = put_real(o, "capacity", v->capacity);
+  if (!ok) {
+    json_decref(o);
+    return NULL;
+  }
+  return o;
+}
+
+/* nodes (always) and pipes (when there are some) of one network into obj. */
+static bool enc_nodes_pipes(json_t *obj, ng_infra infra, const ng_net_node *nodes, size_t nn,
+                            const ng_net_pipe *pipes, size_t np) {
+  json_t *list = put_list(obj, "nodes");
+  bool ok = list != NULL;
+  for (size_t i = 0; ok && i < nn; i++)
+    ok = append(list, enc_node(infra, &nodes[i]));
+  list = ok && np ? put_list(obj, "pipes") : NULL;
+  ok = ok && (np == 0 || list);
+  for (size_t i = 0; ok && i < np; i++) {
+    const ng_net_pipe *e = &pipes[i];
+    ok = append(list, infra == NG_INFRA_GAS
+                          ? json_pack("{s:s, s:s, s:f}", "from", e->from, "to", e->to,
+                                      "coefficient", e->coefficient)
+                          : json_pack("{s:s, s:s, s:f, s:f}", "from", e->from, "to", e->to,
+                                      "coefficient", e->coefficient, "exponent", e->exponent));
+  }
+  return ok;
+}
+
+static bool enc_gas(json_t *gas, const ng_network *net) {
+  bool ok = enc_nodes_pipes(gas, NG_INFRA_GAS, net->gas_nodes, net->n_gas_nodes, net->gas_pipes,
+                            net->n_gas_pipes);
+  json_t *list = ok && net->n_compressors ? put_list(gas, "compressors") : NULL;
+  ok = ok && (net->n_compressors == 0 || list);
+  for (size_t i = 0; ok && i < net->n_compressors; i++) {
+    const ng_net_compressor *c = &net->compressors[i];
+    json_t *o =
+        json_pack("{s:s, s:s, s:f, s:f, s:f, s:f, s:s}", "from", c->from, "to", c->to, "power",
+                  c->power, "k1", c->k1, "k2", c->k2, "alpha", c->alpha, "bus", c->bus);
+    ok = append(list, o) &&
+         (!c->has_power_per_flow || put_real(o, "power_per_flow", c->power_per_flow));
+  }
+  return ok;
+}
+
+static bool enc_water(json_t *water, const ng_network *net) {
+  bool ok = enc_nodes_pipes(water, NG_INFRA_WATER, net->water_nodes, net->n_water_nodes,
+                            net->water_pipes, net->n_water_pipes);
+  json_t *list = ok && net->n_plants ? put_list(water, "treatment_plants") : NULL;
+  ok = ok && (net->n_plants == 0 || list);
+  for (size_t i = 0; ok && i < net->n_plants; i++) {
+    const ng_net_plant *t = &net->plants[i];
+    ok = append(list, json_pack("{s:s, s:s, s:f, s:s, s:f}", "id", t->id, "node", t->node, "intake",
+                                t->intake, "bus", t->bus, "power_per_flow", t->power_per_flow));
+  }
+  list = ok && net->n_pumps ? put_list(water, "pumps") : NULL;
+  ok = ok && (net->n_pumps == 0 || list);
+  for (size_t i = 0; ok && i < net->n_pumps; i++) {
+    const ng_net_pump *u = &net->pumps[i];
+    json_t *o = json_pack("{s:s, s:s, s:s, s:f, s:f, s:f}", "id", u->id, "from", u->from, "to",
+                          u->to, "shutoff_head", u->shutoff_head, "coefficient", u->coefficient,
+                          "exponent", u->exponent);
+    ok = append(list, o);
+    if (ok && u->has_bus)
+      ok = put(o, "bus", json_string(u->bus));
+    if (ok && (u->has_bus || u->power_per_flow != 0))
+      ok = put_real(o, "power_per_flow", u->power_per_flow);
+  }
+  return ok;
+}
+
+json_t *ng_api_encode_components(const ng_network *net) {
+  json_t *o = json_object(), *part;
+  bool ok = o && (part = json_object()) != NULL && put(o, "power", part) && enc_power(part, net);
+  if (ok && (net->n_gas_nodes || net->n_gas_pipes || net->n_compressors))
+    ok = (part = json_object()) != NULL && put(o, "gas", part) && enc_gas(part, net);
+  if (ok && (net->n_water_nodes || net->n_water_pipes || net->n_plants || net->n_pumps))
+    ok = (part = json_object()) != NULL && put(o, "water", part) && enc_water(part, net);
+  if (ok && net->nominal_cost != 0)
+    ok = put_real(o, "nominal_cost", net->nominal_cost);
+  if (!ok) {
+    json_decref(o);
+    return NULL;
+  }
+  return o;
 }

@@ -426,9 +426,9 @@ components:
         `omega.<generator>`, `theta.<bus>`, `head.<gas or water node>`. Differential states:
         generator angles and speeds, gas storage and water tank heads; algebraic: bus angles and
         junction heads. Junction heads may be omitted: the steady state is then solved by damped
-        Newton on the nonlinear flow laws. Flows on pipes and compressors are positive from `from`
-        to `to`. A generator's internal node joins its bus with susceptance 1/reactance; a grid
-        tie adds its susceptance to its bus's diagonal.
+        Newton on the nonlinear flow laws. Flows on pipes, compressors and pumps are positive
+        from `from` to `to`. A generator's internal node joins its bus with susceptance
+        1/reactance; a grid tie adds its susceptance to its bus's diagonal.
       required: [power]
       additionalProperties: false
       properties:
@@ -585,6 +585,25 @@ components:
                   intake: { type: number }
                   bus: { type: string }
                   power_per_flow: { type: number }
+            pumps:
+              type: array
+              items:
+                type: object
+                description: |
+                  Head gain h_to - h_from = shutoff_head - coefficient * Q^exponent for the flow
+                  Q >= 0 from `from` (suction) to `to` (discharge); no flow beyond the shutoff
+                  head. With a bus, an electric load power_per_flow * dQ there.
+                required: [id, from, to, shutoff_head, coefficient, exponent]
+                additionalProperties: false
+                properties:
+                  id: { type: string }
+                  from: { type: string }
+                  to: { type: string }
+                  shutoff_head: { type: number, exclusiveMinimum: 0, description: 'm' }
+                  coefficient: { type: number, exclusiveMinimum: 0, description: 'm / (m^3/s)^exponent' }
+                  exponent: { type: number, exclusiveMinimum: 0 }
+                  bus: { type: string }
+                  power_per_flow: { type: number, minimum: 0, default: 0, description: 'p.u. / (m^3/s); only with a bus.' }
         nominal_cost:
           type: number
           exclusiveMinimum: 0

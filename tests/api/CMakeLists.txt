@@ -3,6 +3,8 @@
 ng_add_unit_test(test_problem test_problem.c LIBS ng_api)
 ng_add_unit_test(test_nfg test_nfg.c LIBS ng_api)
 ng_add_unit_test(test_wire test_wire.c LIBS ng_api)
+# The components decoder and its inverse, the encoder (round trips, an imported EPANET network).
+ng_add_unit_test(test_components test_components.c LIBS ng_api)
 # The JSON merge patch (RFC 7396) with which a case patches its base's request.
 ng_add_unit_test(test_merge_patch test_merge_patch.c merge_patch.c LIBS PkgConfig::JANSSON)
 target_compile_definitions(test_merge_patch
