@@ -1906,3 +1906,94 @@ bool ng_epanet_find_link(const ng_epanet_network *net, const char *id, ng_epanet
     return false;
   return true;
 }
+
+/* ---------------------------------------------------------------------------------------------
+ * Controls */
+
+/* A token as a NUL-terminated id; false when it is longer than an id can be. */
+static bool token_id(token t, char out[ID_SIZE]) {
+  if (t.len > NG_EPANET_ID_MAX)
+    return false;
+  memcpy(out, t.s, t.len);
+  out[t.len] = '\0';
+  return true;
+}
+
+int ng_epanet_parse_control(const ng_epanet_network *net, const ng_epanet_control *c,
+                            ng_epanet_control_action *out, ng_error *err) {
+  memset(out, 0, sizeof *out);
+  const char *text = c->text ? c->text : "";
+  tokens tk;
+  tokenize(text, text + strlen(text), &tk);
+  long line = c->line;
+  if (tk.n < 6)
+    return ng_error_set_line(err, NG_EINVAL, "", line,
+                             "[CONTROLS]: a control needs LINK id setting IF|AT ... (%zu items)",
+                             tk.n);
+  char id[ID_SIZE];
+  if (!token_id(tk.t[1], id) || !ng_epanet_find_link(net, id, &out->link_kind, &out->link))
+    return ng_error_set_line(err, NG_EINVAL, "", line, "[CONTROLS]: unknown link '%s'",
+                             show(tk.t[1]).s);
+  bool pump = out->link_kind == NG_EPANET_PUMP, pipe = out->link_kind == NG_EPANET_PIPE;
+  bool gpv = out->link_kind == NG_EPANET_VALVE && net->valves[out->link].type == NG_EPANET_GPV;
+  if (pipe && net->pipes[out->link].status == NG_EPANET_CV)
+    return ng_error_set_line(err, NG_EINVAL, "", line,
+                             "[CONTROLS]: pipe '%s' has a check valve, which no control may set",
+                             show(tk.t[1]).s);
+  token set = tk.t[2];
+  if (kw(set, "OPEN") || kw(set, "CLOSED")) {
+    bool open = kw(set, "OPEN");
+    out->status = open ? NG_EPANET_OPEN : NG_EPANET_CLOSED;
+    out->has_setting = pump;
+    out->setting = pump && open ? 1.0 : 0.0;
+  } else {
+    double v;
+    if (gpv || !ng_io_parse_double(set.s, set.len, &v))
+      return ng_error_set_line(err, NG_EINVAL, "", line,
+                               "[CONTROLS]: setting '%s' is not OPEN, CLOSED or %s", show(set).s,
+                               gpv ? "(for a GPV) anything else" : "a number");
+    if ((pump || pipe) && v < 0.0)
+      return ng_error_set_line(err, NG_EINVAL, "", line, "[CONTROLS]: setting %g is negative", v);
+    out->has_setting = !pipe;
+    out->setting = v;
+    out->status =
+        (pump || pipe) ? (v == 0.0 ? NG_EPANET_CLOSED : NG_EPANET_OPEN) : NG_EPANET_ACTIVE;
+  }
+  if (kw(tk.t[4], "TIME") || kw(tk.t[4], "CLOCKTIME")) {
+    out->kind = kw(tk.t[4], "TIME") ? NG_EPANET_CONTROL_TIMER : NG_EPANET_CONTROL_TIME_OF_DAY;
+    token none = {tk.t[5].s, 0};
+    double h = 0.0;
+    if (tk.n == 6)
+      h = hours(tk.t[5], none);
+    else if (tk.n == 7)
+      h = hours(tk.t[5], tk.t[6]);
+    /* EPANET's bound on times (twice the seconds fit a long) */
+    if (!(h >= 0.0 && h < (double)LONG_MAX / 7200.0))
+      return ng_error_set_line(err, NG_EINVAL, "", line, "[CONTROLS]: '%s' is no time",
+                               show(tk.t[5]).s);
+    out->time_s = (long)(3600.0 * h);
+    if (out->kind == NG_EPANET_CONTROL_TIME_OF_DAY)
+      out->time_s %= 86400;
+    return NG_OK;
+  }
+  if (tk.n < 8)
+    return ng_error_set_line(err, NG_EINVAL, "", line,
+                             "[CONTROLS]: a level control needs IF NODE id BELOW|ABOVE level");
+  if (!token_id(tk.t[5], id) || !ng_epanet_find_node(net, id, &out->node))
+    return ng_error_set_line(err, NG_EINVAL, "", line, "[CONTROLS]: unknown node '%s'",
+                             show(tk.t[5]).s);
+  if (kw(tk.t[6], "BELOW"))
+    out->kind = NG_EPANET_CONTROL_LOW_LEVEL;
+  else if (kw(tk.t[6], "ABOVE"))
+    out->kind = NG_EPANET_CONTROL_HIGH_LEVEL;
+  else
+    return ng_error_set_line(err, NG_EINVAL, "", line,
+                             "[CONTROLS]: condition '%s' is neither BELOW nor ABOVE",
+                             show(tk.t[6]).s);
+  if (!ng_io_parse_double(tk.t[7].s, tk.t[7].len, &out->level))
+    return ng_error_set_line(err, NG_EINVAL, "", line, "[CONTROLS]: level '%s' is no number",
+                             show(tk.t[7]).s);
+  if (out->node.kind != NG_EPANET_JUNCTION)
+    out->level_m = net->si ? out->level : out->level * NG_EPANET_M_PER_FT;
+  return NG_OK;
+}

@@ -207,7 +207,8 @@ typedef struct ng_epanet_curve {
   long line;
 } ng_epanet_curve;
 
-/* A [CONTROLS] line, kept for a later stage: its text without comment and outer blanks. */
+/* A [CONTROLS] line, kept for a later stage (ng_epanet_parse_control): its text without comment
+ * and outer blanks. */
 typedef struct ng_epanet_control {
   char *text; /* owned */
   long line;
@@ -310,6 +311,41 @@ size_t ng_epanet_pattern_period(const ng_epanet_network *net, long t_s, size_t n
  * Net1 and Net3). Returns NG_OK; NG_EINVAL when net is NULL. */
 int ng_epanet_state_at_zero(const ng_epanet_network *net, double *demand_m3s,
                             double *reservoir_head_m, ng_error *err);
+
+/* A simple control as EPANET's controldata() reads it:
+ *   LINK id setting IF NODE id BELOW|ABOVE level
+ *   LINK id setting AT TIME time [unit]          (hours, h:m[:s], or with SEC/MIN/HOU/DAY)
+ *   LINK id setting AT CLOCKTIME time [AM|PM]
+ * setting is OPEN, CLOSED or a number (a pump's speed, a pipe's status by its sign, a valve's
+ * setting in the file's units). */
+typedef enum ng_epanet_control_kind {
+  NG_EPANET_CONTROL_LOW_LEVEL = 0, /* IF NODE n BELOW level */
+  NG_EPANET_CONTROL_HIGH_LEVEL,    /* IF NODE n ABOVE level */
+  NG_EPANET_CONTROL_TIMER,         /* AT TIME: time_s after the start of the simulation */
+  NG_EPANET_CONTROL_TIME_OF_DAY    /* AT CLOCKTIME: time_s after midnight */
+} ng_epanet_control_kind;
+
+typedef struct ng_epanet_control_action {
+  ng_epanet_control_kind kind;
+  ng_epanet_link_kind link_kind;
+  size_t link;             /* index in that kind's array */
+  ng_epanet_status status; /* OPEN or CLOSED; ACTIVE for a valve given a number (not a GPV) */
+  bool has_setting;        /* pumps always (1 for OPEN, 0 for CLOSED); valves given a number */
+  double setting;          /* pump speed, or the valve setting as in the file */
+  ng_epanet_node_ref node; /* level controls */
+  double level;            /* as in the file: a tank's level above its bottom, a pressure */
+  double level_m;          /* a tank's or reservoir's level in m (junctions: 0) */
+  long time_s;             /* timer and time-of-day controls, EPANET's truncation to seconds */
+} ng_epanet_control_action;
+
+/* Parses control c of net into *out as EPANET does (keywords by their prefix, ids exact; a
+ * timer or time-of-day line of eight or more items keeps time 0, as EPANET's controldata leaves
+ * it). Errors (NG_EINVAL with ng_error_set_line at c->line, pointer ""), each one EPANET refuses
+ * too: fewer than six items, an unknown link or node, a check-valve pipe, a setting that is no
+ * number or is negative for a pump or pipe, a number for a GPV, a condition that is neither
+ * BELOW nor ABOVE, a level that is no number, a time that is none. */
+int ng_epanet_parse_control(const ng_epanet_network *net, const ng_epanet_control *c,
+                            ng_epanet_control_action *out, ng_error *err);
 
 /* Finds a node or a link by id (linear search); false when there is none. */
 bool ng_epanet_find_node(const ng_epanet_network *net, const char *id, ng_epanet_node_ref *out);

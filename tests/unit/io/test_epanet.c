@@ -866,6 +866,80 @@ static void test_epanet_many_ids_read_in_near_linear_time(void **state) {
   free(text);
 }
 
+/* Net3's controls parsed as EPANET's controldata() parses them (values read off the file), and
+ * the controls EPANET refuses. */
+static void test_epanet_parses_net3_controls_and_refuses_bad_ones(void **state) {
+  (void)state;
+  ng_epanet_network net;
+  read_file("Net3.inp", &net);
+  assert_int_equal(net.n_controls, 6);
+  ng_epanet_control_action a;
+  ng_error err;
+  ng_error_init(&err);
+  /* Link 10 OPEN AT TIME 1: pump 10 (the first pump), speed 1, at 1 h */
+  assert_int_equal(ng_epanet_parse_control(&net, &net.controls[0], &a, &err), NG_OK);
+  assert_int_equal(a.kind, NG_EPANET_CONTROL_TIMER);
+  assert_int_equal(a.link_kind, NG_EPANET_PUMP);
+  assert_string_equal(net.pumps[a.link].id, "10");
+  assert_int_equal(a.status, NG_EPANET_OPEN);
+  assert_true(a.has_setting && a.setting == 1.0);
+  assert_int_equal(a.time_s, 3600);
+  /* Link 10 CLOSED AT TIME 15 */
+  assert_int_equal(ng_epanet_parse_control(&net, &net.controls[1], &a, &err), NG_OK);
+  assert_true(a.status == NG_EPANET_CLOSED && a.setting == 0.0 && a.time_s == 54000);
+  /* Link 335 OPEN IF Node 1 BELOW 17.1: tank 1, 17.1 ft */
+  assert_int_equal(ng_epanet_parse_control(&net, &net.controls[2], &a, &err), NG_OK);
+  assert_int_equal(a.kind, NG_EPANET_CONTROL_LOW_LEVEL);
+  assert_string_equal(net.pumps[a.link].id, "335");
+  assert_int_equal(a.node.kind, NG_EPANET_TANK);
+  assert_string_equal(net.tanks[a.node.index].id, "1");
+  assert_true(a.level == 17.1);
+  assert_close(a.level_m, 17.1 * 0.3048);
+  /* Link 330 OPEN IF Node 1 ABOVE 19.1: a pipe, whose setting is its status only */
+  assert_int_equal(ng_epanet_parse_control(&net, &net.controls[5], &a, &err), NG_OK);
+  assert_int_equal(a.kind, NG_EPANET_CONTROL_HIGH_LEVEL);
+  assert_int_equal(a.link_kind, NG_EPANET_PIPE);
+  assert_true(a.status == NG_EPANET_OPEN && !a.has_setting);
+
+  /* a speed at a clock time: 1:30 PM is 13.5 h after midnight */
+  ng_epanet_control c = {"LINK 335 0.8 AT CLOCKTIME 1:30 PM", 7};
+  assert_int_equal(ng_epanet_parse_control(&net, &c, &a, &err), NG_OK);
+  assert_int_equal(a.kind, NG_EPANET_CONTROL_TIME_OF_DAY);
+  assert_true(a.status == NG_EPANET_OPEN && a.setting == 0.8 && a.time_s == 48600);
+  c.text = "LINK 335 0 AT TIME 90 MIN";
+  assert_int_equal(ng_epanet_parse_control(&net, &c, &a, &err), NG_OK);
+  assert_true(a.status == NG_EPANET_CLOSED && a.time_s == 5400);
+
+  const char *bad[][2] = {{"LINK 335 OPEN AT TIME", "needs"},
+                          {"LINK 999 OPEN AT TIME 1", "unknown link '999'"},
+                          {"LINK 335 FAST AT TIME 1", "setting 'FAST'"},
+                          {"LINK 335 -1 AT TIME 1", "negative"},
+                          {"LINK 335 OPEN IF NODE 1 EQUALS 3", "neither BELOW nor ABOVE"},
+                          {"LINK 335 OPEN IF NODE nowhere BELOW 3", "unknown node 'nowhere'"},
+                          {"LINK 335 OPEN IF NODE 1 BELOW x", "level 'x'"},
+                          {"LINK 335 OPEN AT TIME 1:xx", "no time"},
+                          {"LINK 335 OPEN IF NODE 1", "needs IF NODE"}};
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    c.text = (char *)bad[i][0];
+    ng_error_init(&err);
+    assert_int_equal(ng_epanet_parse_control(&net, &c, &a, &err), NG_EINVAL);
+    assert_int_equal(err.line, 7);
+    if (!strstr(err.message, bad[i][1]))
+      fail_msg("'%s': message '%s' lacks '%s'", bad[i][0], err.message, bad[i][1]);
+  }
+  ng_epanet_free(&net);
+
+  /* a check valve takes no control (EPANET's error 207) */
+  read_ok("[JUNCTIONS]\nJ 0 1\n[RESERVOIRS]\nR 10\n[PIPES]\nP R J 100 12 100 0 CV\n"
+          "[CONTROLS]\nLINK P CLOSED AT TIME 0\n",
+          &net);
+  ng_error_init(&err);
+  assert_int_equal(ng_epanet_parse_control(&net, &net.controls[0], &a, &err), NG_EINVAL);
+  assert_non_null(strstr(err.message, "check valve"));
+  assert_int_equal(err.line, 8);
+  ng_epanet_free(&net);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_epanet_reads_net1_counts_and_values),
@@ -885,6 +959,7 @@ int main(void) {
       cmocka_unit_test(test_epanet_hostile_inputs_fail_at_their_line),
       cmocka_unit_test(test_epanet_a_million_tokens_on_one_line_fail_fast),
       cmocka_unit_test(test_epanet_many_ids_read_in_near_linear_time),
+      cmocka_unit_test(test_epanet_parses_net3_controls_and_refuses_bad_ones),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
