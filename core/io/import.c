@@ -40,6 +40,7 @@ void ng_import_free(ng_import *im) {
   free(net->water_nodes);
   free(net->water_pipes);
   free(net->plants);
+  free(net->pumps);
   free(im->derived);
   free(im->sources);
   free(im->warnings);
@@ -170,3 +171,4 @@ NG_IMPORT_ADDER(ng_net_node, ng_import_add_water_node, water_nodes, n_water_node
 NG_IMPORT_ADDER(ng_net_pipe, ng_import_add_water_pipe, water_pipes, n_water_pipes, cap_water_pipes,
                 "water pipes")
 NG_IMPORT_ADDER(ng_net_plant, ng_import_add_plant, plants, n_plants, cap_plants, "treatment plants")
+NG_IMPORT_ADDER(ng_net_pump, ng_import_add_pump, pumps, n_pumps, cap_pumps, "pumps")

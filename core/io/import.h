@@ -90,7 +90,7 @@ typedef struct ng_import_node_value {
 typedef struct ng_import {
   ng_network net;
   size_t cap_buses, cap_generators, cap_lines, cap_gas_nodes, cap_gas_pipes, cap_compressors,
-      cap_water_nodes, cap_water_pipes, cap_plants;
+      cap_water_nodes, cap_water_pipes, cap_plants, cap_pumps;
   ng_import_derived *derived;
   size_t n_derived, cap_derived;
   ng_import_source *sources;
@@ -150,5 +150,6 @@ ng_net_compressor *ng_import_add_compressor(ng_import *im, ng_error *err, size_t
 ng_net_node *ng_import_add_water_node(ng_import *im, ng_error *err, size_t *index);
 ng_net_pipe *ng_import_add_water_pipe(ng_import *im, ng_error *err, size_t *index);
 ng_net_plant *ng_import_add_plant(ng_import *im, ng_error *err, size_t *index);
+ng_net_pump *ng_import_add_pump(ng_import *im, ng_error *err, size_t *index);
 
 #endif

@@ -13,6 +13,9 @@ endforeach()
 # EPANET: the reader against Net1/Net3 and EPANET's own hydraulics at time 0 (tests/data).
 ng_add_unit_test(test_epanet test_epanet.c LIBS ng_io PkgConfig::JANSSON)
 target_compile_definitions(test_epanet PRIVATE NG_WATER_DATA="${PROJECT_SOURCE_DIR}/tests/data/networks/water")
+# The EPANET translator: hand computations and EPANET's own hydraulics at time 0 (the fixtures).
+ng_add_unit_test(test_water test_water.c datafile.c LIBS ng_io PkgConfig::JANSSON)
+target_compile_definitions(test_water PRIVATE NG_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/networks")
 # The committed fixtures still match the EPANET toolkit (epanet-js from the lock; skipped
 # without npm).
 add_test(NAME io_epanet_reference_fixtures

@@ -17,6 +17,6 @@ if [ ! -d "$dest/node_modules" ] || ! cmp -s "$ref/package-lock.json" "$dest/ins
   (cd "$dest" && npm ci --no-audit --no-fund --loglevel=error)
   cp "$ref/package-lock.json" "$dest/installed-lock.json"
 fi
-for net in Net1 Net3; do
+for net in Net1 Net3 dw-si hw-controls; do
   node "$ref/hydraulics.mjs" --modules "$dest" --check "$water/$net.inp" "$water/$net.hydraulics.json"
 done
