@@ -1112,30 +1112,35 @@ static int hand_links(water *w, ng_error *err) {
     PTR(ptr, "/water/pumps/%zu", idx);
     rc = ng_import_source_add(im, err, ptr, "water", l->table, l->id, l->line);
     const ng_epanet_curve *cv = l->curve;
-    if (l->custom)
+    const char *shutoff = "shutoff s^2 a; m", *coef = "b s^(2-c); m/(m^3/s)^c", *expo = "c; 1";
+    if (l->custom) {
       snprintf(rule, sizeof rule,
-               "segment %zu-%zu of curve '%s' (EPANET's piecewise-linear law), which holds the "
-               "operating flow at speed %.6g: gain s^2 h0 - s |slope| Q",
+               "segment %zu-%zu of curve '%s', EPANET's piecewise-linear law at the operating "
+               "flow, gain h0 - |slope| q at speed s = %.6g",
                l->seg + 1, l->seg + 2, cv->id, l->speed);
-    else if (cv->n == 1)
+      shutoff = "s^2 h0; m";
+      coef = "s |slope|; m/(m^3/s)";
+      expo = "1; 1";
+    } else if (cv->n == 1) {
       snprintf(rule, sizeof rule,
                "EPANET's fit of one-point curve '%s' (%.8g m^3/s, %.8g m) through (0, 1.33334 h1) "
                "and (2 q1, 0) as a - b q^c, at speed s = %.6g",
                cv->id, cv->x_si[0], cv->y_si[0], l->speed);
-    else
+    } else {
       snprintf(rule, sizeof rule,
                "EPANET's fit of three-point curve '%s' as a - b q^c, c = ln((a-h2)/(a-h1)) / "
                "ln(q2/q1), at speed s = %.6g",
                cv->id, l->speed);
+    }
     PTR(ptr, "/water/pumps/%zu/shutoff_head", idx);
     if (rc == NG_OK)
-      rc = ng_import_derive(im, err, ptr, c->shutoff_head, "%.130s: shutoff s^2 a; m", rule);
+      rc = ng_import_derive(im, err, ptr, c->shutoff_head, "%.150s: %s", rule, shutoff);
     PTR(ptr, "/water/pumps/%zu/coefficient", idx);
     if (rc == NG_OK)
-      rc = ng_import_derive(im, err, ptr, c->coefficient, "%.130s: b s^(2-c); m/(m^3/s)^c", rule);
+      rc = ng_import_derive(im, err, ptr, c->coefficient, "%.150s: %s", rule, coef);
     PTR(ptr, "/water/pumps/%zu/exponent", idx);
     if (rc == NG_OK)
-      rc = ng_import_derive(im, err, ptr, c->exponent, "%.150s: c; 1", rule);
+      rc = ng_import_derive(im, err, ptr, c->exponent, "%.150s: %s", rule, expo);
   }
   return rc;
 }

@@ -5,6 +5,8 @@ ng_add_unit_test(test_nfg test_nfg.c LIBS ng_api)
 ng_add_unit_test(test_wire test_wire.c LIBS ng_api)
 # The components decoder and its inverse, the encoder (round trips, an imported EPANET network).
 ng_add_unit_test(test_components test_components.c LIBS ng_api)
+target_compile_definitions(test_components
+                           PRIVATE NG_WATER_DATA="${PROJECT_SOURCE_DIR}/tests/data/networks/water")
 # The JSON merge patch (RFC 7396) with which a case patches its base's request.
 ng_add_unit_test(test_merge_patch test_merge_patch.c merge_patch.c LIBS PkgConfig::JANSSON)
 target_compile_definitions(test_merge_patch

@@ -1,6 +1,6 @@
 /* test_components.c: the components decoder and its inverse, the encoder: decode, encode (through
- * text), decode again gives equal structs, on the embedded city, a network with pumps and an
- * imported EPANET network. */
+ * text), decode again gives equal structs, on the embedded city, a network with pumps and the
+ * translated Net3. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -13,6 +13,12 @@
 
 #include "api/components.h"
 #include "api/examples.h"
+#include "io/epanet.h"
+#include "io/water.h"
+
+#ifndef NG_WATER_DATA
+#error "NG_WATER_DATA (tests/data/networks/water) must be defined"
+#endif
 
 /* Each list of a and b holds the same bytes (both were filled from zeroed memory, so the bytes
  * after a string's end are zero in both). */
@@ -133,11 +139,41 @@ static void test_pump_with_unknown_member_is_refused(void **state) {
   json_decref(v);
 }
 
+/* Net3 as the water translator gives it (heads solved, pumps, tanks): what an import answers. */
+static void test_imported_net3_survives_encode_and_decode(void **state) {
+  (void)state;
+  FILE *f = fopen(NG_WATER_DATA "/Net3.inp", "rb");
+  assert_non_null(f);
+  char *text = malloc(1 << 20);
+  assert_non_null(text);
+  size_t len = fread(text, 1, 1 << 20, f);
+  assert_true(len > 0 && len < (1 << 20));
+  fclose(f);
+  ng_epanet_network en;
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_epanet_read(&en, text, len, NULL, &err), NG_OK);
+  free(text);
+  ng_import im;
+  ng_import_init(&im);
+  ng_import_params p;
+  ng_import_params_init(&p);
+  assert_int_equal(ng_import_water(&im, &en, &p, &err), NG_OK);
+  assert_true(im.net.n_water_nodes == 95 && im.net.n_pumps == 1);
+  ng_network back;
+  round_trip(&im.net, &back);
+  assert_same_network(&im.net, &back);
+  ng_api_network_free(&back);
+  ng_import_free(&im);
+  ng_epanet_free(&en);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_city_survives_encode_and_decode),
       cmocka_unit_test(test_pumps_survive_encode_and_decode),
       cmocka_unit_test(test_pump_with_unknown_member_is_refused),
+      cmocka_unit_test(test_imported_net3_survives_encode_and_decode),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
