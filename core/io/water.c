@@ -459,6 +459,23 @@ typedef struct valve_state {
   double setting;
 } valve_state;
 
+/* The next link of w, zeroed but for what every link has. */
+static wlink *next_link(water *w, const char *id, const char *table, long line,
+                        ng_epanet_link_kind kind, size_t index, ng_epanet_node_ref n1,
+                        ng_epanet_node_ref n2) {
+  wlink *l = &w->links[w->nl++];
+  memset(l, 0, sizeof *l);
+  l->id = id;
+  l->table = table;
+  l->line = line;
+  l->kind = kind;
+  l->index = index;
+  l->n1 = node_number(w->en, n1);
+  l->n2 = node_number(w->en, n2);
+  l->comp = -1;
+  return l;
+}
+
 static int add_links(water *w, valve_state *vs, ng_error *err) {
   const ng_epanet_network *en = w->en;
   size_t total = en->n_pipes + en->n_pumps + en->n_valves;
@@ -468,45 +485,21 @@ static int add_links(water *w, valve_state *vs, ng_error *err) {
   int rc = NG_OK;
   for (size_t i = 0; i < en->n_pipes; i++) {
     const ng_epanet_pipe *p = &en->pipes[i];
-    wlink *l = &w->links[w->nl++];
-    *l = (wlink){.id = p->id,
-                 .table = "PIPES",
-                 .line = p->line,
-                 .kind = NG_EPANET_PIPE,
-                 .index = i,
-                 .n1 = node_number(en, p->node1),
-                 .n2 = node_number(en, p->node2),
-                 .comp = -1};
+    wlink *l = next_link(w, p->id, "PIPES", p->line, NG_EPANET_PIPE, i, p->node1, p->node2);
     pipe_law(en, p, l);
     l->cv = p->status == NG_EPANET_CV;
     l->closed = p->status == NG_EPANET_CLOSED;
   }
   for (size_t i = 0; i < en->n_pumps && rc == NG_OK; i++) {
     const ng_epanet_pump *u = &en->pumps[i];
-    wlink *l = &w->links[w->nl++];
-    *l = (wlink){.id = u->id,
-                 .table = "PUMPS",
-                 .line = u->line,
-                 .kind = NG_EPANET_PUMP,
-                 .index = i,
-                 .n1 = node_number(en, u->node1),
-                 .n2 = node_number(en, u->node2),
-                 .law = LAW_PUMP,
-                 .comp = -1};
+    wlink *l = next_link(w, u->id, "PUMPS", u->line, NG_EPANET_PUMP, i, u->node1, u->node2);
+    l->law = LAW_PUMP;
     pump_state(en, u, l);
     rc = pump_curve(en, u, l, err);
   }
   for (size_t i = 0; i < en->n_valves; i++) {
     const ng_epanet_valve *v = &en->valves[i];
-    wlink *l = &w->links[w->nl++];
-    *l = (wlink){.id = v->id,
-                 .table = "VALVES",
-                 .line = v->line,
-                 .kind = NG_EPANET_VALVE,
-                 .index = i,
-                 .n1 = node_number(en, v->node1),
-                 .n2 = node_number(en, v->node2),
-                 .comp = -1};
+    next_link(w, v->id, "VALVES", v->line, NG_EPANET_VALVE, i, v->node1, v->node2);
     vs[i].status = v->status;
     vs[i].setting = v->setting;
   }

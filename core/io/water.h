@@ -44,12 +44,14 @@
  *
  * Errors (ng_error, pointer "/water", with the file's line where one is to blame):
  * NG_EUNSUPPORTED for a pump rated by POWER, a PRV, PSV, PBV or FCV that is active or a GPV that
- * is not closed (the valve and its line named); NG_EINVAL for a pump curve EPANET cannot fit
- * (its error 227), a malformed control, a junction with demand that no open link joins to a
- * reservoir or tank, and p->water by area or zone; NG_ENUMERIC when the hydraulics do not
- * converge or the link statuses do not settle (pointer "/water"); NG_ETIMEOUT past
- * p->deadline_s; NG_ENOMEM. Dense: the solve is O(n^3) in the junctions per Newton step, a few
- * seconds at about a thousand junctions. */
+ * is not closed (the pump or valve and its line named); NG_EINVAL for a pump curve EPANET cannot
+ * fit (its error 227), a tank volume curve that does not rise at the initial level, a malformed
+ * control, a junction with demand that no open link joins to a reservoir or tank, p->water by
+ * area or zone or with parts outside [1, nodes]; NG_ENUMERIC when the hydraulics do not converge
+ * or the link statuses do not settle; NG_ETIMEOUT (base NG_BASE_DEADLINE) past p->deadline_s;
+ * NG_ENOMEM. im then holds what was translated so far (free it with ng_import_free). Dense: the
+ * solve is O(n^3) in the junctions per Newton step, a few seconds at about a thousand junctions.
+ * Ids are copied as bytes: the JSON encoder needs them in UTF-8. */
 int ng_import_water(ng_import *im, const ng_epanet_network *en, const ng_import_params *p,
                     ng_error *err);
 

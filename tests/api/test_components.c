@@ -69,20 +69,26 @@ static void round_trip(const ng_network *net, ng_network *back) {
   json_decref(again);
 }
 
+/* net survives the round trip unchanged. */
+static void assert_round_trips(const ng_network *net) {
+  ng_network back;
+  round_trip(net, &back);
+  assert_same_network(net, &back);
+  ng_api_network_free(&back);
+}
+
 static void test_city_survives_encode_and_decode(void **state) {
   (void)state;
   json_t *city = ng_api_example_network("city");
   assert_non_null(city);
-  ng_network net, back;
+  ng_network net;
   decode_ok(json_object_get(city, "components"), &net);
   json_decref(city);
   /* the city has every kind of component but pumps: the round trip covers them */
   assert_true(net.n_generators == 4 && net.n_gas_nodes > 0 && net.n_compressors > 0 &&
               net.n_water_nodes > 0 && net.n_plants > 0);
-  round_trip(&net, &back);
-  assert_same_network(&net, &back);
+  assert_round_trips(&net);
   ng_api_network_free(&net);
-  ng_api_network_free(&back);
 }
 
 /* Pumps with and without a bus, a node without a head, a tank's capacity, nominal_cost, and
@@ -103,7 +109,7 @@ static void test_pumps_survive_encode_and_decode(void **state) {
   json_error_t e;
   json_t *v = json_loads(text, 0, &e);
   assert_non_null(v);
-  ng_network net, back;
+  ng_network net;
   decode_ok(v, &net);
   json_decref(v);
   assert_int_equal(net.n_pumps, 2);
@@ -111,10 +117,8 @@ static void test_pumps_survive_encode_and_decode(void **state) {
   assert_true(net.pumps[0].exponent == 1.9999567 && net.pumps[0].power_per_flow == 0.7);
   assert_true(!net.water_nodes[1].has_head && net.water_nodes[2].has_capacity);
   assert_true(net.water_pipes[0].exponent == NG_WATER_EXPONENT_DEFAULT);
-  round_trip(&net, &back);
-  assert_same_network(&net, &back);
+  assert_round_trips(&net);
   ng_api_network_free(&net);
-  ng_api_network_free(&back);
 }
 
 /* A pump's members are checked by type and name like every component's. */
@@ -160,10 +164,7 @@ static void test_imported_net3_survives_encode_and_decode(void **state) {
   ng_import_params_init(&p);
   assert_int_equal(ng_import_water(&im, &en, &p, &err), NG_OK);
   assert_true(im.net.n_water_nodes == 95 && im.net.n_pumps == 1);
-  ng_network back;
-  round_trip(&im.net, &back);
-  assert_same_network(&im.net, &back);
-  ng_api_network_free(&back);
+  assert_round_trips(&im.net);
   ng_import_free(&im);
   ng_epanet_free(&en);
 }

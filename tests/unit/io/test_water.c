@@ -45,6 +45,12 @@ static void import_ok(const ng_epanet_network *en, ng_import *im) {
     fail_msg("import: %s (%s, line %ld)", err.message, err.pointer, err.line);
 }
 
+/* Reads and imports NG_TEST_DATA_DIR/water/<name> with the default parameters. */
+static void load(const char *name, ng_epanet_network *en, ng_import *im) {
+  read_net(name, en);
+  import_ok(en, im);
+}
+
 /* Imports inline EPANET text; returns the code with err filled (im freed unless NG_OK). */
 static int import_text(const char *text, const ng_import_params *p, ng_import *im, ng_error *err) {
   ng_epanet_network en;
@@ -186,9 +192,8 @@ static agreement compare_with_fixture(const ng_import *im, const char *fixture) 
 static void test_net1_matches_epanet_hydraulics_at_time_0(void **state) {
   (void)state;
   ng_epanet_network en;
-  read_net("Net1.inp", &en);
   ng_import im;
-  import_ok(&en, &im);
+  load("Net1.inp", &en, &im);
   agreement a = compare_with_fixture(&im, "Net1.hydraulics.json");
   assert_int_equal(a.closed_links, 0);
   /* Net1 at time 0 has no status to decide: EPANET converges tightly */
@@ -203,9 +208,8 @@ static void test_net1_matches_epanet_hydraulics_at_time_0(void **state) {
 static void test_net3_matches_epanet_hydraulics_at_time_0(void **state) {
   (void)state;
   ng_epanet_network en;
-  read_net("Net3.inp", &en);
   ng_import im;
-  import_ok(&en, &im);
+  load("Net3.inp", &en, &im);
   agreement a = compare_with_fixture(&im, "Net3.hydraulics.json");
   assert_int_equal(a.closed_links, 2);
   assert_true(warned(&im, 290, "acts at 3600 s, not at time 0: ignored"));
@@ -239,9 +243,8 @@ static void test_small_networks_match_epanet_hydraulics_at_time_0(void **state) 
   const size_t closed[] = {2, 4};
   for (int k = 0; k < 2; k++) {
     ng_epanet_network en;
-    read_net(nets[k][0], &en);
     ng_import im;
-    import_ok(&en, &im);
+    load(nets[k][0], &en, &im);
     agreement a = compare_with_fixture(&im, nets[k][1]);
     assert_int_equal(a.closed_links, closed[k]);
     ng_import_free(&im);
@@ -257,9 +260,8 @@ static void test_small_networks_match_epanet_hydraulics_at_time_0(void **state) 
 static void test_net1_coefficients_match_hand_computations(void **state) {
   (void)state;
   ng_epanet_network en;
-  read_net("Net1.inp", &en);
   ng_import im;
-  import_ok(&en, &im);
+  load("Net1.inp", &en, &im);
   const double ft = 0.3048, cfs = 0.028317, gpm = 448.831;
   /* Hazen-Williams in SI with EPANET's constant: h = K L C^-1.852 d^-4.871 Q^1.852 */
   double K = 4.727 * pow(ft, 4.871) / pow(cfs, 1.852);
@@ -324,9 +326,8 @@ static void test_net1_coefficients_match_hand_computations(void **state) {
 static void test_three_point_pump_follows_the_affinity_laws(void **state) {
   (void)state;
   ng_epanet_network en;
-  read_net("hw-controls.inp", &en);
   ng_import im;
-  import_ok(&en, &im);
+  load("hw-controls.inp", &en, &im);
   const double ft = 0.3048, q = 0.028317 / 448.831, s = 1.1;
   double c = log(3.0) / log(2.0), b = 20 * ft / pow(500 * q, c);
   const ng_net_pump *u = &im.net.pumps[index_in(component_of(&im, "PUMPS", "PX"), "/water/pumps")];
@@ -345,9 +346,8 @@ static void test_three_point_pump_follows_the_affinity_laws(void **state) {
 static void assemble_at_operating_point(const char *inp, const char *fixture, size_t states,
                                         size_t tanks) {
   ng_epanet_network en;
-  read_net(inp, &en);
   ng_import im;
-  import_ok(&en, &im);
+  load(inp, &en, &im);
   ng_descriptor d;
   ng_network_diag diag;
   ng_error err;

@@ -329,33 +329,42 @@ static void test_pump_law_and_derivatives_match_closed_form(void **state) {
   assert_true(df == 0.2);
 }
 
+/* A water node of subsystem W with a given head. */
+static void water_node(ng_net_node *v, const char *id, ng_node_kind kind, double head) {
+  memset(v, 0, sizeof *v);
+  fill_id(v->id, id);
+  fill_id(v->subsystem, "W");
+  v->kind = kind;
+  v->has_head = true;
+  v->head = head;
+}
+
+static ng_net_pump water_pump(const char *id, const char *from, const char *to, double shutoff,
+                              double coefficient, double exponent) {
+  ng_net_pump u;
+  memset(&u, 0, sizeof u);
+  fill_id(u.id, id);
+  fill_id(u.from, from);
+  fill_id(u.to, to);
+  u.shutoff_head = shutoff;
+  u.coefficient = coefficient;
+  u.exponent = exponent;
+  return u;
+}
+
 /* Reservoir r (head 10) -> pump -> junction j -> pipe -> reservoir t (head 30), the pump fed by
  * bus b (grid tie). At h_j = 40 the pump lifts 30: Q = 2; the demand is set so that h_j = 40 is
  * the steady state, which the solve recovers, and the assembled rows are the hand derivatives. */
 static void test_pump_between_reservoirs_matches_hand_steady_state_and_matrices(void **state) {
   (void)state;
   ng_net_node wn[3];
-  memset(wn, 0, sizeof wn);
-  const char *ids[] = {"r", "j", "t"};
-  const ng_node_kind kinds[] = {NG_NODE_SOURCE, NG_NODE_JUNCTION, NG_NODE_SOURCE};
-  const double heads[] = {10, 40, 30};
-  for (int i = 0; i < 3; i++) {
-    fill_id(wn[i].id, ids[i]);
-    fill_id(wn[i].subsystem, "W");
-    wn[i].kind = kinds[i];
-    wn[i].has_head = i != 1;
-    wn[i].head = i == 1 ? 0 : heads[i];
-  }
+  water_node(&wn[0], "r", NG_NODE_SOURCE, 10);
+  water_node(&wn[1], "j", NG_NODE_JUNCTION, 0);
+  water_node(&wn[2], "t", NG_NODE_SOURCE, 30);
+  wn[1].has_head = false; /* to be solved */
   const double e = NG_WATER_EXPONENT_DEFAULT;
   ng_net_pipe pipe = {"j", "t", 0.3, e};
-  ng_net_pump pump;
-  memset(&pump, 0, sizeof pump);
-  fill_id(pump.id, "P1");
-  fill_id(pump.from, "r");
-  fill_id(pump.to, "j");
-  pump.shutoff_head = 50;
-  pump.coefficient = 5;
-  pump.exponent = 2;
+  ng_net_pump pump = water_pump("P1", "r", "j", 50, 5, 2);
   double qp = 2.0, qpipe = 0.3 * pow(10.0, e);
   wn[1].demand = qp - qpipe;
   ng_steady_params sp;
@@ -429,23 +438,10 @@ static void test_pump_between_reservoirs_matches_hand_steady_state_and_matrices(
 static void test_pump_joins_junction_groups(void **state) {
   (void)state;
   ng_net_node wn[3];
-  memset(wn, 0, sizeof wn);
-  const char *ids[] = {"j1", "j2", "r"};
-  for (int i = 0; i < 3; i++) {
-    fill_id(wn[i].id, ids[i]);
-    fill_id(wn[i].subsystem, "W");
-    wn[i].kind = i == 2 ? NG_NODE_SOURCE : NG_NODE_JUNCTION;
-    wn[i].has_head = true;
-    wn[i].head = 10 + i;
-  }
-  ng_net_pump pump;
-  memset(&pump, 0, sizeof pump);
-  fill_id(pump.id, "P");
-  fill_id(pump.from, "j1");
-  fill_id(pump.to, "j2");
-  pump.shutoff_head = 5;
-  pump.coefficient = 1;
-  pump.exponent = 2;
+  water_node(&wn[0], "j1", NG_NODE_JUNCTION, 10);
+  water_node(&wn[1], "j2", NG_NODE_JUNCTION, 11);
+  water_node(&wn[2], "r", NG_NODE_SOURCE, 12);
+  ng_net_pump pump = water_pump("P", "j1", "j2", 5, 1, 2);
   ng_network net;
   memset(&net, 0, sizeof net);
   net.water_nodes = wn;
