@@ -879,8 +879,7 @@ static int solve(water *w, const ng_import_params *p, ng_error *err) {
   ng_steady_params_init(&sp);
   /* Junction imbalances of 1e-9 (1 + max flow) m^3/s, well below EPANET's QTOL (2.8e-6): on Net3
    * the residual stalls near 2.5e-10 by rounding in short pipes of tiny head drop, so the
-   * default 1e-12 is out of reach; the start is poor (heads averaged), hence more steps. */
-  sp.max_iterations = 200;
+   * default 1e-12 is out of reach (Net3 takes 40 Newton steps from the averaged start). */
   sp.tolerance = 1e-9;
   for (int outer = 0;; outer++) {
     if (p->deadline_s > 0 && ng_clock_s() > p->deadline_s)

@@ -1,7 +1,9 @@
-/* fuzz_epanet.c: the libFuzzer entry point for the EPANET .inp reader (core/io/epanet.c): any
- * bytes are read; a success must give a struct whose every index is in range, and a failure an
- * error with a message and a zeroed struct. A violation aborts so that libFuzzer keeps the input.
- */
+/* fuzz_epanet.c: the libFuzzer entry point for the EPANET .inp reader (core/io/epanet.c) and its
+ * translation into water components (core/io/water.c): any bytes are read; a success must give
+ * a struct whose every index is in range, and a failure an error with a message and a zeroed
+ * struct; a network read is translated, which must give an operating point for every node and
+ * link and a valid network, or an error with its message. A violation aborts so that libFuzzer
+ * keeps the input. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -9,6 +11,7 @@
 #include <string.h>
 
 #include "io/epanet.h"
+#include "io/water.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -91,6 +94,36 @@ static void check_network(const ng_epanet_network *net) {
   free(head);
 }
 
+/* The translation of a network read: its operating point covers every node and link, its
+ * network is valid, and a failure carries its message. */
+static void check_translation(const ng_epanet_network *net) {
+  ng_import im;
+  ng_import_init(&im);
+  ng_import_params p;
+  ng_import_params_init(&p);
+  ng_error err;
+  ng_error_init(&err);
+  int rc = ng_import_water(&im, net, &p, &err);
+  if (rc == NG_OK) {
+    if (im.n_water_heads != net->n_junctions + net->n_reservoirs + net->n_tanks ||
+        im.n_water_flows != net->n_pipes + net->n_pumps + net->n_valves)
+      violated("an operating point without every node and link");
+    for (size_t i = 0; i < im.n_water_heads; i++)
+      if (!isfinite(im.water_heads[i].value))
+        violated("a head that is not finite");
+    for (size_t i = 0; i < im.n_water_flows; i++)
+      if (!isfinite(im.water_flows[i].value))
+        violated("a flow that is not finite");
+    ng_error verr;
+    ng_error_init(&verr);
+    if (ng_network_validate(&im.net, &verr) != NG_OK)
+      violated("a translated network that is not valid");
+  } else if (err.code != rc || err.message[0] == '\0') {
+    violated("a failed translation without its error");
+  }
+  ng_import_free(&im);
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   ng_epanet_network net;
   ng_io_warnings warnings = {0};
@@ -101,6 +134,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     if (err.code != NG_OK)
       violated("success with an error set");
     check_network(&net);
+    check_translation(&net);
   } else {
     if (err.code != rc || err.message[0] == '\0')
       violated("a failure without its error");
