@@ -13,3 +13,4 @@ target_sources(ng_io PRIVATE power.c links.c)
 target_link_libraries(ng_io PUBLIC PkgConfig::LAPACKE)
 target_sources(ng_io PRIVATE epanet.c)
 target_sources(ng_io PRIVATE gas.c) # Matgas into the gas part of a component network
+target_sources(ng_io PRIVATE water.c)

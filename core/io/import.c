@@ -42,6 +42,7 @@ void ng_import_free(ng_import *im) {
   free(net->water_nodes);
   free(net->water_pipes);
   free(net->plants);
+  free(net->pumps);
   free(im->derived);
   free(im->sources);
   free(im->warnings);
@@ -251,3 +252,4 @@ done:
   free(part);
   return rc;
 }
+NG_IMPORT_ADDER(ng_net_pump, ng_import_add_pump, pumps, n_pumps, cap_pumps, "pumps")
