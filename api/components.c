@@ -226,7 +226,8 @@ static bool dec_gas(ng_problem *p, json_t *gas, const char *ptr, ng_network *net
     }
     ok = dec_id(p, it, ip, "from", c->from) && ok;
     ok = dec_id(p, it, ip, "to", c->to) && ok;
-    ok = dec_id(p, it, ip, "bus", c->bus) && ok;
+    /* optional: a gas-driven compressor is no electric load */
+    ok = dec_name(p, it, ip, "bus", false, NG_NETWORK_ID_MAX, c->bus) && ok;
     ok = ng_dec_number(p, it, ip, "power", true, -DBL_MAX, DBL_MAX, 0, &c->power) && ok;
     ok = ng_dec_number(p, it, ip, "k1", true, -DBL_MAX, DBL_MAX, 0, &c->k1) && ok;
     ok = ng_dec_number(p, it, ip, "k2", true, -DBL_MAX, DBL_MAX, 0, &c->k2) && ok;
@@ -544,10 +545,10 @@ static bool enc_gas(json_t *gas, const ng_network *net) {
   ok = ok && (net->n_compressors == 0 || list);
   for (size_t i = 0; ok && i < net->n_compressors; i++) {
     const ng_net_compressor *c = &net->compressors[i];
-    json_t *o =
-        json_pack("{s:s, s:s, s:f, s:f, s:f, s:f, s:s}", "from", c->from, "to", c->to, "power",
-                  c->power, "k1", c->k1, "k2", c->k2, "alpha", c->alpha, "bus", c->bus);
-    ok = append(list, o) &&
+    json_t *o = json_pack("{s:s, s:s, s:f, s:f, s:f, s:f}", "from", c->from, "to", c->to, "power",
+                          c->power, "k1", c->k1, "k2", c->k2, "alpha", c->alpha);
+    /* a gas-driven compressor (empty bus) has no bus member, as the decoder reads it */
+    ok = append(list, o) && (!c->bus[0] || put(o, "bus", json_string(c->bus))) &&
          (!c->has_power_per_flow || put_real(o, "power_per_flow", c->power_per_flow));
   }
   return ok;

@@ -13,6 +13,7 @@
 #include "io/dyr.h"
 #include "io/epanet.h"
 #include "io/gas.h"
+#include "io/water.h"
 #include "io/links.h"
 #include "io/matgas.h"
 #include "io/matpower.h"
@@ -374,6 +375,8 @@ bool ng_api_import_decode(ng_problem *p, json_t *obj, const char *ptr, double de
   if (f.has_mp && ng_import_power(out, &f.mp, f.has_dyr ? &f.dyr : NULL, &ip, &err) != NG_OK)
     goto core_fail;
   if (f.has_mg && ng_import_gas(out, &f.mg, &ip, &err) != NG_OK)
+    goto core_fail;
+  if (f.has_en && ng_import_water(out, &f.en, &ip, &err) != NG_OK)
     goto core_fail;
   for (int i = 0; i < 3; i++) {
     const ng_subsystem_spec *spec = i == 0 ? &ip.power : i == 1 ? &ip.gas : &ip.water;

@@ -313,17 +313,110 @@ static int apply_treatment(ng_import *im, const ng_link *l, const ng_matpower_ca
   return rc;
 }
 
+/* The head of component node id among nodes, or NAN. */
+static double head_of(const ng_net_node *nodes, size_t n, const char *id) {
+  for (size_t i = 0; i < n; i++)
+    if (strcmp(nodes[i].id, id) == 0)
+      return nodes[i].head;
+  return NAN;
+}
+
+/* An electrically driven compressor: a load at the bus of its shaft power per flow at the
+ * operating point, (k2 - k1 r0^alpha) J/kg, over the drive efficiency, in pu per kg/s. */
+static int apply_compressor_bus(ng_import *im, const ng_link *l, const ng_matpower_case *mp,
+                                ng_error *err) {
+  char ptr[NG_POINTER_MAX], at[NG_POINTER_MAX + 16];
+  link_ptr(ptr, sizeof ptr, l);
+  if (!mp || !im->has_gas)
+    return ng_error_set(err, NG_EINVAL, ptr,
+                        "link %s joins a compressor and a bus: it needs both the power and the "
+                        "gas file",
+                        l->key);
+  PTR(at, "%s/bus/id", ptr);
+  long bus = index_in(component_of(im, "power", "bus", l->b), "/power/buses/");
+  if (bus < 0)
+    return ng_error_set(err, NG_ENOTFOUND, at, "bus \"%s\" of link %s is no in-service bus",
+                        l->b, l->key);
+  long c = index_in(component_of(im, "gas", "compressor", l->a), "/gas/compressors/");
+  if (c < 0)
+    return ng_import_warn(im, err, "links", 0,
+                          "link %s: compressor %s is no compressor of the translated network (out "
+                          "of service, a bypass or idle at the operating point); left out",
+                          l->key, l->a);
+  ng_net_compressor *cp = &im->net.compressors[c];
+  double hf = head_of(im->net.gas_nodes, im->net.n_gas_nodes, cp->from);
+  double ht = head_of(im->net.gas_nodes, im->net.n_gas_nodes, cp->to);
+  double r = fmax(hf, ht) / fmin(hf, ht);
+  double eta = l->efficiency > 0.0 ? l->efficiency : 0.85;
+  double work = cp->k2 - cp->k1 * pow(r, cp->alpha);
+  if (!isfinite(work) || !(work > 0.0))
+    return ng_error_set(err, NG_EINVAL, ptr,
+                        "link %s: compressor %s has no positive work per flow at the operating "
+                        "ratio %g",
+                        l->key, l->a, r);
+  snprintf(cp->bus, sizeof cp->bus, "%s", im->net.buses[bus].id);
+  cp->has_power_per_flow = true;
+  cp->power_per_flow = work / eta / (1e6 * pu_base(mp));
+  char cpp[NG_POINTER_MAX];
+  PTR(cpp, "/gas/compressors/%ld/power_per_flow", c);
+  return ng_import_derive(im, err, cpp, cp->power_per_flow,
+                          "shaft work %g J/kg at the operating ratio %g over the drive efficiency "
+                          "%g, / (10^6 baseMVA); pu per kg/s",
+                          work, r, eta);
+}
+
+/* A pump is an electric load: rho g H0 / eta per unit flow at its operating head gain H0, in pu
+ * per m^3/s, at the bus of PowerModels' load number l->b. */
+static int apply_pump_load(ng_import *im, const ng_link *l, const ng_matpower_case *mp,
+                           const ng_import_params *p, ng_error *err) {
+  char ptr[NG_POINTER_MAX], at[NG_POINTER_MAX + 16];
+  link_ptr(ptr, sizeof ptr, l);
+  if (!mp || !im->has_water)
+    return ng_error_set(err, NG_EINVAL, ptr,
+                        "link %s joins a pump and a load: it needs both the power and the water "
+                        "file",
+                        l->key);
+  PTR(at, "%s/load/id", ptr);
+  long bus = index_in(component_of(im, "power", "load", l->b), "/power/buses/");
+  if (bus < 0)
+    return ng_error_set(err, NG_ENOTFOUND, at,
+                        "load \"%s\" of link %s is not a load of the power file (loads are "
+                        "numbered over the buses with PD or QD, in bus order)",
+                        l->b, l->key);
+  long k = index_in(component_of(im, "water", "PUMPS", l->a), "/water/pumps/");
+  if (k < 0)
+    return ng_import_warn(im, err, "links", 0,
+                          "link %s: pump %s is no pump of the translated network (closed or "
+                          "unknown at time 0); left out",
+                          l->key, l->a);
+  ng_net_pump *pu = &im->net.pumps[k];
+  double hf = head_of(im->net.water_nodes, im->net.n_water_nodes, pu->from);
+  double ht = head_of(im->net.water_nodes, im->net.n_water_nodes, pu->to);
+  double gain = ht - hf;
+  if (!isfinite(gain) || !(gain > 0.0))
+    return ng_import_warn(im, err, "links", 0,
+                          "link %s: pump %s adds no head at the operating point; left out",
+                          l->key, l->a);
+  double eta = p->water_efficiency;
+  pu->has_bus = true;
+  snprintf(pu->bus, sizeof pu->bus, "%s", im->net.buses[bus].id);
+  pu->power_per_flow = 1000.0 * 9.80665 * gain / eta / (1e6 * pu_base(mp));
+  char pp[NG_POINTER_MAX];
+  PTR(pp, "/water/pumps/%ld/power_per_flow", k);
+  return ng_import_derive(im, err, pp, pu->power_per_flow,
+                          "rho g H0 / eta = 1000 x 9.80665 x %g m / %g, / (10^6 baseMVA); pu per "
+                          "m^3/s",
+                          gain, eta);
+}
+
 int ng_import_links(ng_import *im, const ng_links *links, const ng_matpower_case *mp,
                     const ng_matgas_case *mg, const ng_epanet_network *en,
                     const ng_import_params *p, ng_error *err) {
-  (void)p;
   int rc = NG_OK;
   for (size_t i = 0; i < links->n && rc == NG_OK; i++) {
     const ng_link *l = &links->items[i];
     if (!l->active)
       continue;
-    char ptr[NG_POINTER_MAX];
-    link_ptr(ptr, sizeof ptr, l);
     switch (l->kind) {
     case NG_LINK_DELIVERY_GEN:
       rc = apply_delivery_gen(im, links, l, mp, mg, err);
@@ -335,9 +428,10 @@ int ng_import_links(ng_import *im, const ng_links *links, const ng_matpower_case
       rc = apply_treatment(im, l, mp, en, err);
       break;
     case NG_LINK_PUMP_LOAD:
+      rc = apply_pump_load(im, l, mp, p, err);
+      break;
     case NG_LINK_COMPRESSOR_BUS:
-      rc = ng_error_set(err, NG_EUNSUPPORTED, ptr, "links of %s are not applied yet",
-                        table_of(l->kind));
+      rc = apply_compressor_bus(im, l, mp, err);
       break;
     }
   }

@@ -13,6 +13,7 @@
 
 #include "api/components.h"
 #include "api/examples.h"
+#include "api/import.h"
 #include "io/epanet.h"
 #include "io/water.h"
 
@@ -169,12 +170,43 @@ static void test_imported_net3_survives_encode_and_decode(void **state) {
   ng_epanet_free(&en);
 }
 
+/* The coupled example imports with every kind of component and coupling (gas-driven and
+ * electric compressors, a pump that is a load, plants, gas-fired and water-cooled generators):
+ * the translated network survives the round trip too. */
+static void test_imported_coupled_example_survives_encode_and_decode(void **state) {
+  (void)state;
+  json_t *example = ng_api_example_network("gas-power-water");
+  assert_non_null(example);
+  ng_problem p;
+  ng_problem_init(&p);
+  ng_import im;
+  bool ok = ng_api_import_decode(&p, json_object_get(example, "import"), "", 0, &im);
+  if (!ok)
+    fail_msg("import failed: %s", p.detail);
+  size_t electric = 0, gas_driven = 0, fuelled = 0, cooled = 0;
+  for (size_t i = 0; i < im.net.n_compressors; i++)
+    electric += im.net.compressors[i].bus[0] != '\0', gas_driven += !im.net.compressors[i].bus[0];
+  for (size_t i = 0; i < im.net.n_generators; i++)
+    fuelled += im.net.generators[i].has_gas, cooled += im.net.generators[i].has_water;
+  assert_true(electric >= 1 && gas_driven >= 1);
+  assert_int_equal(cooled, 3);
+  assert_true(fuelled >= 1);
+  assert_int_equal(im.net.n_plants, 3);
+  assert_int_equal(im.net.n_pumps, 1);
+  assert_true(im.net.pumps[0].has_bus);
+  assert_round_trips(&im.net);
+  ng_import_free(&im);
+  ng_problem_clear(&p);
+  json_decref(example);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_city_survives_encode_and_decode),
       cmocka_unit_test(test_pumps_survive_encode_and_decode),
       cmocka_unit_test(test_pump_with_unknown_member_is_refused),
       cmocka_unit_test(test_imported_net3_survives_encode_and_decode),
+      cmocka_unit_test(test_imported_coupled_example_survives_encode_and_decode),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
