@@ -304,18 +304,7 @@ static bool dec_water(ng_problem *p, json_t *water, const char *ptr, ng_network 
 }
 
 void ng_api_network_free(ng_network *net) {
-  free(net->buses);
-  free(net->generators);
-  free(net->lines);
-  free(net->ties);
-  free(net->gas_nodes);
-  free(net->gas_pipes);
-  free(net->compressors);
-  free(net->water_nodes);
-  free(net->water_pipes);
-  free(net->plants);
-  free(net->pumps);
-  memset(net, 0, sizeof *net);
+  ng_network_free(net);
 }
 
 static const char *kind_name(ng_infra infra, ng_node_kind kind) {

@@ -31,18 +31,7 @@ void ng_import_init(ng_import *im) {
 void ng_import_free(ng_import *im) {
   if (!im)
     return;
-  ng_network *net = &im->net;
-  free(net->buses);
-  free(net->generators);
-  free(net->lines);
-  free(net->ties);
-  free(net->gas_nodes);
-  free(net->gas_pipes);
-  free(net->compressors);
-  free(net->water_nodes);
-  free(net->water_pipes);
-  free(net->plants);
-  free(net->pumps);
+  ng_network_free(&im->net);
   free(im->derived);
   free(im->sources);
   free(im->warnings);

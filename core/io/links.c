@@ -141,6 +141,13 @@ static int water_draw(const ng_import *im, const ng_epanet_network *en, const ng
   return NG_OK;
 }
 
+/* The error of a link whose networks are not all in the request. */
+static int needs_files(ng_error *err, const char *ptr, const ng_link *l, const char *joins,
+                       const char *files) {
+  return ng_error_set(err, NG_EINVAL, ptr, "link %s joins %s: it needs both %s", l->key, joins,
+                      files);
+}
+
 /* A gas delivery fuels generator gen: the delivery's withdrawal at the operating point, shared
  * among the generators it fuels in proportion to their heat-rate energy E(PG), is drawn in
  * proportion to the junction's pressure (intake = f / p0), and the mechanical power follows the
@@ -151,10 +158,7 @@ static int apply_delivery_gen(ng_import *im, const ng_links *links, const ng_lin
   char ptr[NG_POINTER_MAX], at[NG_POINTER_MAX + 16];
   link_ptr(ptr, sizeof ptr, l);
   if (!mp || !mg)
-    return ng_error_set(err, NG_EINVAL, ptr,
-                        "link %s joins a gas delivery and a generator: it needs both the power "
-                        "and the gas file",
-                        l->key);
+    return needs_files(err, ptr, l, "a gas delivery and a generator", "the power and the gas file");
   PTR(at, "%s/gen/id", ptr);
   long g = generator_of(im, l, l->b, at, "generator", err);
   if (g < 0)
@@ -227,10 +231,7 @@ static int apply_gen_cooling(ng_import *im, const ng_link *l, const ng_matpower_
   char ptr[NG_POINTER_MAX], at[NG_POINTER_MAX + 16];
   link_ptr(ptr, sizeof ptr, l);
   if (!mp || !en)
-    return ng_error_set(err, NG_EINVAL, ptr,
-                        "link %s joins a generator and a water node: it needs both the power and "
-                        "the water file",
-                        l->key);
+    return needs_files(err, ptr, l, "a generator and a water node", "the power and the water file");
   PTR(at, "%s/gen/id", ptr);
   long g = generator_of(im, l, l->b, at, "generator", err);
   if (g < 0)
@@ -269,10 +270,7 @@ static int apply_treatment(ng_import *im, const ng_link *l, const ng_matpower_ca
   char ptr[NG_POINTER_MAX], at[NG_POINTER_MAX + 16];
   link_ptr(ptr, sizeof ptr, l);
   if (!mp || !en)
-    return ng_error_set(err, NG_EINVAL, ptr,
-                        "link %s joins a water node and a bus: it needs both the power and the "
-                        "water file",
-                        l->key);
+    return needs_files(err, ptr, l, "a water node and a bus", "the power and the water file");
   PTR(at, "%s/bus/id", ptr);
   long bus = index_in(component_of(im, "power", "bus", l->b), "/power/buses/");
   if (bus < 0)
@@ -328,15 +326,12 @@ static int apply_compressor_bus(ng_import *im, const ng_link *l, const ng_matpow
   char ptr[NG_POINTER_MAX], at[NG_POINTER_MAX + 16];
   link_ptr(ptr, sizeof ptr, l);
   if (!mp || !im->has_gas)
-    return ng_error_set(err, NG_EINVAL, ptr,
-                        "link %s joins a compressor and a bus: it needs both the power and the "
-                        "gas file",
-                        l->key);
+    return needs_files(err, ptr, l, "a compressor and a bus", "the power and the gas file");
   PTR(at, "%s/bus/id", ptr);
   long bus = index_in(component_of(im, "power", "bus", l->b), "/power/buses/");
   if (bus < 0)
-    return ng_error_set(err, NG_ENOTFOUND, at, "bus \"%s\" of link %s is no in-service bus",
-                        l->b, l->key);
+    return ng_error_set(err, NG_ENOTFOUND, at, "bus \"%s\" of link %s is no in-service bus", l->b,
+                        l->key);
   long c = index_in(component_of(im, "gas", "compressor", l->a), "/gas/compressors/");
   if (c < 0)
     return ng_import_warn(im, err, "links", 0,
@@ -372,10 +367,7 @@ static int apply_pump_load(ng_import *im, const ng_link *l, const ng_matpower_ca
   char ptr[NG_POINTER_MAX], at[NG_POINTER_MAX + 16];
   link_ptr(ptr, sizeof ptr, l);
   if (!mp || !im->has_water)
-    return ng_error_set(err, NG_EINVAL, ptr,
-                        "link %s joins a pump and a load: it needs both the power and the water "
-                        "file",
-                        l->key);
+    return needs_files(err, ptr, l, "a pump and a load", "the power and the water file");
   PTR(at, "%s/load/id", ptr);
   long bus = index_in(component_of(im, "power", "load", l->b), "/power/buses/");
   if (bus < 0)
@@ -395,8 +387,8 @@ static int apply_pump_load(ng_import *im, const ng_link *l, const ng_matpower_ca
   double gain = ht - hf;
   if (!isfinite(gain) || !(gain > 0.0))
     return ng_import_warn(im, err, "links", 0,
-                          "link %s: pump %s adds no head at the operating point; left out",
-                          l->key, l->a);
+                          "link %s: pump %s adds no head at the operating point; left out", l->key,
+                          l->a);
   double eta = p->water_efficiency;
   pu->has_bus = true;
   snprintf(pu->bus, sizeof pu->bus, "%s", im->net.buses[bus].id);

@@ -495,3 +495,20 @@ int ng_network_validate(const ng_network *net, ng_error *err) {
     rc = check_junction_groups(net, NG_INFRA_WATER, err);
   return rc;
 }
+
+void ng_network_free(ng_network *net) {
+  if (!net)
+    return;
+  free(net->buses);
+  free(net->generators);
+  free(net->lines);
+  free(net->ties);
+  free(net->gas_nodes);
+  free(net->gas_pipes);
+  free(net->compressors);
+  free(net->water_nodes);
+  free(net->water_pipes);
+  free(net->plants);
+  free(net->pumps);
+  memset(net, 0, sizeof *net);
+}

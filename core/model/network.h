@@ -165,6 +165,10 @@ typedef struct ng_network {
   double nominal_cost; /* 0 when unknown */
 } ng_network;
 
+/* Frees every array of a network whose arrays its owner allocated with malloc (the decoders of
+ * api/, the imports of core/io) and zeroes it; net may be NULL. */
+void ng_network_free(ng_network *net);
+
 /* ---- lookups and validation (network.c) --------------------------------------------------- */
 
 /* The index of the bus (or node among nodes[0..n-1]) with this id, -1 when there is none. */
