@@ -76,8 +76,9 @@ for (const [name, request] of NETWORKS) {
   });
 }
 
+// northeast is solved above from its files; the synthetic coupling of all three is solved here.
 test('the embedded imported examples solve exactly', async () => {
-  for (const example of ['northeast', 'gas-power-water']) {
+  for (const example of ['gas-power-water']) {
     const r = await post(d.base, '/v1/solve', {
       network: { example }, game: { ...GAME, connections: 1000 }, solver: { time_limit_s: 60 },
       report: { baselines: [] },
