@@ -13,11 +13,11 @@
 #include "io/dyr.h"
 #include "io/epanet.h"
 #include "io/gas.h"
-#include "io/water.h"
 #include "io/links.h"
 #include "io/matgas.h"
 #include "io/matpower.h"
 #include "io/power.h"
+#include "io/water.h"
 #include "model/model.h"
 
 /* The files of one request, as read. */
