@@ -536,7 +536,12 @@ static void on_completed(void *cls, struct MHD_Connection *conn, void **con_cls,
   atomic_fetch_sub(&http->active, 1);
 }
 
-static void on_mhd_log(void *cls, const char *fmt, va_list ap) {
+/* libmicrohttpd's own messages: the format is the library's. */
+#if defined(__GNUC__)
+__attribute__((format(printf, 2, 0)))
+#endif
+static void
+on_mhd_log(void *cls, const char *fmt, va_list ap) {
   char msg[512];
   vsnprintf(msg, sizeof msg, fmt, ap);
   size_t n = strlen(msg);

@@ -105,8 +105,11 @@ int ng_import_source_add(ng_import *im, ng_error *err, const char *component, co
 }
 
 /* Appends a warning from a va_list (the message formatted into place). */
-static int warn_v(ng_import *im, ng_error *err, const char *file, long line, const char *fmt,
-                  va_list ap) {
+#if defined(__GNUC__)
+__attribute__((format(printf, 5, 0)))
+#endif
+static int
+warn_v(ng_import *im, ng_error *err, const char *file, long line, const char *fmt, va_list ap) {
   if (im->n_warnings >= NG_IO_WARNINGS_KEPT) {
     ng_import_warning *last = &im->warnings[im->n_warnings - 1];
     snprintf(last->message, sizeof last->message, "further warnings were dropped (more than %d)",
