@@ -66,49 +66,48 @@ static bool dec_file(ng_problem *p, json_t *obj, const char *ptr, const char *ke
   return true;
 }
 
+/* The files of a request in reading order: member, format, and warn[] slot (= index). */
+static const struct {
+  const char *key, *format;
+} file_kinds[4] = {
+    {"power", "matpower"}, {"dynamics", "psse-dyr"}, {"gas", "matgas"}, {"water", "epanet"}};
+
+/* Runs the reader of file kind k on text into f; true when it read the file. */
+static bool read_one(import_files *f, int k, const char *text, size_t len, ng_io_warnings *w,
+                     ng_error *err) {
+  switch (k) {
+  case 0:
+    return f->has_mp = ng_matpower_parse(text, len, &f->mp, w, err) == NG_OK;
+  case 1:
+    return f->has_dyr = ng_dyr_read(text, len, &f->dyr, w, err) == NG_OK;
+  case 2:
+    return f->has_mg = ng_matgas_parse(text, len, &f->mg, w, err) == NG_OK;
+  default:
+    return f->has_en = ng_epanet_read(&f->en, text, len, w, err) == NG_OK;
+  }
+}
+
 /* Reads each file given; a reader's error is a problem at "<ptr>/<file>/text" with its line. */
 static bool read_files(ng_problem *p, json_t *obj, const char *ptr, import_files *f,
                        ng_io_warnings warn[4]) {
-  const char *text;
-  size_t len;
-  char tp[NG_POINTER_MAX];
-  ng_error err;
   bool ok = true;
-  ng_error_init(&err);
-  if (!dec_file(p, obj, ptr, "power", "matpower", &text, &len))
-    ok = false;
-  else if (text) {
-    snprintf(tp, sizeof tp, "%s/power/text", ptr);
-    f->has_mp = ng_matpower_parse(text, len, &f->mp, &warn[0], &err) == NG_OK;
-    ng_problem_from_error(p, &err, tp);
-    ok = f->has_mp && ok;
-  }
-  ng_error_init(&err);
-  if (!dec_file(p, obj, ptr, "dynamics", "psse-dyr", &text, &len))
-    ok = false;
-  else if (text) {
-    snprintf(tp, sizeof tp, "%s/dynamics/text", ptr);
-    f->has_dyr = ng_dyr_read(text, len, &f->dyr, &warn[1], &err) == NG_OK;
-    ng_problem_from_error(p, &err, tp);
-    ok = f->has_dyr && ok;
-  }
-  ng_error_init(&err);
-  if (!dec_file(p, obj, ptr, "gas", "matgas", &text, &len))
-    ok = false;
-  else if (text) {
-    snprintf(tp, sizeof tp, "%s/gas/text", ptr);
-    f->has_mg = ng_matgas_parse(text, len, &f->mg, &warn[2], &err) == NG_OK;
-    ng_problem_from_error(p, &err, tp);
-    ok = f->has_mg && ok;
-  }
-  ng_error_init(&err);
-  if (!dec_file(p, obj, ptr, "water", "epanet", &text, &len))
-    ok = false;
-  else if (text) {
-    snprintf(tp, sizeof tp, "%s/water/text", ptr);
-    f->has_en = ng_epanet_read(&f->en, text, len, &warn[3], &err) == NG_OK;
-    ng_problem_from_error(p, &err, tp);
-    ok = f->has_en && ok;
+  for (int k = 0; k < 4; k++) {
+    const char *text;
+    size_t len;
+    if (!dec_file(p, obj, ptr, file_kinds[k].key, file_kinds[k].format, &text, &len)) {
+      ok = false;
+      continue;
+    }
+    if (!text)
+      continue;
+    char tp[NG_POINTER_MAX];
+    snprintf(tp, sizeof tp, "%s/%s/text", ptr, file_kinds[k].key);
+    ng_error err;
+    ng_error_init(&err);
+    if (!read_one(f, k, text, len, &warn[k], &err)) {
+      ng_problem_from_error(p, &err, tp);
+      ok = false;
+    }
   }
   return ok;
 }
@@ -368,9 +367,8 @@ bool ng_api_import_decode(ng_problem *p, json_t *obj, const char *ptr, double de
     goto fail;
   ng_error err;
   ng_error_init(&err);
-  static const char *const wfile[] = {"power", "dynamics", "gas", "water"};
   for (int i = 0; i < 4; i++)
-    if (ng_import_take_warnings(out, &err, wfile[i], &warn[i]) != NG_OK)
+    if (ng_import_take_warnings(out, &err, file_kinds[i].key, &warn[i]) != NG_OK)
       goto core_fail;
   if (f.has_mp && ng_import_power(out, &f.mp, f.has_dyr ? &f.dyr : NULL, &ip, &err) != NG_OK)
     goto core_fail;
