@@ -2,6 +2,8 @@
  * (docs/modelling.md §2.5). */
 #include "io/links.h"
 
+#include "base/alloc.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -148,12 +150,52 @@ static int needs_files(ng_error *err, const char *ptr, const ng_link *l, const c
                       files);
 }
 
+/* The heat-rate energy E(PG) = a PG^2 + b PG + c (J/s) of a delivery_gen link's generator. */
+static double energy_of(const ng_import *im, const ng_matpower_case *mp, const ng_link *l) {
+  double P = pg_of(im, mp, l->b);
+  return l->heat_rate[0] * P * P + l->heat_rate[1] * P + l->heat_rate[2];
+}
+
+/* An active delivery_gen link by its delivery id, for summing the energies by delivery. */
+typedef struct by_id {
+  const char *delivery;
+  size_t k;
+} by_id;
+
+static int by_delivery(const void *x, const void *y) {
+  return strcmp(((const by_id *)x)->delivery, ((const by_id *)y)->delivery);
+}
+
+/* total[k] = the heat-rate energy of every active delivery_gen link fed by link k's delivery
+ * (0 for other links): one sort, so a document of many links costs n log n, not n^2. */
+static int delivery_totals(const ng_import *im, const ng_links *links, const ng_matpower_case *mp,
+                           double *total, ng_error *err) {
+  by_id *idx = ng_calloc(links->n, sizeof *idx);
+  size_t m = 0;
+  if (!idx)
+    return ng_error_set(err, NG_ENOMEM, "/links", "out of memory for %zu links", links->n);
+  for (size_t k = 0; k < links->n; k++)
+    if (links->items[k].kind == NG_LINK_DELIVERY_GEN && links->items[k].active)
+      idx[m++] = (by_id){links->items[k].a, k};
+  qsort(idx, m, sizeof *idx, by_delivery);
+  for (size_t r = 0; r < m;) {
+    size_t e = r;
+    double sum = 0.0;
+    for (; e < m && strcmp(idx[e].delivery, idx[r].delivery) == 0; e++)
+      sum += mp ? energy_of(im, mp, &links->items[idx[e].k]) : 0.0;
+    for (; r < e; r++)
+      total[idx[r].k] = sum;
+  }
+  free(idx);
+  return NG_OK;
+}
+
 /* A gas delivery fuels generator gen: the delivery's withdrawal at the operating point, shared
  * among the generators it fuels in proportion to their heat-rate energy E(PG), is drawn in
  * proportion to the junction's pressure (intake = f / p0), and the mechanical power follows the
  * fuel through the curve's incremental rate (heat_rate = E(PG) / (f E'(PG)), MW per kg/s, in pu).
  */
-static int apply_delivery_gen(ng_import *im, const ng_links *links, const ng_link *l,
+static int apply_delivery_gen(ng_import *im, const ng_link *l, double total,
                               const ng_matpower_case *mp, const ng_matgas_case *mg, ng_error *err) {
   char ptr[NG_POINTER_MAX], at[NG_POINTER_MAX + 16];
   link_ptr(ptr, sizeof ptr, l);
@@ -182,16 +224,8 @@ static int apply_delivery_gen(ng_import *im, const ng_links *links, const ng_lin
     f *= mg->base_flow;
   /* The delivery's flow is shared by the generators it fuels, by their heat-rate energy. */
   double P = pg_of(im, mp, l->b);
-  double E = l->heat_rate[0] * P * P + l->heat_rate[1] * P + l->heat_rate[2];
+  double E = energy_of(im, mp, l);
   double dE = 2.0 * l->heat_rate[0] * P + l->heat_rate[1];
-  double total = 0.0;
-  for (size_t k = 0; k < links->n; k++) {
-    const ng_link *o = &links->items[k];
-    if (o->kind != NG_LINK_DELIVERY_GEN || !o->active || strcmp(o->a, l->a) != 0)
-      continue;
-    double Po = pg_of(im, mp, o->b);
-    total += o->heat_rate[0] * Po * Po + o->heat_rate[1] * Po + o->heat_rate[2];
-  }
   if (f == 0.0)
     return ng_import_warn(im, err, "links", 0,
                           "link %s: delivery %s withdraws nothing at the gas operating point, so "
@@ -404,14 +438,17 @@ static int apply_pump_load(ng_import *im, const ng_link *l, const ng_matpower_ca
 int ng_import_links(ng_import *im, const ng_links *links, const ng_matpower_case *mp,
                     const ng_matgas_case *mg, const ng_epanet_network *en,
                     const ng_import_params *p, ng_error *err) {
-  int rc = NG_OK;
+  double *total = ng_calloc(links->n, sizeof *total);
+  if (!total)
+    return ng_error_set(err, NG_ENOMEM, "/links", "out of memory for %zu links", links->n);
+  int rc = delivery_totals(im, links, mp, total, err);
   for (size_t i = 0; i < links->n && rc == NG_OK; i++) {
     const ng_link *l = &links->items[i];
     if (!l->active)
       continue;
     switch (l->kind) {
     case NG_LINK_DELIVERY_GEN:
-      rc = apply_delivery_gen(im, links, l, mp, mg, err);
+      rc = apply_delivery_gen(im, l, total[i], mp, mg, err);
       break;
     case NG_LINK_GEN_COOLING:
       rc = apply_gen_cooling(im, l, mp, en, err);
@@ -427,5 +464,6 @@ int ng_import_links(ng_import *im, const ng_links *links, const ng_matpower_case
       break;
     }
   }
+  free(total);
   return rc;
 }
