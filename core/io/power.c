@@ -17,6 +17,19 @@
 /* pi to double precision (pi is not ISO C). */
 static const double pi = 3.14159265358979323846;
 
+/* The piecewise-linear segment of a gencost row that holds p_mw (the first or last one outside
+ * them): its end points (p0, f0), (p1, f1) in MW and $/h. */
+static void segment_of(const ng_matpower_gencost *gc, double p_mw, double *p0, double *f0,
+                       double *p1, double *f1) {
+  size_t s = 0;
+  while (s + 2 < gc->ncost && p_mw > gc->coef[2 * s + 2])
+    s++;
+  *p0 = gc->coef[2 * s];
+  *f0 = gc->coef[2 * s + 1];
+  *p1 = gc->coef[2 * s + 2];
+  *f1 = gc->coef[2 * s + 3];
+}
+
 /* Marginal cost dC/dP in $/MWh of a gencost row at p_mw: the derivative of the polynomial, or the
  * slope of the piecewise-linear segment that holds p_mw (the first or last one outside them). */
 static double marginal_cost(const ng_matpower_gencost *gc, double p_mw) {
@@ -29,14 +42,9 @@ static double marginal_cost(const ng_matpower_gencost *gc, double p_mw) {
     }
     return d;
   }
-  size_t n = gc->ncost;
-  for (size_t s = 0; s + 1 < n; s++) {
-    double p0 = gc->coef[2 * s], f0 = gc->coef[2 * s + 1];
-    double p1 = gc->coef[2 * s + 2], f1 = gc->coef[2 * s + 3];
-    if (p_mw <= p1 || s + 2 == n)
-      return (f1 - f0) / (p1 - p0);
-  }
-  return 0.0;
+  double p0, f0, p1, f1;
+  segment_of(gc, p_mw, &p0, &f0, &p1, &f1);
+  return (f1 - f0) / (p1 - p0);
 }
 
 /* Cost in $/h of a gencost row at p_mw. */
@@ -47,14 +55,9 @@ static double cost_at(const ng_matpower_gencost *gc, double p_mw) {
       c = c * p_mw + gc->coef[k];
     return c;
   }
-  size_t n = gc->ncost;
-  for (size_t s = 0; s + 1 < n; s++) {
-    double p0 = gc->coef[2 * s], f0 = gc->coef[2 * s + 1];
-    double p1 = gc->coef[2 * s + 2], f1 = gc->coef[2 * s + 3];
-    if (p_mw <= p1 || s + 2 == n)
-      return f0 + (p_mw - p0) * (f1 - f0) / (p1 - p0);
-  }
-  return 0.0;
+  double p0, f0, p1, f1;
+  segment_of(gc, p_mw, &p0, &f0, &p1, &f1);
+  return f0 + (p_mw - p0) * (f1 - f0) / (p1 - p0);
 }
 
 static bool bus_in_service(const ng_matpower_bus *b) {
