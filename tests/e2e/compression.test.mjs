@@ -7,6 +7,7 @@ import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
 import { readFileSync } from 'node:fs';
 import http from 'node:http';
+import net from 'node:net';
 import path from 'node:path';
 import { after, before, test } from 'node:test';
 import { deflateRawSync, deflateSync, gzipSync } from 'node:zlib';
@@ -41,6 +42,34 @@ function send(daemon, body, coding, opts = {}) {
 
 // The answer text with the solver's wall-clock time (the one member that differs between two
 // solves of the same request) set to 0, everything else byte for byte.
+// A POST that declares a body of `length` bytes and sends none: the daemon judges it by its
+// Content-Length alone. (Sent whole, a refused body can race the 413: the daemon closes after
+// answering, and on an idle machine the client's upload then fails with EPIPE first.)
+function declareOnly(daemon, length) {
+  return new Promise((resolve, reject) => {
+    const s = net.connect(daemon.port, '127.0.0.1');
+    const chunks = [];
+    s.on('error', reject);
+    s.on('data', (c) => chunks.push(c));
+    s.on('end', () => {
+      const raw = Buffer.concat(chunks).toString('utf8');
+      const [head, ...rest] = raw.split('\r\n\r\n');
+      const lines = head.split('\r\n');
+      const fields = Object.fromEntries(lines.slice(1).map((l) => {
+        const i = l.indexOf(':');
+        return [l.slice(0, i).trim().toLowerCase(), l.slice(i + 1).trim()];
+      }));
+      const text = rest.join('\r\n\r\n');
+      resolve({
+        status: Number(lines[0].split(' ')[1]), text, body: JSON.parse(text),
+        headers: { get: (name) => fields[name.toLowerCase()] ?? null },
+      });
+    });
+    s.write(`POST ${SOLVE} HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n` +
+      `Content-Length: ${length}\r\nConnection: close\r\n\r\n`);
+  });
+}
+
 function sameSolve(text) {
   assert.equal(text.match(/"elapsed_ms":/g)?.length, 1, text.slice(0, 200));
   return text.replace(/"elapsed_ms":[-+0-9.eE]+/, '"elapsed_ms":0');
@@ -135,7 +164,7 @@ test('2 MiB of JSON gzipped to a few KB answers 413 at once under a 1 MiB limit'
   assertProblem(r, 413, /^the gzip body decompresses to more than the limit of 1048576 bytes$/);
   assert.ok(ms < 2000, `answered in ${ms} ms`);
   // The same bytes plain are refused by their size alone.
-  assertProblem(await send(small, PADDED, null), 413, /1048576/);
+  assertProblem(await declareOnly(small, PADDED.length), 413, /1048576/);
   // The daemon keeps serving: the city solve is answered as before.
   const next = await send(small, gzipSync(CITY), 'gzip');
   assert.equal(next.status, 200, next.text);
