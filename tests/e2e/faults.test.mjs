@@ -7,7 +7,8 @@ import net from 'node:net';
 import { test } from 'node:test';
 
 import {
-  BIG_BODIES, CITY, MATRIX, get, metrics, post, randomMatrix, sleep, startDaemon, waitMetrics,
+  BIG_BODIES, CITY, MATRIX, get, metrics, post, randomMatrix, request, sleep, startDaemon,
+  waitMetrics,
 } from './harness.mjs';
 
 // Long enough that a solve is still running when the test acts on it (as in solve.test.mjs).
@@ -75,15 +76,16 @@ test('a client that never finishes its headers is closed by the connection timeo
     const closed = new Promise((resolve) => s.on('close', () => resolve(Date.now() - t0)));
     s.on('error', () => {});
     s.write('GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Slow: ');
-    // The daemon answers others meanwhile.
-    assert.equal((await get(d.base, '/healthz')).status, 200);
+    // The daemon answers others meanwhile. Each probe has a connection of its own: a kept-alive
+    // one from an earlier probe may be the one the 1 s timeout is closing.
+    assert.equal((await request(d.base, 'GET', '/healthz')).status, 200);
     let timer;
     const gaveUp = new Promise((resolve) => (timer = setTimeout(() => resolve(-1), 8000)));
     const ms = await Promise.race([closed, gaveUp]);
     clearTimeout(timer);
     s.destroy();
     assert.ok(ms >= 900 && ms < 6000, `closed after ${ms} ms with a 1 s timeout`);
-    assert.equal((await get(d.base, '/healthz')).status, 200);
+    assert.equal((await request(d.base, 'GET', '/healthz')).status, 200);
   } finally {
     assert.equal(await d.stop(), 0);
   }
