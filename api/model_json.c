@@ -146,14 +146,26 @@ static bool dec_descriptor(ng_problem *p, json_t *obj, const char *ptr, ng_descr
     return false;
   }
   out->n_subsystems = 0;
-  /* every entry of E and A is checked, so that all bad entries are reported at once */
+  /* every entry of E and A is checked, so that all bad entries are reported at once; A keeps
+   * only its non-zero entries */
+  ng_triplets t;
+  ng_triplets_init(&t);
   for (size_t i = 0; i < n; i++) {
     ok = dec_entry(p, E, i, ep, &out->E[i]) && ok;
     ng_ptr_index(rp, sizeof rp, ap, i);
     json_t *row = json_array_get(A, i);
-    for (size_t j = 0; j < n; j++)
-      ok = dec_entry(p, row, j, rp, &out->A[i * n + j]) && ok;
+    for (size_t j = 0; j < n; j++) {
+      double v = 0.0;
+      ok = dec_entry(p, row, j, rp, &v) && ok;
+      if (ok && v != 0.0)
+        ng_triplets_add(&t, i, j, v);
+    }
   }
+  if (ok && ng_descriptor_set_A(out, &t, &err) != NG_OK) {
+    ng_problem_from_error(p, &err, ptr);
+    ok = false;
+  }
+  ng_triplets_free(&t);
   if (!ok)
     goto fail;
   for (size_t i = 0; i < n; i++) {
@@ -320,19 +332,22 @@ long ng_api_state_index(const ng_descriptor *d, const char *name) {
   return -1;
 }
 
-/* {n, rows, cols, values} of the non-zero entries of the row-major m x n matrix M in row order,
- * with diag: M is the diagonal given as a vector of n entries. New reference or NULL. */
-static json_t *triplets(const double *M, size_t n, bool diag) {
+/* {n, rows, cols, values} of the non-zero entries of the n x n matrix A in row order (or, with
+ * A NULL, of the diagonal matrix whose diagonal is the vector D). New reference or NULL. */
+static json_t *triplets(const ng_sparse *A, const double *D, size_t n) {
   json_t *rows = json_array(), *cols = json_array(), *vals = json_array();
   bool ok = rows && cols && vals;
-  for (size_t i = 0; ok && i < n; i++)
-    for (size_t j = diag ? i : 0; ok && j < (diag ? i + 1 : n); j++) {
-      double v = diag ? M[i] : M[i * n + j];
+  for (size_t i = 0; ok && i < n; i++) {
+    size_t lo = A ? A->rowptr[i] : 0, hi = A ? A->rowptr[i + 1] : 1;
+    for (size_t k = lo; ok && k < hi; k++) {
+      size_t j = A ? A->col[k] : i;
+      double v = A ? A->val[k] : D[i];
       if (v != 0.0)
         ok = json_array_append_new(rows, json_integer((json_int_t)i)) == 0 &&
              json_array_append_new(cols, json_integer((json_int_t)j)) == 0 &&
              json_array_append_new(vals, num(v)) == 0;
     }
+  }
   json_t *out = ok ? json_pack("{s:I, s:o, s:o, s:o}", "n", (json_int_t)n, "rows", rows, "cols",
                                cols, "values", vals)
                    : NULL;
@@ -364,16 +379,19 @@ json_t *ng_api_encode_descriptor_as(const ng_descriptor *d, bool sparse) {
       continue;
     ok = ok && json_array_append_new(E, num(d->E[i])) == 0;
     json_t *row = json_array();
-    for (size_t j = 0; row && j < d->n; j++)
-      if (json_array_append_new(row, num(d->A[i * d->n + j])) != 0) {
+    size_t k = d->A.rowptr[i], end = d->A.rowptr[i + 1];
+    for (size_t j = 0; row && j < d->n; j++) {
+      double v = k < end && d->A.col[k] == j ? d->A.val[k++] : 0.0;
+      if (json_array_append_new(row, num(v)) != 0) {
         json_decref(row);
         row = NULL;
       }
+    }
     ok = ok && row && json_array_append_new(A, row) == 0;
   }
   if (ok && sparse) {
-    E = triplets(d->E, d->n, true);
-    A = triplets(d->A, d->n, false);
+    E = triplets(NULL, d->E, d->n);
+    A = triplets(&d->A, NULL, d->n);
     ok = E && A;
   }
   if (!ok) {

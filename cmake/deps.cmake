@@ -33,6 +33,14 @@ add_library(ng_metis INTERFACE)
 target_include_directories(ng_metis INTERFACE ${METIS_INCLUDE_DIR})
 target_link_libraries(ng_metis INTERFACE ${METIS_LIBRARY})
 
+# UMFPACK (SuiteSparse): the sparse LU of the model's algebraic block (core/model/model.c);
+# libsuitesparse-dev ships no pkg-config file on Debian bullseye either.
+find_path(UMFPACK_INCLUDE_DIR suitesparse/umfpack.h REQUIRED)
+find_library(UMFPACK_LIBRARY umfpack REQUIRED)
+add_library(ng_umfpack INTERFACE)
+target_include_directories(ng_umfpack INTERFACE ${UMFPACK_INCLUDE_DIR})
+target_link_libraries(ng_umfpack INTERFACE ${UMFPACK_LIBRARY})
+
 if(NG_BUILD_TESTS)
   pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 endif()

@@ -70,7 +70,8 @@ static void build(ng_descriptor *d) {
   /* state order: delta_g, omega_g (8), theta_b (6), gas storage 2, gas junction 2, tank 2,
    * water junction 2 */
   size_t n = N;
-  double *A = d->A;
+  static double A[N * N];
+  memset(A, 0, sizeof A);
   int col_phi[10];
   for (int g = 0; g < NGEN; g++)
     col_phi[g] = 2 * g;
@@ -119,6 +120,8 @@ static void build(ng_descriptor *d) {
     }
     s->attackable = d->E[i] != 0.0;
   }
+  if (ng_descriptor_set_A_dense(d, A, NULL) != NG_OK)
+    exit(1);
 }
 
 int main(void) {

@@ -7,6 +7,7 @@
 #include <sys/resource.h>
 #include <time.h>
 
+#include "base/alloc.h"
 #include "game/enumerate.h"
 #include "game/game.h"
 #include "model/descriptor.h"
@@ -28,6 +29,9 @@ static int random_model(ng_descriptor *d, ng_model *m, size_t N, size_t per, uin
   if (ng_descriptor_alloc(d, n, N, &err) != NG_OK)
     return -1;
   double coupling = 0.9 / (double)(n > 1 ? n - 1 : 1);
+  double *A = ng_calloc2(n, n, sizeof *A);
+  if (!A)
+    return -1;
   for (size_t i = 0; i < N; i++) {
     snprintf(d->subsystems[i].name, NG_NAME_MAX, "sub%zu", i);
     d->subsystems[i].infra = i < (N + 2) / 3 ? NG_INFRA_POWER
@@ -43,10 +47,12 @@ static int random_model(ng_descriptor *d, ng_model *m, size_t N, size_t per, uin
     s->attackable = true;
     d->E[i] = 0.5 + ng_test_lcg_uniform(&seed);
     for (size_t j = 0; j < n; j++)
-      d->A[i * n + j] = i == j ? -(1.0 + ng_test_lcg_uniform(&seed))
-                               : coupling * (2.0 * ng_test_lcg_uniform(&seed) - 1.0);
+      A[i * n + j] = i == j ? -(1.0 + ng_test_lcg_uniform(&seed))
+                            : coupling * (2.0 * ng_test_lcg_uniform(&seed) - 1.0);
   }
-  if (ng_model_init(m, d, &err) != NG_OK) {
+  int rc = ng_descriptor_set_A_dense(d, A, &err);
+  free(A);
+  if (rc != NG_OK || ng_model_init(m, d, &err) != NG_OK) {
     fprintf(stderr, "model: %s\n", err.message);
     return -1;
   }

@@ -59,13 +59,12 @@ static void set_state(ng_descriptor *d, size_t i, const char *prefix, const char
  * (none for a gas-driven compressor, whose bus is empty).
  * Refuses a zero drop (pointer of the component). */
 static int add_flows(const ng_network *net, ng_infra infra, const ng_net_node *nodes,
-                     const long *sidx, size_t theta0, ng_descriptor *d, ng_error *err) {
+                     const long *sidx, size_t theta0, ng_triplets *tr, ng_error *err) {
   const char *base = infra == NG_INFRA_GAS ? "/gas" : "/water";
   size_t nn = infra == NG_INFRA_GAS ? net->n_gas_nodes : net->n_water_nodes;
   const ng_net_pipe *pipes = infra == NG_INFRA_GAS ? net->gas_pipes : net->water_pipes;
   size_t np = infra == NG_INFRA_GAS ? net->n_gas_pipes : net->n_water_pipes;
   size_t nc = infra == NG_INFRA_GAS ? net->n_compressors : 0;
-  size_t n = d->n;
   char p[NG_POINTER_MAX];
   for (size_t e = 0; e < np + nc; e++) {
     const char *fs = e < np ? pipes[e].from : net->compressors[e - np].from;
@@ -95,9 +94,9 @@ static int add_flows(const ng_network *net, ng_infra infra, const ng_net_node *n
       if (c->bus[0] != '\0') { /* a gas-driven compressor is no electric load */
         size_t tb = theta0 + (size_t)ng_network_bus_index(net, c->bus);
         if (sidx[a] >= 0)
-          d->A[tb * n + (size_t)sidx[a]] -= ppf * da;
+          ng_triplets_add(tr, tb, (size_t)sidx[a], -(ppf * da));
         if (sidx[b] >= 0)
-          d->A[tb * n + (size_t)sidx[b]] -= ppf * db;
+          ng_triplets_add(tr, tb, (size_t)sidx[b], -(ppf * db));
       }
     } else if (infra == NG_INFRA_GAS) {
       ng_gas_pipe_flow(pipes[e].coefficient, nodes[a].head, nodes[b].head, &da, &db);
@@ -107,15 +106,15 @@ static int add_flows(const ng_network *net, ng_infra infra, const ng_net_node *n
     }
     if (sidx[a] >= 0) {
       size_t r = (size_t)sidx[a];
-      d->A[r * n + r] -= da;
+      ng_triplets_add(tr, r, r, -da);
       if (sidx[b] >= 0)
-        d->A[r * n + (size_t)sidx[b]] -= db;
+        ng_triplets_add(tr, r, (size_t)sidx[b], -db);
     }
     if (sidx[b] >= 0) {
       size_t r = (size_t)sidx[b];
-      d->A[r * n + r] += db;
+      ng_triplets_add(tr, r, r, db);
       if (sidx[a] >= 0)
-        d->A[r * n + (size_t)sidx[a]] += da;
+        ng_triplets_add(tr, r, (size_t)sidx[a], da);
     }
   }
   return NG_OK;
@@ -126,8 +125,8 @@ static int add_flows(const ng_network *net, ng_infra infra, const ng_net_node *n
  * Refuses a pump at or beyond its shutoff head (pointer of the pump): its flow is 0 there and
  * has no derivative. */
 static int add_pump_flows(const ng_network *net, const ng_net_node *nodes, const long *widx,
-                          size_t theta0, ng_descriptor *d, ng_error *err) {
-  size_t n = d->n, nn = net->n_water_nodes;
+                          size_t theta0, ng_triplets *tr, ng_error *err) {
+  size_t nn = net->n_water_nodes;
   char p[NG_POINTER_MAX];
   for (size_t e = 0; e < net->n_pumps; e++) {
     const ng_net_pump *u = &net->pumps[e];
@@ -146,33 +145,32 @@ static int add_pump_flows(const ng_network *net, const ng_net_node *nodes, const
     }
     long sa = widx[a], sb = widx[b];
     if (sa >= 0) {
-      d->A[(size_t)sa * n + (size_t)sa] -= da;
+      ng_triplets_add(tr, (size_t)sa, (size_t)sa, -da);
       if (sb >= 0)
-        d->A[(size_t)sa * n + (size_t)sb] -= db;
+        ng_triplets_add(tr, (size_t)sa, (size_t)sb, -db);
     }
     if (sb >= 0) {
-      d->A[(size_t)sb * n + (size_t)sb] += db;
+      ng_triplets_add(tr, (size_t)sb, (size_t)sb, db);
       if (sa >= 0)
-        d->A[(size_t)sb * n + (size_t)sa] += da;
+        ng_triplets_add(tr, (size_t)sb, (size_t)sa, da);
     }
     if (u->has_bus) {
       size_t tb = theta0 + (size_t)ng_network_bus_index(net, u->bus);
       if (sa >= 0)
-        d->A[tb * n + (size_t)sa] -= u->power_per_flow * da;
+        ng_triplets_add(tr, tb, (size_t)sa, -(u->power_per_flow * da));
       if (sb >= 0)
-        d->A[tb * n + (size_t)sb] -= u->power_per_flow * db;
+        ng_triplets_add(tr, tb, (size_t)sb, -(u->power_per_flow * db));
     }
   }
   return NG_OK;
 }
 
 /* Adds one edge of susceptance b between graph nodes u and v (row, column of each) to -L phi. */
-static void add_edge(ng_descriptor *d, size_t ru, size_t cu, size_t rv, size_t cv, double b) {
-  size_t n = d->n;
-  d->A[ru * n + cu] -= b;
-  d->A[ru * n + cv] += b;
-  d->A[rv * n + cv] -= b;
-  d->A[rv * n + cu] += b;
+static void add_edge(ng_triplets *tr, size_t ru, size_t cu, size_t rv, size_t cv, double b) {
+  ng_triplets_add(tr, ru, cu, -b);
+  ng_triplets_add(tr, ru, cv, b);
+  ng_triplets_add(tr, rv, cv, -b);
+  ng_triplets_add(tr, rv, cu, b);
 }
 
 static int fill_imbalances(const ng_network *net, const ng_net_node *gas, const ng_net_node *water,
@@ -317,48 +315,49 @@ static int name_node_states(const ng_network *net, const assembly *a, ng_descrip
 
 /* Power: the generators' swing equations (their states take their bus's subsystem) and the
  * Laplacian of the lines and grid ties. */
-static void add_power(const ng_network *net, const assembly *a, ng_descriptor *out) {
-  size_t G = net->n_generators, n = out->n, theta0 = a->theta0;
+static void add_power(const ng_network *net, const assembly *a, ng_descriptor *out,
+                      ng_triplets *tr) {
+  size_t G = net->n_generators, theta0 = a->theta0;
   for (size_t g = 0; g < G; g++) {
     const ng_net_generator *gen = &net->generators[g];
     size_t b = (size_t)ng_network_bus_index(net, gen->bus);
     size_t sub = out->states[theta0 + b].subsystem;
     set_state(out, g, "delta", gen->id, sub, NG_INFRA_POWER, 1, gen->cost_angle);
     set_state(out, G + g, "omega", gen->id, sub, NG_INFRA_POWER, gen->inertia, gen->cost_speed);
-    out->A[g * n + G + g] = 1;
-    out->A[(G + g) * n + G + g] = -gen->damping;
+    ng_triplets_add(tr, g, G + g, 1);
+    ng_triplets_add(tr, (G + g), G + g, -gen->damping);
     /* internal node: row omega_g, column delta_g; bus: row and column theta_b */
-    add_edge(out, G + g, g, theta0 + b, theta0 + b, 1 / gen->reactance);
+    add_edge(tr, G + g, g, theta0 + b, theta0 + b, 1 / gen->reactance);
   }
   for (size_t l = 0; l < net->n_lines; l++) {
     size_t u = theta0 + (size_t)ng_network_bus_index(net, net->lines[l].from);
     size_t v = theta0 + (size_t)ng_network_bus_index(net, net->lines[l].to);
-    add_edge(out, u, u, v, v, net->lines[l].susceptance);
+    add_edge(tr, u, u, v, v, net->lines[l].susceptance);
   }
   for (size_t t = 0; t < net->n_ties; t++) {
     size_t b = theta0 + (size_t)ng_network_bus_index(net, net->ties[t].bus);
-    out->A[b * n + b] -= net->ties[t].susceptance;
+    ng_triplets_add(tr, b, b, -(net->ties[t].susceptance));
   }
 }
 
 /* Couplings: generators drawing fuel and cooling water at nodes (consumers there, and their
  * power gains), treatment plants drawing water (a consumer and an electric load at their bus). */
-static void add_couplings(const ng_network *net, const assembly *a, ng_descriptor *out) {
-  size_t G = net->n_generators, n = out->n, ng = net->n_gas_nodes, nw = net->n_water_nodes;
+static void add_couplings(const ng_network *net, const assembly *a, ng_triplets *tr) {
+  size_t G = net->n_generators, ng = net->n_gas_nodes, nw = net->n_water_nodes;
   for (size_t g = 0; g < G; g++) {
     const ng_net_generator *gen = &net->generators[g];
     if (gen->has_gas) {
       long s = a->gidx[ng_network_node_index(a->gas, ng, gen->gas_node)];
       if (s >= 0) {
-        out->A[(size_t)s * n + (size_t)s] -= gen->gas_intake;
-        out->A[(G + g) * n + (size_t)s] += gen->gas_heat_rate * gen->gas_intake;
+        ng_triplets_add(tr, (size_t)s, (size_t)s, -(gen->gas_intake));
+        ng_triplets_add(tr, (G + g), (size_t)s, gen->gas_heat_rate * gen->gas_intake);
       }
     }
     if (gen->has_water) {
       long s = a->widx[ng_network_node_index(a->water, nw, gen->water_node)];
       if (s >= 0) {
-        out->A[(size_t)s * n + (size_t)s] -= gen->water_intake;
-        out->A[(G + g) * n + (size_t)s] += gen->water_power_per_flow * gen->water_intake;
+        ng_triplets_add(tr, (size_t)s, (size_t)s, -(gen->water_intake));
+        ng_triplets_add(tr, (G + g), (size_t)s, gen->water_power_per_flow * gen->water_intake);
       }
     }
   }
@@ -367,8 +366,8 @@ static void add_couplings(const ng_network *net, const assembly *a, ng_descripto
     long s = a->widx[ng_network_node_index(a->water, nw, pl->node)];
     size_t tb = a->theta0 + (size_t)ng_network_bus_index(net, pl->bus);
     if (s >= 0) {
-      out->A[(size_t)s * n + (size_t)s] -= pl->intake;
-      out->A[tb * n + (size_t)s] -= pl->power_per_flow * pl->intake;
+      ng_triplets_add(tr, (size_t)s, (size_t)s, -(pl->intake));
+      ng_triplets_add(tr, tb, (size_t)s, -(pl->power_per_flow * pl->intake));
     }
   }
 }
@@ -382,6 +381,8 @@ int ng_network_assemble(const ng_network *net, ng_descriptor *out, ng_network_di
     ng_network_diag_init(diag);
   assembly a;
   memset(&a, 0, sizeof a);
+  ng_triplets tr;
+  ng_triplets_init(&tr);
   int rc = ng_network_validate(net, err);
   if (rc != NG_OK || (rc = solve_heads(net, &a, &local, err)) != NG_OK)
     goto fail;
@@ -393,12 +394,14 @@ int ng_network_assemble(const ng_network *net, ng_descriptor *out, ng_network_di
   if ((rc = ng_descriptor_alloc(out, n, n, err)) != NG_OK ||
       (rc = name_node_states(net, &a, out, err)) != NG_OK)
     goto fail;
-  add_power(net, &a, out);
-  if ((rc = add_flows(net, NG_INFRA_GAS, a.gas, a.gidx, a.theta0, out, err)) != NG_OK ||
-      (rc = add_flows(net, NG_INFRA_WATER, a.water, a.widx, a.theta0, out, err)) != NG_OK ||
-      (rc = add_pump_flows(net, a.water, a.widx, a.theta0, out, err)) != NG_OK)
+  add_power(net, &a, out, &tr);
+  if ((rc = add_flows(net, NG_INFRA_GAS, a.gas, a.gidx, a.theta0, &tr, err)) != NG_OK ||
+      (rc = add_flows(net, NG_INFRA_WATER, a.water, a.widx, a.theta0, &tr, err)) != NG_OK ||
+      (rc = add_pump_flows(net, a.water, a.widx, a.theta0, &tr, err)) != NG_OK)
     goto fail;
-  add_couplings(net, &a, out);
+  add_couplings(net, &a, &tr);
+  if ((rc = ng_descriptor_set_A(out, &tr, err)) != NG_OK)
+    goto fail;
   if ((rc = fill_imbalances(net, a.gas, a.water, &local, err)) != NG_OK)
     goto fail;
   if (diag) {
@@ -411,5 +414,6 @@ fail:
 done:
   ng_network_diag_free(&local);
   assembly_free(&a);
+  ng_triplets_free(&tr);
   return rc;
 }

@@ -65,7 +65,6 @@ typedef struct spec {
   const size_t *wout;  /* nw weighted states */
   const double *csign; /* nw: sign of c_i, since c_i |x_i| = sign(c_i) |c_i x_i| */
   const double *Cy;    /* nw x nd */
-  const double *Dy;    /* nw x n */
   double rho, omega;
   int eigen;         /* the spectral evaluator is usable */
   size_t nm;         /* modes kept (one of each conjugate pair) */
@@ -84,8 +83,10 @@ typedef struct spec {
 /* One segment of constant input: an evaluator for y, y', int y from its start. */
 typedef struct seg {
   const spec *sp;
-  double *e; /* nw */
-  double *g; /* nd */
+  double *e;        /* nw: Dy u, the jump of the weighted outputs */
+  double *g;        /* nd: G u */
+  double *ju;       /* n: J u */
+  ng_model_work mw; /* the model's solves */
   /* spectral */
   cplx *a, *b;            /* nd: V^-1 x0, V^-1 g */
   cplx *Wa, *Wb, *Wd;     /* nw x nm: W a, W b, W (a lam + b) per mode */
@@ -149,7 +150,6 @@ static int spec_init(spec *sp, const ng_model *m, ng_error *err) {
   sp->wout = mm->wout;
   sp->csign = mm->csign;
   sp->Cy = mm->Cy;
-  sp->Dy = mm->Dy;
   sp->rho = mm->rho;
   sp->omega = mm->omega;
   sp->eigen = mm->usable;
@@ -191,6 +191,8 @@ static void phis(cplx z, cplx *E, cplx *p1, cplx *p2) {
 static void seg_free(seg *s) {
   free(s->e);
   free(s->g);
+  free(s->ju);
+  ng_model_work_free(&s->mw);
   free(s->a);
   free(s->b);
   free(s->Wa);
@@ -220,11 +222,13 @@ static int seg_alloc(seg *s, const spec *sp, ng_error *err) {
   size_t nd = sp->nd, nw = sp->nw;
   s->e = ng_calloc(nw, sizeof(double));
   s->g = ng_calloc(nd, sizeof(double));
+  s->ju = ng_calloc(sp->n, sizeof(double));
   s->fx = ng_calloc(nd, sizeof(double));
   s->yo = ng_calloc(nw, sizeof(double));
   s->ypo = ng_calloc(nw, sizeof(double));
   s->iyo = ng_calloc(nw, sizeof(double));
-  int ok = s->e && s->g && s->fx && s->yo && s->ypo && s->iyo;
+  int ok = s->e && s->g && s->ju && s->fx && s->yo && s->ypo && s->iyo &&
+           ng_model_work_init(&s->mw, sp->m, NULL) == NG_OK;
   if (sp->eigen) {
     s->a = ng_calloc(nd, sizeof(cplx));
     s->b = ng_calloc(nd, sizeof(cplx));
@@ -256,9 +260,10 @@ static int seg_alloc(seg *s, const spec *sp, ng_error *err) {
 static void seg_start(seg *s, const double *x0, const double *u) {
   const spec *sp = s->sp;
   const ng_model *m = sp->m;
-  size_t nd = sp->nd, nw = sp->nw, n = sp->n, nm = sp->nm;
-  ng_linalg_matvec(nw, n, sp->Dy, u, s->e);
-  ng_linalg_matvec(nd, n, m->G, u, s->g);
+  size_t nd = sp->nd, nw = sp->nw, nm = sp->nm;
+  ng_model_input(m, u, s->g, s->ju, &s->mw);
+  for (size_t i = 0; i < nw; i++)
+    s->e[i] = m->d->states[sp->wout[i]].cost_weight * s->ju[sp->wout[i]];
   s->rest = 1;
   for (size_t k = 0; k < nd; k++)
     s->rest = s->rest && x0[k] == 0.0;
@@ -306,11 +311,10 @@ static void seg_start(seg *s, const double *x0, const double *u) {
 static void seg_start_rest(seg *s, size_t j, double mag, const cplx *b) {
   const spec *sp = s->sp;
   const ng_model *m = sp->m;
-  size_t nd = sp->nd, nw = sp->nw, n = sp->n, nm = sp->nm;
+  size_t nd = sp->nd, nw = sp->nw, nm = sp->nm;
+  ng_model_input_state(m, j, mag, s->g, s->ju, &s->mw);
   for (size_t i = 0; i < nw; i++)
-    s->e[i] = sp->Dy[i * n + j] * mag;
-  for (size_t k = 0; k < nd; k++)
-    s->g[k] = m->G[k * n + j] * mag;
+    s->e[i] = m->d->states[sp->wout[i]].cost_weight * s->ju[sp->wout[i]];
   s->rest = 1;
   memcpy(s->b, b, nd * sizeof *s->b);
   memset(s->a, 0, nd * sizeof *s->a);
@@ -1064,9 +1068,11 @@ static int table_run(const ng_model *m, ng_impact impact, const size_t *states,
       size_t c = r % B_CHUNK;
       if (c == 0) {
         size_t nc = n_states - r < B_CHUNK ? n_states - r : B_CHUNK;
-        for (size_t a = 0; a < nc; a++)
+        for (size_t a = 0; a < nc; a++) {
+          ng_model_input_state(m, states[r + a], magnitude[r + a], s.g, NULL, &s.mw);
           for (size_t k = 0; k < nd; k++)
-            bch[a * nd + k] = m->G[k * m->n + states[r + a]] * magnitude[r + a];
+            bch[a * nd + k] = s.g[k];
+        }
         LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', (lapack_int)nd, (lapack_int)nc, sp.LU,
                             (lapack_int)nd, sp.ipiv, bch, (lapack_int)nd);
       }

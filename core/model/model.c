@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <suitesparse/umfpack.h>
 
 #include "base/alloc.h"
 #include "base/linalg.h"
@@ -23,11 +24,20 @@ int ng_descriptor_validate(const ng_descriptor *d, ng_error *err) {
   char ptr[NG_POINTER_MAX];
   if (!d || d->n == 0)
     return ng_error_set(err, NG_EINVAL, "", "the model has no states");
-  if (!d->states || !d->E || !d->A || (d->n_subsystems && !d->subsystems))
+  if (!d->states || !d->E || !d->A.rowptr || (d->A.nnz && (!d->A.col || !d->A.val)) ||
+      (d->n_subsystems && !d->subsystems))
     return ng_error_set(err, NG_EINVAL, "", "the model's arrays are missing");
-  size_t bytes;
-  if (!ng_size_mul3(d->n, d->n, sizeof(double), &bytes))
-    return ng_error_set(err, NG_ENOMEM, "", "a model of %zu states is too large", d->n);
+  if (d->A.rowptr[0] != 0 || d->A.rowptr[d->n] != d->A.nnz)
+    return ng_error_set(err, NG_EINVAL, "/A", "the sparse rows of A are inconsistent");
+  for (size_t i = 0; i < d->n; i++) {
+    size_t lo = d->A.rowptr[i], hi = d->A.rowptr[i + 1];
+    if (hi < lo || hi > d->A.nnz)
+      return ng_error_set(err, NG_EINVAL, "/A", "the sparse rows of A are inconsistent");
+    for (size_t k = lo; k < hi; k++)
+      if (d->A.col[k] >= d->n || (k > lo && d->A.col[k] <= d->A.col[k - 1]))
+        return ng_error_set(err, NG_EINVAL, "/A",
+                            "row %zu of A has its columns out of order or out of range", i);
+  }
   for (size_t k = 0; k < d->n_subsystems; k++) {
     const ng_subsystem *s = &d->subsystems[k];
     snprintf(ptr, sizeof ptr, "/subsystems/%zu/name", k);
@@ -78,8 +88,9 @@ int ng_descriptor_validate(const ng_descriptor *d, ng_error *err) {
       return ng_error_set(err, NG_EINVAL, ptr, "E entry %zu is not a finite number", i);
     }
   for (size_t i = 0; i < d->n; i++)
-    for (size_t j = 0; j < d->n; j++)
-      if (!isfinite(d->A[i * d->n + j])) {
+    for (size_t k = d->A.rowptr[i]; k < d->A.rowptr[i + 1]; k++)
+      if (!isfinite(d->A.val[k])) {
+        size_t j = d->A.col[k];
         snprintf(ptr, sizeof ptr, "/A/%zu/%zu", i, j);
         return ng_error_set(err, NG_EINVAL, ptr, "A entry (%zu, %zu) is not a finite number", i, j);
       }
@@ -88,6 +99,146 @@ int ng_descriptor_validate(const ng_descriptor *d, ng_error *err) {
 
 _Static_assert(sizeof(lapack_int) == sizeof(int32_t), "ng_model_modes.ipiv holds LP64 pivots");
 
+int ng_model_work_init(ng_model_work *w, const ng_model *m, ng_error *err) {
+  memset(w, 0, sizeof *w);
+  w->wi = ng_calloc(m->na, sizeof *w->wi);
+  w->w = ng_calloc2(m->na, 5, sizeof *w->w);
+  w->b = ng_calloc(m->na, sizeof *w->b);
+  w->y = ng_calloc(m->na, sizeof *w->y);
+  w->u = ng_calloc(m->n, sizeof *w->u);
+  if (!w->wi || !w->w || !w->b || !w->y || !w->u) {
+    ng_model_work_free(w);
+    return ng_error_set(err, NG_ENOMEM, "", "out of memory for the solves of %zu states", m->n);
+  }
+  return NG_OK;
+}
+
+void ng_model_work_free(ng_model_work *w) {
+  if (!w)
+    return;
+  free(w->wi);
+  free(w->w);
+  free(w->b);
+  free(w->y);
+  free(w->u);
+  memset(w, 0, sizeof *w);
+}
+
+/* w->y = A_aa^-1 w->b (sys UMFPACK_A) or A_aa^-T w->b (UMFPACK_At), with UMFPACK's default
+ * iterative refinement. The numeric factors are only read (UMFPACK's contract), so concurrent
+ * callers with their own w may share a model. Returns UMFPACK's status (0 when all went well). */
+static int aa_solve(const ng_model *m, int sys, ng_model_work *w) {
+  double info[UMFPACK_INFO];
+  _Static_assert(sizeof(int) == sizeof(int32_t), "UMFPACK's di interface takes 32-bit indices");
+  return umfpack_di_wsolve(sys, (const int *)m->aa_p, (const int *)m->aa_i, m->aa_x, w->y, w->b,
+                           m->aa_lu, NULL, info, (int *)w->wi, w->w);
+}
+
+void ng_model_input(const ng_model *m, const double *u, double *g, double *ju, ng_model_work *w) {
+  const ng_descriptor *d = m->d;
+  size_t nd = m->nd, na = m->na;
+  bool alg = false;
+  for (size_t a = 0; a < na; a++) {
+    w->b[a] = u[m->alg[a]];
+    alg = alg || w->b[a] != 0.0;
+  }
+  if (alg)
+    aa_solve(m, UMFPACK_A, w);
+  else
+    memset(w->y, 0, na * sizeof *w->y);
+  for (size_t k = 0; k < nd; k++) {
+    size_t r = m->diff[k];
+    double s = u[r];
+    if (alg)
+      for (size_t q = d->A.rowptr[r]; q < d->A.rowptr[r + 1]; q++)
+        if (d->E[d->A.col[q]] == 0.0)
+          s -= d->A.val[q] * w->y[m->slot[d->A.col[q]]];
+    g[k] = s / d->E[r];
+  }
+  if (!ju)
+    return;
+  for (size_t k = 0; k < nd; k++)
+    ju[m->diff[k]] = 0.0;
+  for (size_t a = 0; a < na; a++)
+    ju[m->alg[a]] = -w->y[a];
+}
+
+void ng_model_input_state(const ng_model *m, size_t j, double mag, double *g, double *ju,
+                          ng_model_work *w) {
+  memset(w->u, 0, m->n * sizeof *w->u);
+  w->u[j] = mag;
+  ng_model_input(m, w->u, g, ju, w);
+}
+
+void ng_model_output(const ng_model *m, const double *xd, const double *u, double *x,
+                     ng_model_work *w) {
+  const ng_descriptor *d = m->d;
+  size_t nd = m->nd, na = m->na;
+  for (size_t k = 0; k < nd; k++)
+    x[m->diff[k]] = xd[k];
+  if (na == 0)
+    return;
+  /* A_aa x_a = -(A_ad x_d + u_a) */
+  bool any = false;
+  for (size_t a = 0; a < na; a++) {
+    size_t r = m->alg[a];
+    double s = u ? u[r] : 0.0;
+    for (size_t q = d->A.rowptr[r]; q < d->A.rowptr[r + 1]; q++)
+      if (d->E[d->A.col[q]] != 0.0)
+        s += d->A.val[q] * xd[m->slot[d->A.col[q]]];
+    w->b[a] = s;
+    any = any || s != 0.0;
+  }
+  if (any)
+    aa_solve(m, UMFPACK_A, w);
+  else
+    memset(w->y, 0, na * sizeof *w->y);
+  for (size_t a = 0; a < na; a++)
+    x[m->alg[a]] = -w->y[a];
+}
+
+/* An estimate of ||A_aa^-1||_1 from solves, Hager's method with Higham's refinements as LAPACK's
+ * dlacn2 (at most 5 iterations and the alternating test vector), a lower bound that is
+ * usually within a factor of 3. Non-finite solutions give +inf. */
+static double aa_inv_norm1(const ng_model *m, ng_model_work *w) {
+  size_t na = m->na;
+  double est = 0.0;
+  for (size_t a = 0; a < na; a++)
+    w->b[a] = 1.0 / (double)na;
+  for (int iter = 0; iter < 5; iter++) {
+    aa_solve(m, UMFPACK_A, w);
+    double s = 0.0;
+    for (size_t a = 0; a < na; a++)
+      s += fabs(w->y[a]);
+    if (!isfinite(s))
+      return INFINITY;
+    if (iter > 0 && s <= est)
+      break;
+    est = s;
+    for (size_t a = 0; a < na; a++)
+      w->b[a] = w->y[a] >= 0.0 ? 1.0 : -1.0;
+    aa_solve(m, UMFPACK_At, w);
+    size_t jmax = 0;
+    for (size_t a = 1; a < na; a++)
+      if (fabs(w->y[a]) > fabs(w->y[jmax]))
+        jmax = a;
+    if (!isfinite(w->y[jmax]))
+      return INFINITY;
+    memset(w->b, 0, na * sizeof *w->b);
+    w->b[jmax] = 1.0;
+  }
+  for (size_t a = 0; a < na; a++)
+    w->b[a] = (a % 2 ? -1.0 : 1.0) * (1.0 + (na > 1 ? (double)a / (double)(na - 1) : 0.0));
+  aa_solve(m, UMFPACK_A, w);
+  double s = 0.0;
+  for (size_t a = 0; a < na; a++)
+    s += fabs(w->y[a]);
+  if (!isfinite(s))
+    return INFINITY;
+  s = 2.0 * s / (3.0 * (double)na);
+  return s > est ? s : est;
+}
+
 void ng_model_modes_free(ng_model_modes *mm) {
   if (!mm)
     return;
@@ -95,7 +246,6 @@ void ng_model_modes_free(ng_model_modes *mm) {
   free(mm->wout);
   free(mm->csign);
   free(mm->Cy);
-  free(mm->Dy);
   free(mm->lam);
   free(mm->wt);
   free(mm->col);
@@ -119,7 +269,6 @@ int ng_model_modes_init(ng_model_modes *mm, const ng_model *m, ng_error *err) {
   mm->wout = ng_calloc(nw, sizeof(size_t));
   mm->csign = ng_calloc(nw, sizeof(double));
   mm->Cy = ng_calloc2(nw, nd, sizeof(double));
-  mm->Dy = ng_calloc2(nw, n, sizeof(double));
   mm->lam = ng_calloc(nd, sizeof(double complex));
   mm->wt = ng_calloc(nd, sizeof(double));
   mm->col = ng_calloc(nd, sizeof(size_t));
@@ -128,9 +277,15 @@ int ng_model_modes_init(ng_model_modes *mm, const ng_model *m, ng_error *err) {
   mm->ipiv = ng_calloc(nd, sizeof(int32_t));
   mm->W = ng_calloc2(nw, nd, sizeof(double complex));
   double *work = ng_calloc2(nd, 2 * nd + 2, sizeof(double));
-  int rc = NG_OK;
-  if (!mm->cost_weight || !mm->wout || !mm->csign || !mm->Cy || !mm->Dy || !mm->lam || !mm->wt ||
-      !mm->col || !mm->V || !mm->LU || !mm->ipiv || !mm->W || !work) {
+  ng_model_work mw;
+  int rc = ng_model_work_init(&mw, m, err);
+  if (rc != NG_OK) {
+    free(work);
+    ng_model_modes_free(mm);
+    return rc;
+  }
+  if (!mm->cost_weight || !mm->wout || !mm->csign || !mm->Cy || !mm->lam || !mm->wt || !mm->col ||
+      !mm->V || !mm->LU || !mm->ipiv || !mm->W || !work) {
     rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the modes of %zu states", n);
     goto fail;
   }
@@ -143,10 +298,26 @@ int ng_model_modes_init(ng_model_modes *mm, const ng_model *m, ng_error *err) {
       continue;
     mm->wout[nw] = i;
     mm->csign[nw] = c > 0.0 ? 1.0 : -1.0;
-    for (size_t k = 0; k < nd; k++)
-      mm->Cy[nw * nd + k] = c * m->H[i * nd + k];
-    for (size_t j = 0; j < n; j++)
-      mm->Dy[nw * n + j] = c * m->J[i * n + j];
+    double *cy = mm->Cy + nw * nd;
+    if (d->E[i] != 0.0) {
+      cy[m->slot[i]] = c;
+    } else if (nd > 0) {
+      /* H_i = -e_a^T A_aa^-1 A_ad: z = A_aa^-T e_a, then -z^T A_ad over the algebraic rows */
+      memset(mw.b, 0, m->na * sizeof *mw.b);
+      mw.b[m->slot[i]] = 1.0;
+      aa_solve(m, UMFPACK_At, &mw);
+      for (size_t a = 0; a < m->na; a++) {
+        double za = mw.y[a];
+        if (za == 0.0)
+          continue;
+        size_t r = m->alg[a];
+        for (size_t q = d->A.rowptr[r]; q < d->A.rowptr[r + 1]; q++)
+          if (d->E[d->A.col[q]] != 0.0)
+            cy[m->slot[d->A.col[q]]] -= za * d->A.val[q];
+      }
+      for (size_t k = 0; k < nd; k++)
+        cy[k] *= c;
+    }
     nw++;
   }
   if (nd == 0) {
@@ -225,6 +396,7 @@ fail:
   ng_model_modes_free(mm);
 done:
   free(work);
+  ng_model_work_free(&mw);
   return rc;
 }
 
@@ -250,9 +422,11 @@ void ng_model_free(ng_model *m) {
   free(m->alg);
   free(m->slot);
   free(m->F);
-  free(m->G);
-  free(m->H);
-  free(m->J);
+  free(m->aa_p);
+  free(m->aa_i);
+  free(m->aa_x);
+  if (m->aa_lu)
+    umfpack_di_free_numeric(&m->aa_lu);
   memset(m, 0, sizeof *m);
 }
 
@@ -280,6 +454,114 @@ static int spectral_abscissa(const double *F, size_t nd, double *out, ng_error *
   return rc;
 }
 
+/* A_aa of d into m's compressed columns (rows ascending in each column, as UMFPACK requires).
+ * NG_ENOMEM or NG_ETOOBIG (more than INT32_MAX entries). */
+static int gather_aa(ng_model *m, const ng_descriptor *d, ng_error *err) {
+  size_t na = m->na, nnz = 0;
+  for (size_t a = 0; a < na; a++) {
+    size_t r = m->alg[a];
+    for (size_t q = d->A.rowptr[r]; q < d->A.rowptr[r + 1]; q++)
+      nnz += d->E[d->A.col[q]] == 0.0;
+  }
+  if (nnz > (size_t)INT32_MAX)
+    return ng_error_set(err, NG_ETOOBIG, "", "the algebraic block has too many entries (%zu)", nnz);
+  m->aa_p = ng_calloc(na + 1, sizeof *m->aa_p);
+  m->aa_i = ng_calloc(nnz, sizeof *m->aa_i);
+  m->aa_x = ng_calloc(nnz, sizeof *m->aa_x);
+  if (!m->aa_p || !m->aa_i || !m->aa_x)
+    return ng_error_set(err, NG_ENOMEM, "", "out of memory for the algebraic block");
+  for (size_t a = 0; a < na; a++) {
+    size_t r = m->alg[a];
+    for (size_t q = d->A.rowptr[r]; q < d->A.rowptr[r + 1]; q++)
+      if (d->E[d->A.col[q]] == 0.0)
+        m->aa_p[m->slot[d->A.col[q]] + 1]++;
+  }
+  for (size_t b = 0; b < na; b++)
+    m->aa_p[b + 1] += m->aa_p[b];
+  /* next free position of each column, in aa_i's space: filled row by row, so rows ascend */
+  int32_t *next = ng_calloc(na, sizeof *next);
+  if (!next)
+    return ng_error_set(err, NG_ENOMEM, "", "out of memory for the algebraic block");
+  memcpy(next, m->aa_p, na * sizeof *next);
+  for (size_t a = 0; a < na; a++) {
+    size_t r = m->alg[a];
+    for (size_t q = d->A.rowptr[r]; q < d->A.rowptr[r + 1]; q++)
+      if (d->E[d->A.col[q]] == 0.0) {
+        size_t b = m->slot[d->A.col[q]];
+        m->aa_i[next[b]] = (int32_t)a;
+        m->aa_x[next[b]++] = d->A.val[q];
+      }
+  }
+  free(next);
+  return NG_OK;
+}
+
+/* Factors A_aa (m->aa_*) into m->aa_lu and sets m->rcond (0 for a singular or non-finite
+ * factorisation). NG_ENOMEM when UMFPACK runs out of memory. */
+static int factor_aa(ng_model *m, ng_model_work *w, ng_error *err) {
+  size_t na = m->na;
+  void *symbolic = NULL;
+  double info[UMFPACK_INFO];
+  int st = umfpack_di_symbolic((int)na, (int)na, (const int *)m->aa_p, (const int *)m->aa_i,
+                               m->aa_x, &symbolic, NULL, info);
+  if (st == UMFPACK_OK)
+    st = umfpack_di_numeric((const int *)m->aa_p, (const int *)m->aa_i, m->aa_x, symbolic,
+                            &m->aa_lu, NULL, info);
+  umfpack_di_free_symbolic(&symbolic);
+  if (st == UMFPACK_ERROR_out_of_memory)
+    return ng_error_set(err, NG_ENOMEM, "", "out of memory factoring the algebraic block");
+  m->rcond = 0.0;
+  if (st != UMFPACK_OK) /* singular (a warning), or an empty column the symbolic step refused */
+    return NG_OK;
+  double anorm = 0.0;
+  for (size_t b = 0; b < na; b++) {
+    double s = 0.0;
+    for (int32_t q = m->aa_p[b]; q < m->aa_p[b + 1]; q++)
+      s += fabs(m->aa_x[q]);
+    anorm = fmax(anorm, s);
+  }
+  double inv = aa_inv_norm1(m, w);
+  if (anorm > 0.0 && isfinite(inv) && inv > 0.0)
+    m->rcond = 1.0 / (anorm * inv);
+  return NG_OK;
+}
+
+/* F = E_d^-1 (A_dd - A_da A_aa^-1 A_ad), row k from z = A_aa^-T A_da[k, :]^T as
+ * A_dd[k, :] - z^T A_ad. */
+static void reduce_rows(ng_model *m, const ng_descriptor *d, ng_model_work *w) {
+  size_t nd = m->nd, na = m->na;
+  for (size_t k = 0; k < nd; k++) {
+    size_t r = m->diff[k];
+    double *f = m->F + k * nd;
+    bool coupled = false;
+    memset(w->b, 0, na * sizeof *w->b);
+    for (size_t q = d->A.rowptr[r]; q < d->A.rowptr[r + 1]; q++) {
+      size_t j = d->A.col[q];
+      if (d->E[j] != 0.0) {
+        f[m->slot[j]] = d->A.val[q];
+      } else {
+        w->b[m->slot[j]] = d->A.val[q];
+        coupled = true;
+      }
+    }
+    if (coupled) {
+      aa_solve(m, UMFPACK_At, w);
+      for (size_t a = 0; a < na; a++) {
+        double za = w->y[a];
+        if (za == 0.0)
+          continue;
+        size_t ra = m->alg[a];
+        for (size_t q = d->A.rowptr[ra]; q < d->A.rowptr[ra + 1]; q++)
+          if (d->E[d->A.col[q]] != 0.0)
+            f[m->slot[d->A.col[q]]] -= za * d->A.val[q];
+      }
+    }
+    double inv = 1.0 / d->E[r];
+    for (size_t l = 0; l < nd; l++)
+      f[l] *= inv;
+  }
+}
+
 int ng_model_init(ng_model *m, const ng_descriptor *d, ng_error *err) {
   memset(m, 0, sizeof *m);
   int rc = ng_descriptor_validate(d, err);
@@ -302,16 +584,9 @@ int ng_model_init(ng_model *m, const ng_descriptor *d, ng_error *err) {
   m->alg = ng_calloc(na, sizeof(size_t));
   m->slot = ng_calloc(n, sizeof(size_t));
   m->F = ng_calloc2(nd, nd, sizeof(double));
-  m->G = ng_calloc2(nd, n, sizeof(double));
-  m->H = ng_calloc2(n, nd, sizeof(double));
-  m->J = ng_calloc2(n, n, sizeof(double));
-  /* Scratch: A_aa (na^2), its pivots, X = A_aa^-1 A_ad (na nd), S = A_aa^-1 (na^2). */
-  double *Aaa = ng_calloc2(na, na, sizeof(double));
-  double *X = ng_calloc2(na, nd, sizeof(double));
-  double *S = ng_calloc2(na, na, sizeof(double));
-  lapack_int *ipiv = ng_calloc(na, sizeof(lapack_int));
-  if (!m->diff || !m->alg || !m->slot || !m->F || !m->G || !m->H || !m->J || !Aaa || !X || !S ||
-      !ipiv) {
+  ng_model_work w;
+  memset(&w, 0, sizeof w);
+  if (!m->diff || !m->alg || !m->slot || !m->F) {
     rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for a model of %zu states", n);
     goto done;
   }
@@ -325,88 +600,22 @@ int ng_model_init(ng_model *m, const ng_descriptor *d, ng_error *err) {
       m->alg[na++] = i;
     }
   }
-  const double *A = d->A;
+  if ((rc = ng_model_work_init(&w, m, err)) != NG_OK)
+    goto done;
   m->rcond = 1.0;
   if (na > 0) {
-    for (size_t a = 0; a < na; a++)
-      for (size_t b = 0; b < na; b++)
-        Aaa[a * na + b] = A[m->alg[a] * n + m->alg[b]];
-    double anorm = ng_linalg_norm1(na, na, Aaa);
-    lapack_int info =
-        LAPACKE_dgetrf(LAPACK_ROW_MAJOR, (lapack_int)na, (lapack_int)na, Aaa, (lapack_int)na, ipiv);
-    double rcond = 0.0;
-    if (info == 0 && anorm > 0.0 &&
-        LAPACKE_dgecon(LAPACK_ROW_MAJOR, '1', (lapack_int)na, Aaa, (lapack_int)na, anorm, &rcond) !=
-            0)
-      rcond = 0.0;
-    m->rcond = rcond;
-    if (!(rcond >= NG_MODEL_RCOND_MIN)) {
+    if ((rc = gather_aa(m, d, err)) != NG_OK || (rc = factor_aa(m, &w, err)) != NG_OK)
+      goto done;
+    if (!(m->rcond >= NG_MODEL_RCOND_MIN)) {
       rc = ng_error_set(err, NG_ESINGULAR, "/E",
                         "the algebraic block A_aa of the %zu states with E = 0 is singular "
                         "(reciprocal condition %.3g < %g): the model is not of index 1; give a "
                         "state of the dependent equations a non-zero E or fix its equation",
-                        na, rcond, NG_MODEL_RCOND_MIN);
-      goto done;
-    }
-    for (size_t a = 0; a < na; a++) {
-      for (size_t k = 0; k < nd; k++)
-        X[a * nd + k] = A[m->alg[a] * n + m->diff[k]];
-      S[a * na + a] = 1.0;
-    }
-    if ((nd > 0 && LAPACKE_dgetrs(LAPACK_ROW_MAJOR, 'N', (lapack_int)na, (lapack_int)nd, Aaa,
-                                  (lapack_int)na, ipiv, X, (lapack_int)nd) != 0) ||
-        LAPACKE_dgetrs(LAPACK_ROW_MAJOR, 'N', (lapack_int)na, (lapack_int)na, Aaa, (lapack_int)na,
-                       ipiv, S, (lapack_int)na) != 0) {
-      rc = ng_error_set(err, NG_ENUMERIC, "/E", "the solve with the algebraic block failed");
+                        na, m->rcond, NG_MODEL_RCOND_MIN);
       goto done;
     }
   }
-  /* F = E_d^-1 (A_dd - A_da X), G_d = E_d^-1, G_a = -E_d^-1 A_da S, the products by BLAS dgemm
-   * on A_da gathered (nd x na) and the results (nd x nd, nd x na). */
-  if (nd > 0) {
-    double *Ada = ng_calloc2(nd, na ? na : 1, sizeof(double));
-    double *Ga = ng_calloc2(nd, na ? na : 1, sizeof(double));
-    if (!Ada || !Ga) {
-      free(Ada);
-      free(Ga);
-      rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for a model of %zu states", n);
-      goto done;
-    }
-    for (size_t k = 0; k < nd; k++) {
-      size_t ik = m->diff[k];
-      for (size_t l = 0; l < nd; l++)
-        m->F[k * nd + l] = A[ik * n + m->diff[l]];
-      for (size_t a = 0; a < na; a++)
-        Ada[k * na + a] = A[ik * n + m->alg[a]];
-    }
-    if (na > 0) {
-      cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, (int)nd, (int)nd, (int)na, -1.0, Ada,
-                  (int)na, X, (int)nd, 1.0, m->F, (int)nd);
-      cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, (int)nd, (int)na, (int)na, 1.0, Ada,
-                  (int)na, S, (int)na, 0.0, Ga, (int)na);
-    }
-    for (size_t k = 0; k < nd; k++) {
-      size_t ik = m->diff[k];
-      double inv = 1.0 / d->E[ik];
-      for (size_t l = 0; l < nd; l++)
-        m->F[k * nd + l] *= inv;
-      m->G[k * n + ik] = inv;
-      for (size_t b = 0; b < na; b++)
-        m->G[k * n + m->alg[b]] = -Ga[k * na + b] * inv;
-    }
-    free(Ada);
-    free(Ga);
-  }
-  /* H: identity on differential rows, -X on algebraic rows; J: -S on the algebraic block. */
-  for (size_t k = 0; k < nd; k++)
-    m->H[m->diff[k] * nd + k] = 1.0;
-  for (size_t a = 0; a < na; a++) {
-    size_t ia = m->alg[a];
-    for (size_t l = 0; l < nd; l++)
-      m->H[ia * nd + l] = -X[a * nd + l];
-    for (size_t b = 0; b < na; b++)
-      m->J[ia * n + m->alg[b]] = -S[a * na + b];
-  }
+  reduce_rows(m, d, &w);
   for (size_t k = 0; k < nd * nd; k++)
     if (!isfinite(m->F[k])) {
       rc = ng_error_set(err, NG_ENUMERIC, "/E", "the reduced system has non-finite entries");
@@ -418,10 +627,7 @@ int ng_model_init(ng_model *m, const ng_descriptor *d, ng_error *err) {
   m->stable = m->spectral_abscissa <= ng_stability_tolerance(m->F, nd);
   rc = ng_model_modes_init(&m->modes, m, err);
 done:
-  free(Aaa);
-  free(X);
-  free(S);
-  free(ipiv);
+  ng_model_work_free(&w);
   if (rc != NG_OK)
     ng_model_free(m);
   return rc;

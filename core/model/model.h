@@ -19,7 +19,9 @@
  * once in ng_model_init for the damage integrals (core/damage.c) and only read afterwards, so one
  * model may serve any number of concurrent readers. Complex arrays hold (re, im) pairs as C11
  * double _Complex. usable: F = V diag(lambda) V^-1 with rcond(V) >= NG_MODEL_EIG_RCOND_MIN (also
- * when nd == 0); otherwise the damage code uses its Van Loan fallback. */
+ * when nd == 0); otherwise the damage code uses its Van Loan fallback. Dy u (the jump of the
+ * outputs under an input) is not stored: it is c_i (J u)_i of ng_model_input. Memory
+ * 8 n + 8 nw nd (Cy) + 48 nd^2 (V, its LU, the eigen work) + 16 nw nd (W) bytes. */
 typedef struct ng_model_modes {
   bool ready;           /* filled by ng_model_modes_init */
   bool usable;          /* the modal form may be used */
@@ -28,7 +30,6 @@ typedef struct ng_model_modes {
   size_t *wout;         /* nw: their state indices, ascending */
   double *csign;        /* nw: sign of c_i (c_i |x_i| = sign(c_i) |c_i x_i|) */
   double *Cy;           /* nw x nd: c_i H_i */
-  double *Dy;           /* nw x n: c_i J_i */
   double rho;           /* spectral radius of F (its 1-norm when dgeev failed) */
   double omega;         /* largest |Im lambda| */
   size_t nm;            /* modes kept: each real eigenvalue, one of each conjugate pair */
@@ -44,7 +45,15 @@ typedef struct ng_model_modes {
 /* The analysed model. With x_d the differential and x_a the algebraic states:
  *   x_d' = F x_d + G u,   x = H x_d + J u,
  * u the attack input (length n: the constant added to each state's equation). J is non-zero only on
- * algebraic rows: algebraic states jump at t = 0+ when an attack starts or stops. */
+ * algebraic rows: algebraic states jump at t = 0+ when an attack starts or stops.
+ * Only F is dense. G, H and J are applied, never stored: with E_d the differential part of E and
+ * A_dd, A_da, A_ad, A_aa the blocks of the descriptor's sparse A,
+ *   G u = E_d^-1 (u_d - A_da A_aa^-1 u_a),  H x_d = (x_d, -A_aa^-1 A_ad x_d),  J u = (0, -A_aa^-1
+ * u_a), each by one solve with the sparse LU factors of A_aa (UMFPACK, row-scaled partial pivoting
+ * with iterative refinement) kept in the model (ng_model_input, ng_model_output). Memory: 8 nd^2
+ * (F) + 24 n + 16 nnz(A_aa) + the LU factors (UMFPACK: about 12 bytes per entry of L + U, a few
+ * times nnz(A_aa) for networks) + the modes (ng_model_modes); during ng_model_init also 8 nd^2 + 16
+ * nd + a few n of scratch for the eigenvalues. Nothing is O(n^2) except through nd. */
 typedef struct ng_model {
   const ng_descriptor *d; /* borrowed: must outlive the model */
   size_t n, nd, na;
@@ -52,9 +61,9 @@ typedef struct ng_model {
   size_t *alg;              /* na indices of algebraic states, ascending */
   size_t *slot;             /* n: position of state i in diff or alg */
   double *F;                /* nd x nd */
-  double *G;                /* nd x n */
-  double *H;                /* n x nd */
-  double *J;                /* n x n */
+  int32_t *aa_p, *aa_i;     /* A_aa in compressed columns: na + 1 column starts, row indices */
+  double *aa_x;             /* its values */
+  void *aa_lu;              /* UMFPACK numeric factors of A_aa (NULL when na == 0) */
   double rcond;             /* reciprocal condition number of A_aa (1 when na == 0) */
   double spectral_abscissa; /* max real part of the eigenvalues of F (-inf when nd == 0) */
   /* No mode grows: spectral_abscissa <= the model's tolerance (model/stability.h), so also true
@@ -63,13 +72,46 @@ typedef struct ng_model {
   ng_model_modes modes; /* the modal form for the damage integrals */
 } ng_model;
 
+/* Scratch of the solves with A_aa: each thread that applies a model uses its own. Memory
+ * 4 na + 8 n + 56 na bytes. */
+typedef struct ng_model_work {
+  int32_t *wi; /* na: UMFPACK's integer workspace */
+  double *w;   /* 5 na: its refinement workspace */
+  double *b;   /* na: right-hand side */
+  double *y;   /* na: solution */
+  double *u;   /* n: a unit input */
+} ng_model_work;
+
+/* Allocates the scratch for m (analysed). NG_OK or NG_ENOMEM (then w empty). */
+int ng_model_work_init(ng_model_work *w, const ng_model *m, ng_error *err);
+void ng_model_work_free(ng_model_work *w);
+
+/* g = G u (nd) and, when ju is not NULL, ju = J u (n, zero on differential rows) for the input u
+ * (n) of the analysed model m: one solve with A_aa when u has an algebraic entry, O(nnz(A) +
+ * nnz(L + U)). Cannot fail on an analysed model (A_aa was factored and found regular). */
+void ng_model_input(const ng_model *m, const double *u, double *g, double *ju, ng_model_work *w);
+
+/* ng_model_input for u = mag e_j: state j attacked alone (a column of G and J). */
+void ng_model_input_state(const ng_model *m, size_t j, double mag, double *g, double *ju,
+                          ng_model_work *w);
+
+/* x = H x_d + J u (n) for the reduced state xd (nd) and the input u (n, or NULL for none): the
+ * differential states copied, the algebraic ones by one solve with A_aa. */
+void ng_model_output(const ng_model *m, const double *xd, const double *u, double *x,
+                     ng_model_work *w);
+
 /* Checks d: n > 0, subsystem indices in range, names non-empty and unique, E and A finite, cost
  * weights finite. Errors carry pointers "/states/3/name", "/E/2", "/A/1/4". */
 int ng_descriptor_validate(const ng_descriptor *d, ng_error *err);
 
-/* Validates d and reduces it to m. Refuses (NG_ESINGULAR, pointer "/E") a singular A_aa or one
- * with rcond < NG_MODEL_RCOND_MIN; computes the spectral abscissa with LAPACKE (dgeev) and reports,
- * never refuses, an unstable reduced system. On error m is empty and safe to free. */
+/* Validates d and reduces it to m: A_aa factored by UMFPACK, its 1-norm reciprocal condition
+ * number estimated as LAPACK's dgecon does (Hager and Higham's estimator of ||A_aa^-1||_1 from
+ * solves); F = E_d^-1 (A_dd - A_da A_aa^-1 A_ad) row by row, each row one transposed solve, so
+ * that no n x n or na x nd array is formed. F agrees with a dense LU reduction to about
+ * 1e-15 / rcond relative (tests: 1e-12 on case118 + gaslib-40-E + Net3). Refuses (NG_ESINGULAR,
+ * pointer "/E") a singular A_aa or one with rcond < NG_MODEL_RCOND_MIN; computes the spectral
+ * abscissa with LAPACKE (dgeev) and reports, never refuses, an unstable reduced system. On error m
+ * is empty and safe to free. */
 int ng_model_init(ng_model *m, const ng_descriptor *d, ng_error *err);
 
 void ng_model_free(ng_model *m);
@@ -88,11 +130,12 @@ void ng_model_free(ng_model *m);
  * an analysis that cannot be interrupted. Never fails; 0 for n = 0. */
 double ng_model_analysis_estimate_s(const ng_descriptor *d);
 
-/* Computes the modal form and weighted outputs of an analysed model m (F, G, H, J and m->d set)
- * into mm: eigenvectors by LAPACKE_dgeev, V factored by zgetrf and its condition estimated by
- * zgecon, W by one BLAS product. A failed or badly conditioned decomposition is not an error: it
- * leaves mm->usable false. NG_ENOMEM on allocation failure, mm then empty. ng_model_init calls it;
- * free with ng_model_modes_free (ng_model_free does for m->modes). */
+/* Computes the modal form and weighted outputs of an analysed model m (F, the factors of A_aa
+ * and m->d set) into mm: Cy by one transposed solve per weighted algebraic state, eigenvectors by
+ * LAPACKE_dgeev, V factored by zgetrf and its condition estimated by zgecon, W by one BLAS product.
+ * A failed or badly conditioned decomposition is not an error: it leaves mm->usable false.
+ * NG_ENOMEM on allocation failure, mm then empty. ng_model_init calls it; free with
+ * ng_model_modes_free (ng_model_free does for m->modes). */
 int ng_model_modes_init(ng_model_modes *mm, const ng_model *m, ng_error *err);
 void ng_model_modes_free(ng_model_modes *mm);
 

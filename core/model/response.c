@@ -34,19 +34,21 @@ int ng_response_sample(const ng_model *m, const double *u, double t_on_s, double
                           "sample time %g must be finite, >= 0 and not below the previous one",
                           t_s[k]);
     }
-  /* g = G u, ju = J u; Phi and the step's Phi_h, gam_h; x_d at the end of the attack, at a
+  /* g = G u; Phi and the step's Phi_h, gam_h; x_d at the end of the attack, at a
    * sample and after a step. */
   double *buf = ng_calloc2(2 * nd + 1, nd + 3, sizeof(double));
-  double *ju = ng_calloc(n, sizeof(double));
-  if (!buf || !ju) {
+  ng_model_work w;
+  if (ng_model_work_init(&w, m, err) != NG_OK) {
     free(buf);
-    free(ju);
+    return NG_ENOMEM;
+  }
+  if (!buf) {
+    ng_model_work_free(&w);
     return ng_error_set(err, NG_ENOMEM, "", "out of memory for a response of %zu states", n);
   }
   double *Phi = buf, *Phih = Phi + nd * nd, *g = Phih + nd * nd, *gamh = g + nd, *xoff = gamh + nd,
          *xd = xoff + nd, *xn = xd + nd;
-  ng_linalg_matvec(nd, n, m->G, u, g);
-  ng_linalg_matvec(n, n, m->J, u, ju);
+  ng_model_input(m, u, g, NULL, &w);
   int rc = NG_OK;
   bool ends = isfinite(t_off_s);
   if (ends && nd > 0)
@@ -110,12 +112,10 @@ int ng_response_sample(const ng_model *m, const double *u, double t_on_s, double
       break;
     prev = phase;
     t_prev = t;
-    ng_linalg_matvec(n, nd, m->H, xd, xk);
-    if (on)
-      for (size_t i = 0; i < n; i++)
-        xk[i] += ju[i];
+    /* x = H x_d (+ J u while on): one sparse solve for the algebraic states */
+    ng_model_output(m, xd, on ? u : NULL, xk, &w);
   }
   free(buf);
-  free(ju);
+  ng_model_work_free(&w);
   return rc;
 }

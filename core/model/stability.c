@@ -38,19 +38,23 @@ void ng_stability_free(ng_stability *s) {
 }
 
 /* The states moved by the eigenvector (vr + i vi over the differential states) of a mode: x =
- * H v over all n states, kept where |x_i| >= NG_STABILITY_STATE_FRACTION max |x|. */
+ * H v over all n states (its real and imaginary parts by ng_model_output), kept where |x_i| >=
+ * NG_STABILITY_STATE_FRACTION max |x|. mag and xr, xi hold n values, v nd. */
 static int mode_states(const ng_model *m, const double *vr, const double *vi, size_t stride,
-                       ng_marginal_mode *mode, double *mag) {
+                       ng_marginal_mode *mode, double *mag, double *v, double *xr, double *xi,
+                       ng_model_work *w) {
   size_t n = m->n, nd = m->nd;
+  for (size_t k = 0; k < nd; k++)
+    v[k] = vr[k * stride];
+  ng_model_output(m, v, NULL, xr, w);
+  if (vi) {
+    for (size_t k = 0; k < nd; k++)
+      v[k] = vi[k * stride];
+    ng_model_output(m, v, NULL, xi, w);
+  }
   double top = 0.0;
   for (size_t i = 0; i < n; i++) {
-    double re = 0.0, im = 0.0;
-    for (size_t k = 0; k < nd; k++) {
-      re += m->H[i * nd + k] * vr[k * stride];
-      if (vi)
-        im += m->H[i * nd + k] * vi[k * stride];
-    }
-    mag[i] = hypot(re, im);
+    mag[i] = hypot(xr[i], vi ? xi[i] : 0.0);
     top = fmax(top, mag[i]);
   }
   size_t count = 0;
@@ -78,9 +82,10 @@ int ng_model_stability(const ng_model *m, ng_stability *out, ng_error *err) {
   if (out->cls != NG_STABILITY_MARGINAL)
     return NG_OK;
   double *work = ng_calloc2(nd, 2 * nd + 2, sizeof(double));
-  double *mag = ng_calloc(m->n, sizeof *mag);
-  int rc = NG_OK;
-  if (!work || !mag) {
+  double *mag = ng_calloc2(m->n, 3, sizeof *mag), *v = ng_calloc(nd, sizeof *v);
+  ng_model_work mw;
+  int rc = ng_model_work_init(&mw, m, NULL);
+  if (!work || !mag || !v || rc != NG_OK) {
     rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the marginal modes");
     goto done;
   }
@@ -103,7 +108,8 @@ int ng_model_stability(const ng_model *m, ng_stability *out, ng_error *err) {
         ng_marginal_mode *mode = &out->modes[out->n_modes++];
         mode->re = wr[k];
         mode->im = pair ? fabs(wi[k]) : 0.0;
-        if (mode_states(m, V + k, pair ? V + k + 1 : NULL, nd, mode, mag) != NG_OK)
+        if (mode_states(m, V + k, pair ? V + k + 1 : NULL, nd, mode, mag, v, mag + m->n,
+                        mag + 2 * m->n, &mw) != NG_OK)
           rc = ng_error_set(err, NG_ENOMEM, "", "out of memory for the marginal modes");
       }
     }
@@ -113,6 +119,8 @@ int ng_model_stability(const ng_model *m, ng_stability *out, ng_error *err) {
 done:
   free(work);
   free(mag);
+  free(v);
+  ng_model_work_free(&mw);
   if (rc != NG_OK)
     ng_stability_free(out);
   return rc;

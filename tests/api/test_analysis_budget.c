@@ -19,12 +19,16 @@
 static void diagonal(ng_descriptor *d, size_t n, size_t nd, bool weighted) {
   assert_int_equal(ng_descriptor_alloc(d, n, 1, NULL), NG_OK);
   snprintf(d->subsystems[0].name, NG_NAME_MAX, "s0");
+  ng_triplets t;
+  ng_triplets_init(&t);
   for (size_t i = 0; i < n; i++) {
     snprintf(d->states[i].name, NG_NAME_MAX, "x%zu", i);
     d->E[i] = i < nd ? 1.0 : 0.0;
-    d->A[i * n + i] = -1.0;
+    ng_triplets_add(&t, i, i, -1.0);
     d->states[i].cost_weight = weighted ? 1.0 : 0.0;
   }
+  assert_int_equal(ng_descriptor_set_A(d, &t, NULL), NG_OK);
+  ng_triplets_free(&t);
 }
 
 /* The cost model by hand: 3.3e-9 (1.4 nd^3 + 0.45 (na^3 + na^2 nd + na nd^2) + nw nd^2 / 40). */

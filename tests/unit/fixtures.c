@@ -17,6 +17,7 @@ void ng_test_model_random(ng_test_model *f, uint64_t seed) {
   ng_error err;
   ng_error_init(&err);
   size_t n = 14, nd = 12;
+  double A[14 * 14];
   assert_int_equal(ng_descriptor_alloc(&f->d, n, 6, &err), NG_OK);
   for (size_t i = 0; i < 6; i++) {
     snprintf(f->d.subsystems[i].name, NG_NAME_MAX, "sub%zu", i);
@@ -31,9 +32,10 @@ void ng_test_model_random(ng_test_model *f, uint64_t seed) {
     s->attackable = i < nd;
     f->d.E[i] = i < nd ? 0.5 + ng_test_lcg_uniform(&seed) : 0.0;
     for (size_t j = 0; j < n; j++)
-      f->d.A[i * n + j] = i == j ? (i < nd ? -(1.0 + ng_test_lcg_uniform(&seed)) : -2.0)
-                                 : 0.05 * (2.0 * ng_test_lcg_uniform(&seed) - 1.0);
+      A[i * n + j] = i == j ? (i < nd ? -(1.0 + ng_test_lcg_uniform(&seed)) : -2.0)
+                            : 0.05 * (2.0 * ng_test_lcg_uniform(&seed) - 1.0);
   }
+  assert_int_equal(ng_descriptor_set_A_dense(&f->d, A, &err), NG_OK);
   assert_int_equal(ng_model_init(&f->m, &f->d, &err), NG_OK);
   assert_true(f->m.stable);
 }
@@ -50,8 +52,8 @@ void ng_test_model_scalar_pair(ng_test_model *f, double a) {
     f->d.states[i].attackable = true;
     f->d.E[i] = 1.0;
   }
-  f->d.A[0] = a;
-  f->d.A[3] = -1.0;
+  double A[4] = {a, 0, 0, -1.0};
+  assert_int_equal(ng_descriptor_set_A_dense(&f->d, A, &err), NG_OK);
   assert_int_equal(ng_model_init(&f->m, &f->d, &err), NG_OK);
 }
 

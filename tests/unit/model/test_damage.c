@@ -26,7 +26,7 @@ static void make(ng_descriptor *d, size_t n, const double *E, const double *A, c
     d->states[i].cost_weight = c[i];
     d->states[i].attackable = true;
   }
-  memcpy(d->A, A, n * n * sizeof *A);
+  assert_int_equal(ng_descriptor_set_A_dense(d, A, NULL), NG_OK);
 }
 
 static double rel(double x, double ref) {
@@ -424,8 +424,12 @@ static void make_city(ng_descriptor *d, ng_model *m) {
     s->attackable = city_states[i].attackable;
     d->E[i] = city_E[i];
   }
+  ng_triplets t;
+  ng_triplets_init(&t);
   for (size_t k = 0; k < sizeof city_A / sizeof city_A[0]; k++)
-    d->A[city_A[k].i * 20 + city_A[k].j] = city_A[k].v;
+    ng_triplets_add(&t, city_A[k].i, city_A[k].j, city_A[k].v);
+  assert_int_equal(ng_descriptor_set_A(d, &t, NULL), NG_OK);
+  ng_triplets_free(&t);
   assert_int_equal(ng_model_init(m, d, NULL), NG_OK);
   assert_int_equal(m->nd, 12);
 }

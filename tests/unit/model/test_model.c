@@ -20,7 +20,25 @@ static void make(ng_descriptor *d, size_t n, const double *E, const double *A) {
     snprintf(d->states[i].name, NG_NAME_MAX, "x%zu", i);
     d->E[i] = E[i];
   }
-  memcpy(d->A, A, n * n * sizeof *A);
+  assert_int_equal(ng_descriptor_set_A_dense(d, A, NULL), NG_OK);
+}
+
+/* Column j of G (nd), of J (n) and H x_d for x_d = e_k (n) of an analysed model, through the
+ * model's solves (G, H and J are not stored). */
+static void g_column(const ng_model *m, size_t j, double *g, double *jcol) {
+  ng_model_work w;
+  assert_int_equal(ng_model_work_init(&w, m, NULL), NG_OK);
+  ng_model_input_state(m, j, 1.0, g, jcol, &w);
+  ng_model_work_free(&w);
+}
+
+static void h_column(const ng_model *m, size_t k, double *h) {
+  ng_model_work w;
+  double xd[8] = {0};
+  assert_int_equal(ng_model_work_init(&w, m, NULL), NG_OK);
+  xd[k] = 1.0;
+  ng_model_output(m, xd, NULL, h, &w);
+  ng_model_work_free(&w);
 }
 
 /* x0' = -x0 + x1 + u0, 0 = x0 - 2 x1 + u1: x1 = (x0 + u1) / 2, so x0' = -x0/2 + u0 + u1/2. */
@@ -40,9 +58,18 @@ static void test_index1_reduction_gives_documented_matrices(void **state) {
   assert_int_equal(m.diff[0], 0);
   assert_int_equal(m.alg[0], 1);
   assert_true(fabs(m.F[0] + 0.5) < 1e-15);
-  assert_true(fabs(m.G[0] - 1.0) < 1e-15 && fabs(m.G[1] - 0.5) < 1e-15);
-  assert_true(fabs(m.H[0] - 1.0) < 1e-15 && fabs(m.H[1] - 0.5) < 1e-15);
-  assert_true(m.J[0] == 0 && m.J[1] == 0 && m.J[2] == 0 && fabs(m.J[3] - 0.5) < 1e-15);
+  /* G = [1, 1/2] (nd x n), H = [1; 1/2] (n x nd), J = [0 0; 0 1/2] (n x n) */
+  double G[2], H[2], J[4];
+  g_column(&m, 0, &G[0], (double[2]){0});
+  g_column(&m, 1, &G[1], (double[2]){0});
+  h_column(&m, 0, H);
+  double j0[2], j1[2];
+  g_column(&m, 0, (double[1]){0}, j0);
+  g_column(&m, 1, (double[1]){0}, j1);
+  J[0] = j0[0], J[1] = j1[0], J[2] = j0[1], J[3] = j1[1];
+  assert_true(fabs(G[0] - 1.0) < 1e-15 && fabs(G[1] - 0.5) < 1e-15);
+  assert_true(fabs(H[0] - 1.0) < 1e-15 && fabs(H[1] - 0.5) < 1e-15);
+  assert_true(J[0] == 0 && J[1] == 0 && J[2] == 0 && fabs(J[3] - 0.5) < 1e-15);
   assert_true(fabs(m.spectral_abscissa + 0.5) < 1e-15);
   assert_true(m.stable);
   assert_true(m.rcond > 0.1);
@@ -173,10 +200,11 @@ static void test_singular_algebraic_block_is_refused_with_pointer(void **state) 
   assert_null(m.F);
   ng_model_free(&m);
   /* nearly singular: rcond about 1e-15 < 1e-12 */
-  d.A[4] = 1.0;
-  d.A[5] = 1.0;
-  d.A[7] = 1.0;
-  d.A[8] = 1.0 + 4e-15;
+  A[4] = 1.0;
+  A[5] = 1.0;
+  A[7] = 1.0;
+  A[8] = 1.0 + 4e-15;
+  assert_int_equal(ng_descriptor_set_A_dense(&d, A, NULL), NG_OK);
   ng_error_init(&err);
   assert_int_equal(ng_model_init(&m, &d, &err), NG_ESINGULAR);
   assert_string_equal(err.pointer, "/E");
@@ -197,11 +225,13 @@ static void test_validation_names_the_offending_field(void **state) {
   assert_string_equal(err.pointer, "/states/1/name");
   snprintf(d.states[1].name, NG_NAME_MAX, "x1");
 
-  d.A[2] = NAN;
+  A[2] = NAN;
+  assert_int_equal(ng_descriptor_set_A_dense(&d, A, NULL), NG_OK);
   ng_error_init(&err);
   assert_int_equal(ng_descriptor_validate(&d, &err), NG_EINVAL);
   assert_string_equal(err.pointer, "/A/1/0");
-  d.A[2] = 0.0;
+  A[2] = 0.0;
+  assert_int_equal(ng_descriptor_set_A_dense(&d, A, NULL), NG_OK);
 
   d.E[1] = INFINITY;
   ng_error_init(&err);

@@ -148,7 +148,7 @@ static void test_compressor_flow_runs_from_suction_to_discharge_whatever_the_hea
   double qp = ng_gas_pipe_flow(0.2, 50, 45, &pdf, &pdt);
   assert_int_equal(diag.n_imbalances, 1);
   assert_true(fabs(diag.imbalances[0].residual - (qref - qp)) <= 1e-12 * qref);
-  assert_true(fabs(d.A[0] - (dt - pdf)) <= 1e-12 * fabs(dt - pdf));
+  assert_true(fabs(ng_descriptor_A_at(&d, 0, 0) - (dt - pdf)) <= 1e-12 * fabs(dt - pdf));
   ng_network_diag_free(&diag);
   ng_descriptor_free(&d);
 }
@@ -200,7 +200,7 @@ static void test_two_bus_power_network_matches_hand_matrices(void **state) {
     assert_true(d.states[i].attackable == (E[i] != 0));
     assert_int_equal(d.states[i].infra, NG_INFRA_POWER);
     for (size_t j = 0; j < 4; j++)
-      assert_true(fabs(d.A[i * 4 + j] - A[i][j]) <= 1e-15);
+      assert_true(fabs(ng_descriptor_A_at(&d, i, j) - A[i][j]) <= 1e-15);
   }
   assert_true(d.states[0].cost_weight == 0.7 && d.states[1].cost_weight == 1.1);
   assert_true(d.states[2].cost_weight == 0 && d.states[3].cost_weight == 0);
@@ -267,17 +267,16 @@ static void test_three_node_gas_network_matches_hand_matrices(void **state) {
   double s28 = sqrt(28.0);
   double a_ss = -0.5 * 8 / 6 - 0.25 * 8 / s28, a_sj = 0.25 * 6 / s28;
   double a_js = 0.25 * 8 / s28, a_jj = -0.25 * 6 / s28 - 0.5;
-  size_t n = d.n;
   assert_true(d.E[3] == 3 && d.E[4] == 0);
-  assert_true(fabs(d.A[3 * n + 3] - a_ss) <= 1e-15);
-  assert_true(fabs(d.A[3 * n + 4] - a_sj) <= 1e-15);
-  assert_true(fabs(d.A[4 * n + 3] - a_js) <= 1e-15);
-  assert_true(fabs(d.A[4 * n + 4] - a_jj) <= 1e-15);
+  assert_true(fabs(ng_descriptor_A_at(&d, 3, 3) - a_ss) <= 1e-15);
+  assert_true(fabs(ng_descriptor_A_at(&d, 3, 4) - a_sj) <= 1e-15);
+  assert_true(fabs(ng_descriptor_A_at(&d, 4, 3) - a_js) <= 1e-15);
+  assert_true(fabs(ng_descriptor_A_at(&d, 4, 4) - a_jj) <= 1e-15);
   /* the generator's mechanical power: heat_rate * intake = 1 per unit of junction head */
-  assert_true(d.A[1 * n + 4] == 1.0 && d.A[1 * n + 3] == 0);
+  assert_true(ng_descriptor_A_at(&d, 1, 4) == 1.0 && ng_descriptor_A_at(&d, 1, 3) == 0);
   /* no power -> gas entries */
   for (size_t j = 0; j < 3; j++)
-    assert_true(d.A[3 * n + j] == 0 && d.A[4 * n + j] == 0);
+    assert_true(ng_descriptor_A_at(&d, 3, j) == 0 && ng_descriptor_A_at(&d, 4, j) == 0);
   assert_int_equal(d.n_subsystems, 2);
   assert_string_equal(d.subsystems[1].name, "NG");
   assert_int_equal(d.subsystems[1].infra, NG_INFRA_GAS);
@@ -476,9 +475,10 @@ static void test_pump_between_reservoirs_matches_hand_steady_state_and_matrices(
   assert_string_equal(d.states[1].name, "head.j");
   double dpump = qp / (2 * 20);              /* dQ/dh_from = -dQ/dh_j */
   double dpipe = e * 0.3 * pow(10.0, e - 1); /* dQ_pipe/dh_j */
-  assert_true(fabs(d.A[1 * 2 + 1] - (-dpump - dpipe)) <= 1e-15);
-  assert_true(fabs(d.A[0 * 2 + 1] - 0.7 * dpump) <= 1e-15); /* load -ppf dQ on theta.b */
-  assert_true(d.A[0] == -2);
+  assert_true(fabs(ng_descriptor_A_at(&d, 1, 1) - (-dpump - dpipe)) <= 1e-15);
+  assert_true(fabs(ng_descriptor_A_at(&d, 0, 1) - 0.7 * dpump) <=
+              1e-15); /* load -ppf dQ on theta.b */
+  assert_true(ng_descriptor_A_at(&d, 0, 0) == -2);
   assert_true(fabs(diag.max_junction_imbalance) <= 1e-12);
   ng_descriptor_free(&d);
   ng_network_diag_free(&diag);

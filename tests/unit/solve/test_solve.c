@@ -467,7 +467,7 @@ static void test_window_beyond_the_step_limit_is_refused_at_window_s(void **stat
     d.states[i].cost_weight = 1.0;
     d.states[i].attackable = true;
   }
-  memcpy(d.A, A, sizeof A);
+  assert_int_equal(ng_descriptor_set_A_dense(&d, A, NULL), NG_OK);
   ng_model m;
   assert_int_equal(ng_model_init(&m, &d, NULL), NG_OK);
   ng_game_params gp;
