@@ -106,7 +106,9 @@ int ng_model_work_init(ng_model_work *w, const ng_model *m, ng_error *err) {
   w->b = ng_calloc(m->na, sizeof *w->b);
   w->y = ng_calloc(m->na, sizeof *w->y);
   w->u = ng_calloc(m->n, sizeof *w->u);
-  if (!w->wi || !w->w || !w->b || !w->y || !w->u) {
+  w->r = ng_calloc(m->na, sizeof *w->r);
+  w->acc = ng_calloc(m->na, sizeof *w->acc);
+  if (!w->wi || !w->w || !w->b || !w->y || !w->u || !w->r || !w->acc) {
     ng_model_work_free(w);
     return ng_error_set(err, NG_ENOMEM, "", "out of memory for the solves of %zu states", m->n);
   }
@@ -121,17 +123,52 @@ void ng_model_work_free(ng_model_work *w) {
   free(w->b);
   free(w->y);
   free(w->u);
+  free(w->r);
+  free(w->acc);
   memset(w, 0, sizeof *w);
 }
 
-/* w->y = A_aa^-1 w->b (sys UMFPACK_A) or A_aa^-T w->b (UMFPACK_At), with UMFPACK's default
- * iterative refinement. The numeric factors are only read (UMFPACK's contract), so concurrent
- * callers with their own w may share a model. Returns UMFPACK's status (0 when all went well). */
-static int aa_solve(const ng_model *m, int sys, ng_model_work *w) {
+/* w->y = A_aa^-1 w->b (sys UMFPACK_A) or A_aa^-T w->b (UMFPACK_At): UMFPACK's solve with its
+ * iterative refinement (residuals in double, so a componentwise backward error of a few eps),
+ * then one step of refinement with the residual accumulated in long double, which takes the
+ * forward error from about eps cond(A_aa) towards eps (A_aa of the coupled examples has a
+ * condition number of about 1e8; without this step two correct reductions differ by 1e-12).
+ * The numeric factors are only read (UMFPACK's contract), so concurrent callers with their own w
+ * may share a model. */
+static void aa_solve(const ng_model *m, int sys, ng_model_work *w) {
   double info[UMFPACK_INFO];
+  size_t na = m->na;
   _Static_assert(sizeof(int) == sizeof(int32_t), "UMFPACK's di interface takes 32-bit indices");
-  return umfpack_di_wsolve(sys, (const int *)m->aa_p, (const int *)m->aa_i, m->aa_x, w->y, w->b,
-                           m->aa_lu, NULL, info, (int *)w->wi, w->w);
+  umfpack_di_wsolve(sys, (const int *)m->aa_p, (const int *)m->aa_i, m->aa_x, w->y, w->b, m->aa_lu,
+                    NULL, info, (int *)w->wi, w->w);
+  if (sys == UMFPACK_A) {
+    for (size_t a = 0; a < na; a++)
+      w->acc[a] = w->b[a];
+    for (size_t c = 0; c < na; c++)
+      for (int32_t q = m->aa_p[c]; q < m->aa_p[c + 1]; q++)
+        w->acc[m->aa_i[q]] -= (long double)m->aa_x[q] * w->y[c];
+  } else {
+    for (size_t c = 0; c < na; c++) {
+      long double s = w->b[c];
+      for (int32_t q = m->aa_p[c]; q < m->aa_p[c + 1]; q++)
+        s -= (long double)m->aa_x[q] * w->y[m->aa_i[q]];
+      w->acc[c] = s;
+    }
+  }
+  bool any = false;
+  for (size_t a = 0; a < na; a++) {
+    w->r[a] = (double)w->acc[a];
+    any = any || w->r[a] != 0.0;
+  }
+  if (!any)
+    return;
+  /* the correction: solve into y's place after keeping y in acc */
+  for (size_t a = 0; a < na; a++)
+    w->acc[a] = w->y[a];
+  umfpack_di_wsolve(sys, (const int *)m->aa_p, (const int *)m->aa_i, m->aa_x, w->y, w->r, m->aa_lu,
+                    NULL, info, (int *)w->wi, w->w);
+  for (size_t a = 0; a < na; a++)
+    w->y[a] = (double)(w->acc[a] + w->y[a]);
 }
 
 void ng_model_input(const ng_model *m, const double *u, double *g, double *ju, ng_model_work *w) {

@@ -73,13 +73,15 @@ typedef struct ng_model {
 } ng_model;
 
 /* Scratch of the solves with A_aa: each thread that applies a model uses its own. Memory
- * 4 na + 8 n + 56 na bytes. */
+ * 8 n + 84 na bytes. */
 typedef struct ng_model_work {
-  int32_t *wi; /* na: UMFPACK's integer workspace */
-  double *w;   /* 5 na: its refinement workspace */
-  double *b;   /* na: right-hand side */
-  double *y;   /* na: solution */
-  double *u;   /* n: a unit input */
+  int32_t *wi;      /* na: UMFPACK's integer workspace */
+  double *w;        /* 5 na: its refinement workspace */
+  double *b;        /* na: right-hand side */
+  double *y;        /* na: solution */
+  double *u;        /* n: a unit input */
+  double *r;        /* na: residual, then its correction */
+  long double *acc; /* na: the residual's accumulators */
 } ng_model_work;
 
 /* Allocates the scratch for m (analysed). NG_OK or NG_ENOMEM (then w empty). */

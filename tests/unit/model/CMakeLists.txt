@@ -7,3 +7,6 @@ ng_add_unit_test(test_network test_network.c LIBS ng_api PkgConfig::JANSSON)
 ng_add_unit_test(test_stability test_stability.c)
 # The fast damage table against the reference evaluator on the embedded coupled examples.
 ng_add_unit_test(test_damage_fast test_damage_fast.c LIBS ng_api PkgConfig::JANSSON)
+# The sparse reduction against a dense LAPACKE reduction, and the damage table and equilibrium of
+# the dense implementation, on the embedded gas-power-water example.
+ng_add_unit_test(test_sparse_reduction test_sparse_reduction.c LIBS ng_api PkgConfig::JANSSON)
