@@ -10,7 +10,8 @@ target_link_libraries(ng_io PRIVATE ng_metis)
 target_sources(ng_io PRIVATE mfile.c ids.c matpower.c matgas.c)
 # The translation of the files into a component network (io/import.h): power.
 target_sources(ng_io PRIVATE power.c links.c)
-target_link_libraries(ng_io PUBLIC PkgConfig::LAPACKE)
+# LAPACKE for the gas reader; UMFPACK for the DC power flow (a sparse LU)
+target_link_libraries(ng_io PUBLIC PkgConfig::LAPACKE ng_umfpack)
 target_sources(ng_io PRIVATE epanet.c)
 target_sources(ng_io PRIVATE gas.c) # Matgas into the gas part of a component network
 target_sources(ng_io PRIVATE water.c)

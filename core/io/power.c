@@ -7,8 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-#include <lapacke.h>
+#include <suitesparse/umfpack.h>
 
 #include "base/alloc.h"
 
@@ -283,24 +282,33 @@ static int add_lines(ng_import *im, const ng_matpower_case *mp, const size_t *bu
 }
 
 /* The DC power flow: B theta = P over the buses in service, theta of the reference bus fixed at
- * its VA; P = (sum PG - PD - GS) / baseMVA per bus, phase shifters as injections. Dense LU
- * (LAPACKE dgesv): O(n^3), about a second at 2000 buses. Fills im->bus_angles and
- * im->branch_flows. */
+ * its VA; P = (sum PG - PD - GS) / baseMVA per bus, phase shifters as injections. Sparse LU
+ * (UMFPACK, with its iterative refinement): memory 16 nnz(B) + the factors, O(buses) for a
+ * grid's few branches per bus (the dense LU it replaced took 16 buses^2 bytes, 640 MiB at 6480
+ * buses). Fills im->bus_angles and im->branch_flows. */
 static int dc_power_flow(ng_import *im, const ng_matpower_case *mp, const size_t *bus_comp,
                          ng_error *err) {
-  size_t nb = im->net.n_buses, cells;
+  size_t nb = im->net.n_buses, cap;
   size_t ref = bus_comp[mp->ref_bus];
   if (ref == SIZE_MAX)
     return ng_error_set_line(err, NG_EINVAL, "/power/text", mp->bus[mp->ref_bus].line,
                              "the reference bus is out of service");
-  if (!ng_size_mul(nb, nb, &cells))
+  if (!ng_size_mul(mp->n_branch, 4, &cap) || !ng_size_add(cap, 1, &cap) || cap > INT32_MAX ||
+      nb > INT32_MAX)
     return ng_error_set(err, NG_ENOMEM, "/power", "too many buses for the DC power flow");
-  double *B = ng_calloc(cells, sizeof *B), *P = ng_calloc(nb, sizeof *P);
-  lapack_int *ipiv = ng_calloc(nb, sizeof *ipiv);
+  /* B as triplets (duplicates summed by UMFPACK's conversion), then in compressed columns */
+  int *ti = ng_calloc(cap, sizeof *ti), *tj = ng_calloc(cap, sizeof *tj);
+  double *tx = ng_calloc(cap, sizeof *tx);
+  int *Bp = ng_calloc(nb + 1, sizeof *Bp), *Bi = ng_calloc(cap, sizeof *Bi);
+  double *Bx = ng_calloc(cap, sizeof *Bx), *P = ng_calloc(nb, sizeof *P),
+         *theta = ng_calloc(nb, sizeof *theta);
+  void *symbolic = NULL, *numeric = NULL;
+  size_t nt = 0;
   int rc = NG_OK;
   im->bus_angles = ng_calloc(nb, sizeof *im->bus_angles);
   im->branch_flows = ng_calloc(mp->n_branch, sizeof *im->branch_flows);
-  if (!B || !P || !ipiv || !im->bus_angles || !im->branch_flows) {
+  if (!ti || !tj || !tx || !Bp || !Bi || !Bx || !P || !theta || !im->bus_angles ||
+      !im->branch_flows) {
     rc = ng_error_set(err, NG_ENOMEM, "/power", "out of memory for the DC power flow");
     goto fail;
   }
@@ -318,26 +326,40 @@ static int dc_power_flow(ng_import *im, const ng_matpower_case *mp, const size_t
     size_t f = bus_comp[ng_matpower_bus_index(mp, br->f_bus)];
     size_t t = bus_comp[ng_matpower_bus_index(mp, br->t_bus)];
     double b = 1.0 / (br->x * tap_of(br)), shift = br->shift * pi / 180.0;
-    B[f * nb + f] += b;
-    B[t * nb + t] += b;
-    B[f * nb + t] -= b;
-    B[t * nb + f] -= b;
+    /* the reference row becomes theta_ref = VA_ref: its entries are left out */
+    size_t r4[4] = {f, t, f, t}, c4[4] = {f, t, t, f};
+    double v4[4] = {b, b, -b, -b};
+    for (int k = 0; k < 4; k++)
+      if (r4[k] != ref) {
+        ti[nt] = (int)r4[k];
+        tj[nt] = (int)c4[k];
+        tx[nt++] = v4[k];
+      }
     P[f] += b * shift;
     P[t] -= b * shift;
   }
-  /* The reference row becomes theta_ref = VA_ref. */
-  for (size_t j = 0; j < nb; j++)
-    B[ref * nb + j] = 0.0;
-  B[ref * nb + ref] = 1.0;
+  ti[nt] = tj[nt] = (int)ref;
+  tx[nt++] = 1.0;
   P[ref] = va_ref;
-  lapack_int info =
-      LAPACKE_dgesv(LAPACK_ROW_MAJOR, (lapack_int)nb, 1, B, (lapack_int)nb, ipiv, P, 1);
-  if (info != 0) {
+  double info[UMFPACK_INFO];
+  int st = umfpack_di_triplet_to_col((int)nb, (int)nb, (int)nt, ti, tj, tx, Bp, Bi, Bx, NULL);
+  if (st == UMFPACK_OK)
+    st = umfpack_di_symbolic((int)nb, (int)nb, Bp, Bi, Bx, &symbolic, NULL, info);
+  if (st == UMFPACK_OK)
+    st = umfpack_di_numeric(Bp, Bi, Bx, symbolic, &numeric, NULL, info);
+  if (st == UMFPACK_OK)
+    st = umfpack_di_solve(UMFPACK_A, Bp, Bi, Bx, theta, P, numeric, NULL, info);
+  if (st == UMFPACK_ERROR_out_of_memory) {
+    rc = ng_error_set(err, NG_ENOMEM, "/power", "out of memory for the DC power flow");
+    goto fail;
+  }
+  if (st != UMFPACK_OK) {
     rc = ng_error_set(err, NG_ESINGULAR, "/power",
                       "the DC power flow is singular: a group of buses is not connected to the "
                       "reference bus");
     goto fail;
   }
+  memcpy(P, theta, nb * sizeof *P);
   for (size_t i = 0; i < mp->n_bus; i++)
     if (bus_comp[i] != SIZE_MAX) {
       ng_import_bus_angle *a = &im->bus_angles[bus_comp[i]];
@@ -357,9 +379,16 @@ static int dc_power_flow(ng_import *im, const ng_matpower_case *mp, const size_t
     fl->flow_mw = (P[f] - P[t] - br->shift * pi / 180.0) / (br->x * tap_of(br)) * mp->base_mva;
   }
 fail:
-  free(B);
+  umfpack_di_free_symbolic(&symbolic);
+  umfpack_di_free_numeric(&numeric);
+  free(ti);
+  free(tj);
+  free(tx);
+  free(Bp);
+  free(Bi);
+  free(Bx);
   free(P);
-  free(ipiv);
+  free(theta);
   return rc;
 }
 
