@@ -545,6 +545,8 @@ static int factor_aa(ng_model *m, ng_model_work *w, ng_error *err) {
     st = umfpack_di_numeric((const int *)m->aa_p, (const int *)m->aa_i, m->aa_x, symbolic,
                             &m->aa_lu, NULL, info);
   umfpack_di_free_symbolic(&symbolic);
+  if (st == UMFPACK_OK || st == UMFPACK_WARNING_singular_matrix)
+    m->lu_nnz = (size_t)(info[UMFPACK_LNZ] + info[UMFPACK_UNZ]);
   if (st == UMFPACK_ERROR_out_of_memory)
     return ng_error_set(err, NG_ENOMEM, "", "out of memory factoring the algebraic block");
   m->rcond = 0.0;

@@ -21,7 +21,8 @@
  * double _Complex. usable: F = V diag(lambda) V^-1 with rcond(V) >= NG_MODEL_EIG_RCOND_MIN (also
  * when nd == 0); otherwise the damage code uses its Van Loan fallback. Dy u (the jump of the
  * outputs under an input) is not stored: it is c_i (J u)_i of ng_model_input. Memory
- * 8 n + 8 nw nd (Cy) + 48 nd^2 (V, its LU, the eigen work) + 16 nw nd (W) bytes. */
+ * 32 nd^2 (V and its LU, complex) + 24 nw nd (Cy, and W complex) + 8 n + 16 nw + 36 nd bytes;
+ * while it is made also 16 nd^2 + 16 nd (dgeev's copy of F and eigenvectors). */
 typedef struct ng_model_modes {
   bool ready;           /* filled by ng_model_modes_init */
   bool usable;          /* the modal form may be used */
@@ -46,14 +47,19 @@ typedef struct ng_model_modes {
  *   x_d' = F x_d + G u,   x = H x_d + J u,
  * u the attack input (length n: the constant added to each state's equation). J is non-zero only on
  * algebraic rows: algebraic states jump at t = 0+ when an attack starts or stops.
- * Only F is dense. G, H and J are applied, never stored: with E_d the differential part of E and
- * A_dd, A_da, A_ad, A_aa the blocks of the descriptor's sparse A,
- *   G u = E_d^-1 (u_d - A_da A_aa^-1 u_a),  H x_d = (x_d, -A_aa^-1 A_ad x_d),  J u = (0, -A_aa^-1
- * u_a), each by one solve with the sparse LU factors of A_aa (UMFPACK, row-scaled partial pivoting
- * with iterative refinement) kept in the model (ng_model_input, ng_model_output). Memory: 8 nd^2
- * (F) + 24 n + 16 nnz(A_aa) + the LU factors (UMFPACK: about 12 bytes per entry of L + U, a few
- * times nnz(A_aa) for networks) + the modes (ng_model_modes); during ng_model_init also 8 nd^2 + 16
- * nd + a few n of scratch for the eigenvalues. Nothing is O(n^2) except through nd. */
+ * Only F is dense. G, H and J are applied, never stored. With E_d the differential part of E and
+ * A_dd, A_da, A_ad, A_aa the blocks of the descriptor's sparse A:
+ *   G u = E_d^-1 (u_d - A_da A_aa^-1 u_a),
+ *   H x_d = (x_d on differential rows, -A_aa^-1 A_ad x_d on algebraic rows),
+ *   J u = (0 on differential rows, -A_aa^-1 u_a on algebraic rows),
+ * each by one solve with the sparse LU factors of A_aa kept in the model (UMFPACK: row scaling,
+ * threshold partial pivoting, refinement; ng_model_input, ng_model_output).
+ * Memory in bytes: 8 nd^2 (F) + 16 n (diff, alg, slot) + 12 nnz(A_aa) + 4 na (A_aa's columns) +
+ * UMFPACK's factors (about 12 per entry of L + U; a few times nnz(A_aa) for networks) + the modes
+ * above (32 nd^2 + 24 nw nd + O(n)). With the descriptor (112 n + 16 nnz(A)) an analysed model
+ * takes about 40 nd^2 + 24 nw nd + 16 nnz(A) + 12 nnz(L + U) + 150 n, and up to 16 nd^2 more
+ * while ng_model_init runs: nothing is O(n^2) except through nd (it was 8 n^2 for A, 8 n^2 for
+ * J, 16 n nd for G and H, 8 nw n for Dy, and 16 na^2 of scratch). */
 typedef struct ng_model {
   const ng_descriptor *d; /* borrowed: must outlive the model */
   size_t n, nd, na;
@@ -64,6 +70,7 @@ typedef struct ng_model {
   int32_t *aa_p, *aa_i;     /* A_aa in compressed columns: na + 1 column starts, row indices */
   double *aa_x;             /* its values */
   void *aa_lu;              /* UMFPACK numeric factors of A_aa (NULL when na == 0) */
+  size_t lu_nnz;            /* entries of their L + U (0 when na == 0) */
   double rcond;             /* reciprocal condition number of A_aa (1 when na == 0) */
   double spectral_abscissa; /* max real part of the eigenvalues of F (-inf when nd == 0) */
   /* No mode grows: spectral_abscissa <= the model's tolerance (model/stability.h), so also true

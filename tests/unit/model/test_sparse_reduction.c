@@ -286,7 +286,8 @@ static void test_sparse_reduction_matches_dense_lapacke_on_gas_power_water(void 
   assert_true(m.na > 0 && m.nd > 0);
   /* F */
   double e = rel_diff(m.F, r.F, nd * nd);
-  fprintf(stderr, "gas-power-water: %zu states (%zu differential), nnz(A) %zu\n", n, nd, d.A.nnz);
+  fprintf(stderr, "gas-power-water: %zu states (%zu differential), nnz(A) %zu, nnz(L + U) %zu\n", n,
+          nd, d.A.nnz, m.lu_nnz);
   fprintf(stderr, "  F: %.2e relative to its largest entry\n", e);
   assert_true(e <= 1e-12);
   /* G and J column by column, H through x = H e_k */
