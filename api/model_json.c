@@ -146,10 +146,9 @@ static bool dec_descriptor(ng_problem *p, json_t *obj, const char *ptr, ng_descr
     return false;
   }
   out->n_subsystems = 0;
-  /* every entry of E and A is checked, so that all bad entries are reported at once; A keeps
-   * only its non-zero entries */
-  ng_triplets t;
-  ng_triplets_init(&t);
+  /* every entry of E and A is checked, so that all bad entries are reported at once; then A's
+   * non-zero entries are stored row by row (16 bytes each, nothing for a zero) */
+  size_t nnz = 0;
   for (size_t i = 0; i < n; i++) {
     ok = dec_entry(p, E, i, ep, &out->E[i]) && ok;
     ng_ptr_index(rp, sizeof rp, ap, i);
@@ -157,17 +156,24 @@ static bool dec_descriptor(ng_problem *p, json_t *obj, const char *ptr, ng_descr
     for (size_t j = 0; j < n; j++) {
       double v = 0.0;
       ok = dec_entry(p, row, j, rp, &v) && ok;
-      if (ok && v != 0.0)
-        ng_triplets_add(&t, i, j, v);
+      nnz += v != 0.0;
     }
   }
-  if (ok && ng_descriptor_set_A(out, &t, &err) != NG_OK) {
-    ng_problem_from_error(p, &err, ptr);
-    ok = false;
-  }
-  ng_triplets_free(&t);
   if (!ok)
     goto fail;
+  if (ng_descriptor_reserve_A(out, nnz, &err) != NG_OK) {
+    ng_problem_from_error(p, &err, ptr);
+    goto fail;
+  }
+  for (size_t i = 0; i < n; i++) {
+    json_t *row = json_array_get(A, i);
+    for (size_t j = 0; j < n; j++) {
+      double v = json_number_value(json_array_get(row, j));
+      if (v != 0.0)
+        ng_descriptor_push_A(out, i, j, v);
+    }
+  }
+  ng_descriptor_finish_A(out);
   for (size_t i = 0; i < n; i++) {
     char stp[NG_POINTER_MAX + 32];
     ng_ptr_index(stp, sizeof stp, sp, i);

@@ -193,6 +193,39 @@ int ng_descriptor_set_A_dense(ng_descriptor *d, const double *A, ng_error *err) 
   return rc;
 }
 
+int ng_descriptor_reserve_A(ng_descriptor *d, size_t cap, ng_error *err) {
+  size_t *col = ng_calloc(cap, sizeof *col);
+  double *val = ng_calloc(cap, sizeof *val);
+  if (!col || !val) {
+    free(col);
+    free(val);
+    return ng_error_set(err, NG_ENOMEM, "", "out of memory for %zu entries of A", cap);
+  }
+  free(d->A.col);
+  free(d->A.val);
+  d->A.col = col;
+  d->A.val = val;
+  d->A.nnz = 0;
+  d->A.cap = cap;
+  memset(d->A.rowptr, 0, (d->n + 1) * sizeof *d->A.rowptr);
+  return NG_OK;
+}
+
+void ng_descriptor_push_A(ng_descriptor *d, size_t i, size_t j, double v) {
+  if (d->A.nnz >= d->A.cap || i >= d->n)
+    return;
+  d->A.col[d->A.nnz] = j;
+  d->A.val[d->A.nnz++] = v;
+  d->A.rowptr[i + 1] = d->A.nnz;
+}
+
+void ng_descriptor_finish_A(ng_descriptor *d) {
+  for (size_t i = 0; i < d->n; i++)
+    if (d->A.rowptr[i + 1] < d->A.rowptr[i])
+      d->A.rowptr[i + 1] = d->A.rowptr[i];
+  d->A.cap = 0;
+}
+
 double ng_descriptor_A_at(const ng_descriptor *d, size_t i, size_t j) {
   size_t lo = d->A.rowptr[i], hi = d->A.rowptr[i + 1];
   while (lo < hi) {

@@ -31,6 +31,7 @@ typedef struct ng_subsystem {
  * Memory 8 (n + 1) + 16 nnz bytes. */
 typedef struct ng_sparse {
   size_t nnz;
+  size_t cap;     /* room while filled by ng_descriptor_push_A, else 0 */
   size_t *rowptr; /* n + 1 */
   size_t *col;    /* nnz */
   double *val;    /* nnz */
@@ -85,6 +86,14 @@ int ng_descriptor_set_A(ng_descriptor *d, const ng_triplets *t, ng_error *err);
 /* Replaces d->A by the non-zero entries of the dense row-major n x n array A (tests, small
  * models). Errors as ng_descriptor_set_A. */
 int ng_descriptor_set_A_dense(ng_descriptor *d, const double *A, ng_error *err);
+
+/* Filling d->A row by row without a triplet list (16 bytes per entry in all): reserve room for
+ * cap entries (d->A is emptied; NG_ENOMEM leaves it unchanged), push each non-zero entry in
+ * row-major order (rows ascending, columns ascending within a row; at most cap of them, extra
+ * ones are dropped), then finish, which completes the row starts. */
+int ng_descriptor_reserve_A(ng_descriptor *d, size_t cap, ng_error *err);
+void ng_descriptor_push_A(ng_descriptor *d, size_t i, size_t j, double v);
+void ng_descriptor_finish_A(ng_descriptor *d);
 
 /* A(i, j) (0 where no entry is stored), by bisection in row i. i, j < d->n. */
 double ng_descriptor_A_at(const ng_descriptor *d, size_t i, size_t j);

@@ -253,8 +253,51 @@ static void test_validation_names_the_offending_field(void **state) {
   ng_descriptor_free(&d);
 }
 
+/* Triplets become sorted rows: duplicates summed in the order added (0.1 + 0.2 then - 0.3 is not
+ * exactly 0 in double, 1e16 + 1 - 1e16 is 0 and dropped), an index outside the states refused. */
+static void test_triplets_sum_duplicates_in_order_and_drop_zeros(void **state) {
+  (void)state;
+  ng_descriptor d;
+  assert_int_equal(ng_descriptor_alloc(&d, 3, 1, NULL), NG_OK);
+  ng_triplets t;
+  ng_triplets_init(&t);
+  ng_triplets_add(&t, 2, 1, 0.1);
+  ng_triplets_add(&t, 0, 2, 5.0);
+  ng_triplets_add(&t, 2, 1, 0.2);
+  ng_triplets_add(&t, 0, 0, 1e16);
+  ng_triplets_add(&t, 2, 1, -0.3);
+  ng_triplets_add(&t, 0, 0, 1.0);
+  ng_triplets_add(&t, 0, 0, -1e16);
+  ng_triplets_add(&t, 1, 1, -2.0);
+  assert_int_equal(ng_descriptor_set_A(&d, &t, NULL), NG_OK);
+  assert_int_equal(d.A.nnz, 3); /* (0, 2), (1, 1), (2, 1) */
+  assert_int_equal(d.A.rowptr[0], 0);
+  assert_int_equal(d.A.rowptr[1], 1);
+  assert_int_equal(d.A.rowptr[2], 2);
+  assert_int_equal(d.A.rowptr[3], 3);
+  assert_true(ng_descriptor_A_at(&d, 0, 0) == 0.0);
+  assert_true(ng_descriptor_A_at(&d, 0, 2) == 5.0);
+  assert_true(ng_descriptor_A_at(&d, 1, 1) == -2.0);
+  assert_true(ng_descriptor_A_at(&d, 2, 1) == (0.1 + 0.2) - 0.3); /* 5.55e-17 */
+  assert_true(ng_descriptor_A_at(&d, 2, 1) != 0.0);
+  assert_true(ng_descriptor_A_at(&d, 2, 2) == 0.0);
+  ng_triplets_add(&t, 3, 0, 1.0);
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_descriptor_set_A(&d, &t, &err), NG_EINVAL);
+  assert_int_equal(d.A.nnz, 3); /* unchanged */
+  ng_triplets_free(&t);
+  /* a copy has its own rows */
+  ng_descriptor c;
+  assert_int_equal(ng_descriptor_copy(&c, &d, NULL), NG_OK);
+  assert_true(c.A.col != d.A.col && c.A.nnz == 3 && ng_descriptor_A_at(&c, 0, 2) == 5.0);
+  ng_descriptor_free(&c);
+  ng_descriptor_free(&d);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_triplets_sum_duplicates_in_order_and_drop_zeros),
       cmocka_unit_test(test_index1_reduction_gives_documented_matrices),
       cmocka_unit_test(test_algebraic_state_jumps_when_attack_starts_and_stops),
       cmocka_unit_test(test_oscillator_response_matches_closed_form),
