@@ -116,11 +116,13 @@ int ng_descriptor_validate(const ng_descriptor *d, ng_error *err);
 /* Validates d and reduces it to m: A_aa factored by UMFPACK, its 1-norm reciprocal condition
  * number estimated as LAPACK's dgecon does (Hager and Higham's estimator of ||A_aa^-1||_1 from
  * solves); F = E_d^-1 (A_dd - A_da A_aa^-1 A_ad) row by row, each row one transposed solve, so
- * that no n x n or na x nd array is formed. F agrees with a dense LU reduction to about
- * 1e-15 / rcond relative (tests: 1e-12 on case118 + gaslib-40-E + Net3). Refuses (NG_ESINGULAR,
- * pointer "/E") a singular A_aa or one with rcond < NG_MODEL_RCOND_MIN; computes the spectral
- * abscissa with LAPACKE (dgeev) and reports, never refuses, an unstable reduced system. On error m
- * is empty and safe to free. */
+ * that no n x n or na x nd array is formed. Every solve ends with a refinement step on residuals
+ * in long double, so F, G, H, J and Cy are accurate to a few eps of their largest entries while
+ * eps cond(A_aa) << 1 (test_sparse_reduction: within 6e-16 of a dense LAPACKE reduction refined
+ * the same way on case118 + gaslib-40-E + Net3, where cond(A_aa) is about 1e8). Refuses
+ * (NG_ESINGULAR, pointer "/E") a singular A_aa or one with rcond < NG_MODEL_RCOND_MIN; computes the
+ * spectral abscissa with LAPACKE (dgeev) and reports, never refuses, an unstable reduced system. On
+ * error m is empty and safe to free. */
 int ng_model_init(ng_model *m, const ng_descriptor *d, ng_error *err);
 
 void ng_model_free(ng_model *m);
