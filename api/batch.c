@@ -115,12 +115,19 @@ char *ng_api_batch_run(const char *line, size_t len, size_t line_no, const ng_ap
   bool ok = *status >= 200 && *status < 300;
   if (!ok && from_request && resp.body)
     ng_api_prefix_pointers(resp.body, "/request");
-  json_t *o =
-      json_pack("{s:O?, s:I, s:i}", "id", item.id, "line", (json_int_t)line_no, "status", *status);
-  if (o && resp.body)
-    json_object_set(o, ok ? "result" : "problem", resp.body);
+  char *text = ng_api_batch_line(item.id, line_no, *status, resp.body, out_len);
   ng_api_batch_item_free(&item);
   ng_api_response_clear(&resp);
+  return text;
+}
+
+char *ng_api_batch_line(const json_t *id, size_t line_no, int status, json_t *body,
+                        size_t *out_len) {
+  bool ok = status >= 200 && status < 300;
+  json_t *o = json_pack("{s:O?, s:I, s:i}", "id", (json_t *)id, "line", (json_int_t)line_no,
+                        "status", status);
+  if (o && body)
+    json_object_set(o, ok ? "result" : "problem", body);
   size_t n = 0;
   char *text = o ? ng_wire_dump(o, &n) : NULL;
   json_decref(o);

@@ -39,4 +39,12 @@ void ng_api_batch_item_free(ng_api_batch_item *item);
 char *ng_api_batch_run(const char *line, size_t len, size_t line_no, const ng_api_config *cfg,
                        int *status, size_t *out_len);
 
+/* The answer line of a batch line: {"id", "line", "status", "result"} when status is 2xx, else
+ * {"id", "line", "status", "problem"}, with body (borrowed; none when NULL) as the result or the
+ * problem and id (borrowed; null when NULL) as given, numbers in their shortest round-trip form
+ * (ng_wire_dump). Malloc'ed, NUL-terminated, ending with "\n", length in *out_len; NULL when out
+ * of memory. */
+char *ng_api_batch_line(const json_t *id, size_t line_no, int status, json_t *body,
+                        size_t *out_len);
+
 #endif

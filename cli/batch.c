@@ -240,27 +240,10 @@ static char *remote_line(shared *s, int *fd, const char *line, size_t len, size_
       ng_api_prefix_pointers(resp.body, "/request");
   }
   *status = resp.status ? resp.status : 500;
-  bool ok = *status >= 200 && *status < 300;
-  json_t *o =
-      json_pack("{s:O?, s:I, s:i}", "id", item.id, "line", (json_int_t)line_no, "status", *status);
-  if (o && resp.body)
-    json_object_set(o, ok ? "result" : "problem", resp.body);
+  char *out = ng_api_batch_line(item.id, line_no, *status, resp.body, out_len);
   ng_api_batch_item_free(&item);
   ng_api_response_clear(&resp);
-  char *out = o ? json_dumps(o, JSON_COMPACT | JSON_REAL_PRECISION(17)) : NULL;
-  json_decref(o);
-  if (!out)
-    return NULL;
-  size_t n = strlen(out);
-  char *g = realloc(out, n + 2);
-  if (!g) {
-    free(out);
-    return NULL;
-  }
-  g[n] = '\n';
-  g[n + 1] = '\0';
-  *out_len = n + 1;
-  return g;
+  return out;
 }
 
 /* Writes s as one CSV field (quoted when it holds a comma, quote or line break). */
@@ -541,8 +524,13 @@ int ng_cli_solve_job(int argc, char **argv) {
     rc = status >= 400 && status < 500 ? 2 : 1;
     goto done;
   }
+  const char *where = json_string_value(json_object_get(job, "href"));
+  if (!where || where[0] != '/') {
+    fprintf(stderr, "nashgrid: the service answered 202 without the job's href\n");
+    goto done;
+  }
   char href[128];
-  snprintf(href, sizeof href, "%s", json_string_value(json_object_get(job, "href")));
+  snprintf(href, sizeof href, "%s", where);
   double t0 = ng_clock_s();
   for (;;) {
     const char *st = json_string_value(json_object_get(job, "status"));
@@ -558,6 +546,10 @@ int ng_cli_solve_job(int argc, char **argv) {
     }
     json_decref(job);
     job = json_loadb(text, tl, 0, &jerr);
+    if (!job) {
+      fprintf(stderr, "nashgrid: the job %s is no JSON: %s\n", href, jerr.text);
+      goto done;
+    }
     json_t *pr = json_object_get(job, "progress");
     if (progress && pr) {
       double f = json_number_value(json_object_get(pr, "fraction"));
@@ -580,7 +572,8 @@ int ng_cli_solve_job(int argc, char **argv) {
     fputc('\n', stderr);
   const char *st = json_string_value(json_object_get(job, "status"));
   json_t *out = json_object_get(job, strcmp(st, "succeeded") == 0 ? "result" : "problem");
-  char *printed = out ? json_dumps(out, JSON_COMPACT | JSON_REAL_PRECISION(17)) : NULL;
+  size_t printed_len = 0;
+  char *printed = out ? ng_wire_dump(out, &printed_len) : NULL;
   if (printed)
     puts(printed);
   free(printed);

@@ -109,6 +109,15 @@ test('nashgrid batch sends a file to the service or solves it locally, as NDJSON
     assert.equal(local.status, 2);
     assert.match(local.stderr, /200\/200/);
     await check(d, local.stdout, bad);
+    // The same numbers in the same text either way (shortest round-trip form), and the same
+    // refusals byte for byte.
+    const byId = (out) => new Map(out.trim().split('\n').map((l) => [JSON.parse(l).id, l]));
+    const [r, l] = [byId(remote.stdout), byId(local.stdout)];
+    for (const [id, line] of l) {
+      const value = (t) => /"value":(-?[0-9.e+-]+)/.exec(t)?.[1];
+      if (JSON.parse(line).status === 200) assert.equal(value(r.get(id)), value(line), id);
+      else assert.equal(r.get(id), line, id);
+    }
     const csv = spawnSync(NASHGRID, ['batch', file, '--format', 'csv', '--quiet'], { encoding: 'utf8' });
     const rows = csv.stdout.trim().split('\n');
     assert.equal(rows[0], 'id,line,status,value,lower,upper,gap,exact,detail');
