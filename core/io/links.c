@@ -258,6 +258,37 @@ static int apply_delivery_gen(ng_import *im, const ng_link *l, double total,
   return rc;
 }
 
+/* The in-service bus named by link l's b, or -1 with the error at <ptr>/bus/id. */
+static long bus_of(const ng_import *im, const ng_link *l, const char *ptr, ng_error *err) {
+  long bus = index_in(component_of(im, "power", "bus", l->b), "/power/buses/");
+  if (bus < 0) {
+    char at[NG_POINTER_MAX + 16];
+    PTR(at, "%s/bus/id", ptr);
+    ng_error_set(err, NG_ENOTFOUND, at, "bus \"%s\" of link %s is no in-service bus", l->b, l->key);
+  }
+  return bus;
+}
+
+/* Records how the two derived values of a component that uses water were found: its orifice
+ * intake at <at>/intake and its power per flow, power_mw over the withdrawal, at
+ * <at>/power_per_flow, described by what (the words before the figures). */
+static int derive_water_use(ng_import *im, const ng_link *l, const char *at, double intake,
+                            double power_per_flow, const char *what, double power_mw,
+                            ng_error *err) {
+  char ptr[NG_POINTER_MAX + 24];
+  PTR(ptr, "%s/intake", at);
+  int rc = ng_import_derive(im, err, ptr, intake,
+                            "withdrawal %g m^3/s through an orifice, dq/dh = w0 / (2 (h0 - z)); "
+                            "m^3/s per m",
+                            l->withdrawal_m3s);
+  PTR(ptr, "%s/power_per_flow", at);
+  if (rc == NG_OK)
+    rc = ng_import_derive(im, err, ptr, power_per_flow,
+                          "%s = %g MW / %g m^3/s / baseMVA; pu per m^3/s", what, power_mw,
+                          l->withdrawal_m3s);
+  return rc;
+}
+
 /* A generator draws cooling water: its output follows the water it gets (power_per_flow =
  * PG / w0, in pu per m^3/s). */
 static int apply_gen_cooling(ng_import *im, const ng_link *l, const ng_matpower_case *mp,
@@ -283,18 +314,9 @@ static int apply_gen_cooling(ng_import *im, const ng_link *l, const ng_matpower_
   ng->water_intake = intake;
   ng->water_power_per_flow = P / l->withdrawal_m3s / pu_base(mp);
   char gp[NG_POINTER_MAX];
-  PTR(gp, "/power/generators/%ld/water/intake", g);
-  rc = ng_import_derive(im, err, gp, intake,
-                        "withdrawal %g m^3/s through an orifice, dq/dh = w0 / (2 (h0 - z)); "
-                        "m^3/s per m",
-                        l->withdrawal_m3s);
-  PTR(gp, "/power/generators/%ld/water/power_per_flow", g);
-  if (rc == NG_OK)
-    rc = ng_import_derive(im, err, gp, ng->water_power_per_flow,
-                          "output in proportion to its cooling water: PG / w0 = %g MW / %g m^3/s "
-                          "/ baseMVA; pu per m^3/s",
-                          P, l->withdrawal_m3s);
-  return rc;
+  PTR(gp, "/power/generators/%ld/water", g);
+  return derive_water_use(im, l, gp, intake, ng->water_power_per_flow,
+                          "output in proportion to its cooling water: PG / w0", P, err);
 }
 
 /* A treatment plant: an orifice draw at its water node and a load in proportion to the water
@@ -305,11 +327,9 @@ static int apply_treatment(ng_import *im, const ng_link *l, const ng_matpower_ca
   link_ptr(ptr, sizeof ptr, l);
   if (!mp || !en)
     return needs_files(err, ptr, l, "a water node and a bus", "the power and the water file");
-  PTR(at, "%s/bus/id", ptr);
-  long bus = index_in(component_of(im, "power", "bus", l->b), "/power/buses/");
+  long bus = bus_of(im, l, ptr, err);
   if (bus < 0)
-    return ng_error_set(err, NG_ENOTFOUND, at, "bus \"%s\" of link %s is no in-service bus", l->b,
-                        l->key);
+    return err->code;
   PTR(at, "%s/node/id", ptr);
   long node;
   double intake;
@@ -328,18 +348,9 @@ static int apply_treatment(ng_import *im, const ng_link *l, const ng_matpower_ca
   pl->intake = intake;
   pl->power_per_flow = l->power_mw / l->withdrawal_m3s / pu_base(mp);
   char pp[NG_POINTER_MAX];
-  PTR(pp, "/water/treatment_plants/%zu/intake", k);
-  rc = ng_import_derive(im, err, pp, intake,
-                        "withdrawal %g m^3/s through an orifice, dq/dh = w0 / (2 (h0 - z)); "
-                        "m^3/s per m",
-                        l->withdrawal_m3s);
-  PTR(pp, "/water/treatment_plants/%zu/power_per_flow", k);
-  if (rc == NG_OK)
-    rc = ng_import_derive(im, err, pp, pl->power_per_flow,
-                          "load in proportion to the water treated: %g MW / %g m^3/s / baseMVA; "
-                          "pu per m^3/s",
-                          l->power_mw, l->withdrawal_m3s);
   PTR(pp, "/water/treatment_plants/%zu", k);
+  rc = derive_water_use(im, l, pp, intake, pl->power_per_flow,
+                        "load in proportion to the water treated: power / w0", l->power_mw, err);
   if (rc == NG_OK)
     rc = ng_import_source_add(im, err, pp, "links", "treatment_plant", l->key, 0);
   return rc;
@@ -357,15 +368,13 @@ static double head_of(const ng_net_node *nodes, size_t n, const char *id) {
  * operating point, (k2 - k1 r0^alpha) J/kg, over the drive efficiency, in pu per kg/s. */
 static int apply_compressor_bus(ng_import *im, const ng_link *l, const ng_matpower_case *mp,
                                 ng_error *err) {
-  char ptr[NG_POINTER_MAX], at[NG_POINTER_MAX + 16];
+  char ptr[NG_POINTER_MAX];
   link_ptr(ptr, sizeof ptr, l);
   if (!mp || !im->has_gas)
     return needs_files(err, ptr, l, "a compressor and a bus", "the power and the gas file");
-  PTR(at, "%s/bus/id", ptr);
-  long bus = index_in(component_of(im, "power", "bus", l->b), "/power/buses/");
+  long bus = bus_of(im, l, ptr, err);
   if (bus < 0)
-    return ng_error_set(err, NG_ENOTFOUND, at, "bus \"%s\" of link %s is no in-service bus", l->b,
-                        l->key);
+    return err->code;
   long c = index_in(component_of(im, "gas", "compressor", l->a), "/gas/compressors/");
   if (c < 0)
     return ng_import_warn(im, err, "links", 0,
