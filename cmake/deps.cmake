@@ -37,9 +37,10 @@ target_link_libraries(ng_metis INTERFACE ${METIS_LIBRARY})
 # libsuitesparse-dev ships no pkg-config file on Debian bullseye either.
 find_path(UMFPACK_INCLUDE_DIR suitesparse/umfpack.h REQUIRED)
 find_library(UMFPACK_LIBRARY umfpack REQUIRED)
+find_library(AMD_LIBRARY amd REQUIRED)
 add_library(ng_umfpack INTERFACE)
 target_include_directories(ng_umfpack INTERFACE ${UMFPACK_INCLUDE_DIR})
-target_link_libraries(ng_umfpack INTERFACE ${UMFPACK_LIBRARY})
+target_link_libraries(ng_umfpack INTERFACE ${UMFPACK_LIBRARY} ${AMD_LIBRARY})
 
 if(NG_BUILD_TESTS)
   pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)

@@ -55,8 +55,8 @@ info:
       decoding count too: `solver.time_limit_s` for /v1/solve and /v1/matrix-games/solve, the
       server's `--max-time-limit` for every other POST (assemble, import, simulate; sweeps share
       theirs); a deadline passed answers 504. Before the model's analysis (which cannot be
-      interrupted) its cost is estimated (about 4 s at 1000 states, scaling with the cube of the
-      states) and a request that cannot fit in the time left answers 422 limit-exceeded at once,
+      interrupted) its cost is estimated (about 2 s at 1000 differential states, scaling with their
+      cube, plus the sparse reduction of the algebraic states) and a request that cannot fit in the time left answers 422 limit-exceeded at once,
       naming `/solver/time_limit_s` where the request has one, with the estimate and the job
       route that can run it.
     - Answers are bounded: /v1/simulate holds at most 1e6 numbers (samples times series: times,
@@ -964,8 +964,8 @@ components:
             play already has bounds (200 with certificate.exact false); default baselines that no
             longer fit are left out. In /v1/sweeps the base's limit (or the server default) bounds
             the whole sweep: each value gets an equal share of the time the earlier values left.
-            The model's analysis is not interruptible: it is estimated first (about 4 s at 1000
-            states, 5 min at 4000 on a 2-core machine) and refused with a 422 limit-exceeded
+            The model's analysis is not interruptible: it is estimated first (about 2 s at 1000
+            differential states, 12 s for 8085 states of which 1515 differential, on a 2-core machine) and refused with a 422 limit-exceeded
             problem at /solver/time_limit_s when it would outlast the time this limit leaves.
         max_iterations: { type: integer, minimum: 1, maximum: 1000000000, description: 'Default: 100000.' }
     SolveRequest:

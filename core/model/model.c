@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <suitesparse/amd.h>
 #include <suitesparse/umfpack.h>
 
 #include "base/alloc.h"
@@ -437,6 +438,51 @@ done:
   return rc;
 }
 
+static int gather_block(const ng_descriptor *d, const size_t *alg, const size_t *slot, size_t na,
+                        int32_t **pp, int32_t **pi, double **px, ng_error *err);
+
+/* Below this many units (about 30 ms) the estimate takes the factor of A_aa as dense. */
+#define NG_MODEL_ANALYSIS_SMALL_UNITS 1e7
+
+/* What the LU of A_aa will hold and cost, from AMD's ordering of its symmetrised pattern, for
+ * the estimate below: false when it cannot be had (out of memory), the caller then assuming a
+ * dense factor. */
+static bool lu_estimate(const ng_descriptor *d, size_t na, double *lu_nnz, double *lu_flops) {
+  size_t *alg = ng_calloc(na, sizeof *alg), *slot = ng_calloc(d->n, sizeof *slot);
+  int32_t *p = NULL, *ix = NULL;
+  double *x = NULL;
+  bool ok = false;
+  if (alg && slot) {
+    for (size_t i = 0, a = 0, k = 0; i < d->n; i++)
+      if (d->E[i] == 0.0) {
+        slot[i] = a;
+        alg[a++] = i;
+      } else {
+        slot[i] = k++;
+      }
+    if (gather_block(d, alg, slot, na, &p, &ix, &x, NULL) == NG_OK) {
+      /* AMD's counts for the symmetrised pattern: where the LU keeps diagonal pivots, L and U
+       * each hold about the Cholesky factor's entries (224716 counted for 231286 in the 8085-state
+       * benchmark, 20938 for 23026 in the large example) */
+      int32_t *perm = ng_calloc(na, sizeof *perm);
+      double info[AMD_INFO];
+      if (perm &&
+          amd_order((int)na, (const int *)p, (const int *)ix, (int *)perm, NULL, info) >= AMD_OK) {
+        *lu_nnz = 2.0 * info[AMD_LNZ] + (double)na;
+        *lu_flops = info[AMD_NDIV] + 2.0 * info[AMD_NMULTSUBS_LU];
+        ok = isfinite(*lu_nnz) && isfinite(*lu_flops);
+      }
+      free(perm);
+    }
+  }
+  free(alg);
+  free(slot);
+  free(p);
+  free(ix);
+  free(x);
+  return ok;
+}
+
 double ng_model_analysis_estimate_s(const ng_descriptor *d) {
   double nd = 0.0, na = 0.0, nw = 0.0;
   for (size_t i = 0; i < d->n; i++) {
@@ -446,8 +492,14 @@ double ng_model_analysis_estimate_s(const ng_descriptor *d) {
       na += 1.0;
     nw += d->states[i].cost_weight != 0.0;
   }
-  double units = 1.4 * nd * nd * nd + 0.45 * (na * na * na + na * na * nd + na * nd * nd) +
-                 nw * nd * nd / 40.0;
+  double nnz = d->A.rowptr ? (double)d->A.rowptr[d->n] : 0.0;
+  double dense = NG_MODEL_ANALYSIS_DENSE * nd * nd * nd + nw * nd * nd / 40.0;
+  /* first as if the factor were dense: when that is small already, no symbolic analysis */
+  double lu_nnz = na * na, lu_flops = 2.0 / 3.0 * na * na * na;
+  double units = dense + lu_flops + (nd + nw + 8.0) * (2.0 * lu_nnz + na + nnz);
+  if (units > NG_MODEL_ANALYSIS_SMALL_UNITS && na > 0.0 && na <= (double)INT32_MAX &&
+      lu_estimate(d, (size_t)na, &lu_nnz, &lu_flops))
+    units = fmin(units, dense + lu_flops + (nd + nw + 8.0) * (2.0 * lu_nnz + na + nnz));
   return NG_MODEL_ANALYSIS_S_PER_UNIT * units;
 }
 
@@ -491,46 +543,54 @@ static int spectral_abscissa(const double *F, size_t nd, double *out, ng_error *
   return rc;
 }
 
-/* A_aa of d into m's compressed columns (rows ascending in each column, as UMFPACK requires).
- * NG_ENOMEM or NG_ETOOBIG (more than INT32_MAX entries). */
-static int gather_aa(ng_model *m, const ng_descriptor *d, ng_error *err) {
-  size_t na = m->na, nnz = 0;
+/* The block A_aa of d (the na algebraic states alg, slot[i] the position of state i in alg or
+ * in the differential states) in compressed columns, rows ascending in each column as UMFPACK
+ * requires, into *pp (na + 1), *pi and *px (the caller frees them, also on error). NG_ENOMEM, or
+ * NG_ETOOBIG for more than INT32_MAX entries. */
+static int gather_block(const ng_descriptor *d, const size_t *alg, const size_t *slot, size_t na,
+                        int32_t **pp, int32_t **pi, double **px, ng_error *err) {
+  size_t nnz = 0;
   for (size_t a = 0; a < na; a++) {
-    size_t r = m->alg[a];
+    size_t r = alg[a];
     for (size_t q = d->A.rowptr[r]; q < d->A.rowptr[r + 1]; q++)
       nnz += d->E[d->A.col[q]] == 0.0;
   }
   if (nnz > (size_t)INT32_MAX)
     return ng_error_set(err, NG_ETOOBIG, "", "the algebraic block has too many entries (%zu)", nnz);
-  m->aa_p = ng_calloc(na + 1, sizeof *m->aa_p);
-  m->aa_i = ng_calloc(nnz, sizeof *m->aa_i);
-  m->aa_x = ng_calloc(nnz, sizeof *m->aa_x);
-  if (!m->aa_p || !m->aa_i || !m->aa_x)
+  int32_t *p = *pp = ng_calloc(na + 1, sizeof *p);
+  int32_t *ix = *pi = ng_calloc(nnz, sizeof *ix);
+  double *x = *px = ng_calloc(nnz, sizeof *x);
+  if (!p || !ix || !x)
     return ng_error_set(err, NG_ENOMEM, "", "out of memory for the algebraic block");
   for (size_t a = 0; a < na; a++) {
-    size_t r = m->alg[a];
+    size_t r = alg[a];
     for (size_t q = d->A.rowptr[r]; q < d->A.rowptr[r + 1]; q++)
       if (d->E[d->A.col[q]] == 0.0)
-        m->aa_p[m->slot[d->A.col[q]] + 1]++;
+        p[slot[d->A.col[q]] + 1]++;
   }
   for (size_t b = 0; b < na; b++)
-    m->aa_p[b + 1] += m->aa_p[b];
-  /* next free position of each column, in aa_i's space: filled row by row, so rows ascend */
+    p[b + 1] += p[b];
+  /* next free position of each column, in ix's space: filled row by row, so rows ascend */
   int32_t *next = ng_calloc(na, sizeof *next);
   if (!next)
     return ng_error_set(err, NG_ENOMEM, "", "out of memory for the algebraic block");
-  memcpy(next, m->aa_p, na * sizeof *next);
+  memcpy(next, p, na * sizeof *next);
   for (size_t a = 0; a < na; a++) {
-    size_t r = m->alg[a];
+    size_t r = alg[a];
     for (size_t q = d->A.rowptr[r]; q < d->A.rowptr[r + 1]; q++)
       if (d->E[d->A.col[q]] == 0.0) {
-        size_t b = m->slot[d->A.col[q]];
-        m->aa_i[next[b]] = (int32_t)a;
-        m->aa_x[next[b]++] = d->A.val[q];
+        size_t b = slot[d->A.col[q]];
+        ix[next[b]] = (int32_t)a;
+        x[next[b]++] = d->A.val[q];
       }
   }
   free(next);
   return NG_OK;
+}
+
+/* A_aa of d into m's compressed columns. */
+static int gather_aa(ng_model *m, const ng_descriptor *d, ng_error *err) {
+  return gather_block(d, m->alg, m->slot, m->na, &m->aa_p, &m->aa_i, &m->aa_x, err);
 }
 
 /* Factors A_aa (m->aa_*) into m->aa_lu and sets m->rcond (0 for a singular or non-finite
@@ -660,11 +720,18 @@ int ng_model_init(ng_model *m, const ng_descriptor *d, ng_error *err) {
       rc = ng_error_set(err, NG_ENUMERIC, "/E", "the reduced system has non-finite entries");
       goto done;
     }
-  rc = spectral_abscissa(m->F, nd, &m->spectral_abscissa, err);
-  if (rc != NG_OK)
+  if ((rc = ng_model_modes_init(&m->modes, m, err)) != NG_OK)
     goto done;
+  /* The modes hold every eigenvalue (one of each conjugate pair, of the same real part) when
+   * their decomposition converged; only when it did not are the eigenvalues computed alone. */
+  if (nd == 0 || m->modes.nm > 0) {
+    m->spectral_abscissa = -INFINITY;
+    for (size_t j = 0; j < m->modes.nm; j++)
+      m->spectral_abscissa = fmax(m->spectral_abscissa, creal(m->modes.lam[j]));
+  } else if ((rc = spectral_abscissa(m->F, nd, &m->spectral_abscissa, err)) != NG_OK) {
+    goto done;
+  }
   m->stable = m->spectral_abscissa <= ng_stability_tolerance(m->F, nd);
-  rc = ng_model_modes_init(&m->modes, m, err);
 done:
   ng_model_work_free(&w);
   if (rc != NG_OK)

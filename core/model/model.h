@@ -128,17 +128,29 @@ int ng_model_init(ng_model *m, const ng_descriptor *d, ng_error *err);
 void ng_model_free(ng_model *m);
 
 /* Seconds per unit of the analysis cost model below, single-threaded OpenBLAS on the 2-core
- * development machine while busy (a 1000-state eigen decomposition with eigenvectors took 3.3 s;
- * idle, about a third less): deliberately the pessimistic end. */
+ * development machine while busy (a 1000-state eigen decomposition with eigenvectors took 1.0 s
+ * under load 3; idle, about a third less): deliberately the pessimistic end. */
 #define NG_MODEL_ANALYSIS_S_PER_UNIT 3.3e-9
 
-/* The estimated wall time in seconds of ng_model_init on descriptor d, before starting it: the
- * dense O(n^3) work of the reduction (LU of A_aa with nd + na right-hand sides, two products)
- * and of the modal form (two eigen decompositions of F, the complex LU of its eigenvector matrix
- * and W = Cy V), with nd the states with E != 0 and na = n - nd, as
- * NG_MODEL_ANALYSIS_S_PER_UNIT * (1.4 nd^3 + 0.45 (na^3 + na^2 nd + na nd^2) + nw nd^2 / 40).
- * Within a factor of about 2 on this machine; callers compare it with their time budget before
- * an analysis that cannot be interrupted. Never fails; 0 for n = 0. */
+/* Units per nd^3 of the dense part of the analysis: the eigen decomposition of F with its
+ * eigenvectors and the complex LU of the eigenvector matrix. */
+#define NG_MODEL_ANALYSIS_DENSE 0.6
+
+/* The estimated wall time in seconds of ng_model_init on descriptor d, before starting it, with
+ * nd the states with E != 0, na = n - nd, nw the states with a cost weight and nnz the entries
+ * of A: the dense work on F (one eigen decomposition, the complex LU of its eigenvectors,
+ * W = Cy V) and the sparse reduction (the LU of A_aa, then one refined transposed solve for each
+ * row of F and each weighted output, each pass also reading the algebraic rows of A), as
+ * NG_MODEL_ANALYSIS_S_PER_UNIT * (NG_MODEL_ANALYSIS_DENSE nd^3 + nw nd^2 / 40 + flops(LU) +
+ * (nd + nw + 8) (2 nnz(LU) + na + nnz)). nnz(LU) and flops(LU) are those of AMD's ordering of
+ * A_aa's symmetrised pattern (a few milliseconds at 8192 states; the LU of these blocks keeps
+ * diagonal pivots, and on the 8085-state benchmark AMD's count was within 3% of the factor's),
+ * or those of a dense factor when the dense count is small already (under 1e7 units) or AMD
+ * cannot run. On the 2-core machine under load 6 to 8: 2.9 s estimated for the large example
+ * (2.0 to 4.9 s measured), 11.7 s for the 8085-state benchmark (8 to 11 s measured); idle, the
+ * analysis takes about half as long. Callers
+ * compare it with their time budget before an analysis that cannot be interrupted. Never
+ * fails; 0 for n = 0. */
 double ng_model_analysis_estimate_s(const ng_descriptor *d);
 
 /* Computes the modal form and weighted outputs of an analysed model m (F, the factors of A_aa

@@ -31,21 +31,26 @@ static void diagonal(ng_descriptor *d, size_t n, size_t nd, bool weighted) {
   ng_triplets_free(&t);
 }
 
-/* The cost model by hand: 3.3e-9 (1.4 nd^3 + 0.45 (na^3 + na^2 nd + na nd^2) + nw nd^2 / 40). */
-static void test_estimate_follows_the_cubic_cost_model(void **state) {
+/* The cost model by hand: 3.3e-9 (0.6 nd^3 + nw nd^2 / 40 + flops(LU) + (nd + nw + 8) (2 nnz(LU)
+ * + na + nnz)), with AMD's counts for a diagonal A_aa: no entry below the diagonal, so nnz(LU) =
+ * na and no flops. */
+static void test_estimate_follows_the_cost_model(void **state) {
   (void)state;
   ng_descriptor d;
-  diagonal(&d, 1000, 1000, false); /* all differential, none weighted: 3.3e-9 * 1.4e9 = 4.62 s */
-  assert_true(fabs(ng_model_analysis_estimate_s(&d) - 4.62) < 1e-9);
+  diagonal(&d, 1000, 1000, false); /* all differential, none weighted: 0.6e9 + 1008 * 1000 */
+  assert_true(fabs(ng_model_analysis_estimate_s(&d) - 3.3e-9 * 6.01008e8) < 1e-9);
   ng_descriptor_free(&d);
-  /* 600 differential, 400 algebraic, all weighted: units 1.4 * 2.16e8 + 0.45 * (6.4e7 + 9.6e7 +
-   * 1.44e8) + 1000 * 3.6e5 / 40 = 3.024e8 + 1.368e8 + 9e6 = 4.482e8 */
+  /* 600 differential, 400 algebraic, all weighted: 0.6 * 2.16e8 + 1000 * 3.6e5 / 40 + 0 +
+   * 1608 * (2 * 400 + 400 + 1000) = 1.296e8 + 9e6 + 3.5376e6 = 1.421376e8. A dense factor of the
+   * 400 algebraic states would have added 4.3e7 flops and 1608 * 3.2e5 passes: AMD saw it is
+   * diagonal. */
   diagonal(&d, 1000, 600, true);
-  assert_true(fabs(ng_model_analysis_estimate_s(&d) - 3.3e-9 * 4.482e8) < 1e-9);
+  assert_true(fabs(ng_model_analysis_estimate_s(&d) - 3.3e-9 * 1.421376e8) < 1e-9);
   ng_descriptor_free(&d);
 }
 
-/* 800 differential states would take about 2.4 s: refused within 0.5 s with a 422 naming the
+/* 800 differential states would take about 1.1 s (0.6 * 800^3 + 800 * 800^2 / 40 + 1608 * 800
+ * units): refused within 0.5 s with a 422 naming the
  * estimate, at the network's source pointer, and the model left empty. */
 static void test_analysis_over_the_budget_is_refused_with_its_estimate(void **state) {
   (void)state;
@@ -59,7 +64,7 @@ static void test_analysis_over_the_budget_is_refused_with_its_estimate(void **st
   ng_model m;
   assert_false(ng_api_analyse_network_within(&p, &d, &info, 0.5, &m));
   assert_int_equal(p.status, 422);
-  assert_non_null(strstr(p.detail, "would take about 2.4 s"));
+  assert_non_null(strstr(p.detail, "would take about 1.1 s"));
   assert_non_null(strstr(p.detail, "/v1/jobs"));
   assert_null(m.F);
   ng_problem_clear(&p);
@@ -86,7 +91,7 @@ static void test_small_analysis_runs_even_on_a_tiny_budget(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_estimate_follows_the_cubic_cost_model),
+      cmocka_unit_test(test_estimate_follows_the_cost_model),
       cmocka_unit_test(test_analysis_over_the_budget_is_refused_with_its_estimate),
       cmocka_unit_test(test_small_analysis_runs_even_on_a_tiny_budget),
   };

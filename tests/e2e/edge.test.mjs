@@ -264,9 +264,9 @@ test('deadlines count from arrival: the analysis is refused when it cannot fit, 
       body: JSON.stringify({ network, game: { max_attacked_states: 1 }, solver: { time_limit_s: 0.001 } }) });
     assert.equal(solve.status, 422, solve.text.slice(0, 300));
     assert.equal(solve.body.errors[0].pointer, '/solver/time_limit_s');
-    // ng_model_analysis_estimate_s: 3.3e-9 x 1.4 x 512^3 + the weighted outputs' share, about
-    // 0.6 s, more than the 1 ms limit.
-    assert.match(solve.body.detail, /the analysis of this model \(512 states\) would take about 0\.6\d* s/);
+    // ng_model_analysis_estimate_s: 3.3e-9 x (0.6 x 512^3 + 512^3 / 40 + 1032 x 512), about
+    // 0.28 s, more than the 1 ms limit.
+    assert.match(solve.body.detail, /the analysis of this model \(512 states\) would take about 0\.28 s/);
     assert.match(solve.body.detail, /\/v1\/jobs/);
     // /v1/models/assemble has no limit of its own: --max-time-limit bounds it.
     const assemble = await request(d.base, 'POST', '/v1/models/assemble', { headers: json,
