@@ -519,7 +519,7 @@ paths:
     get:
       tags: [operations]
       operationId: ready
-      summary: Readiness; 503 while the daemon drains on shutdown.
+      summary: Readiness; 503 while the daemon drains on shutdown or its shared job store cannot be reached.
       security: []
       responses:
         '200':
@@ -528,7 +528,7 @@ paths:
             application/json:
               schema: { $ref: '#/components/schemas/Health' }
         '503':
-          description: Draining.
+          description: Draining, or (with `--job-store redis://`) the job store cannot be reached.
           content:
             application/json:
               schema: { $ref: '#/components/schemas/Health' }
@@ -1850,7 +1850,7 @@ components:
       type: object
       required: [status]
       properties:
-        status: { type: string, enum: [ok, ready, draining] }
+        status: { type: string, enum: [ok, ready, draining, job_store_unreachable] }
     Version:
       type: object
       required: [name, version, libmicrohttpd, jansson]

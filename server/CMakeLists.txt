@@ -3,6 +3,8 @@
 # GnuTLS checks the HTTPS certificate and key at start-up and speaks TLS for --healthcheck
 # (libmicrohttpd itself serves TLS through it).
 pkg_check_modules(GNUTLS REQUIRED IMPORTED_TARGET gnutls)
+# hiredis: the shared job store (--job-store redis://, server/jobs_redis.c).
+pkg_check_modules(HIREDIS REQUIRED IMPORTED_TARGET hiredis)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 # The OpenAPI contract, converted to JSON at build time and embedded (served at /openapi.json).
@@ -36,6 +38,9 @@ add_executable(
   signals.c
   healthcheck.c
   jobs.c
+  jobs_redis.c
+  jobview.c
+  redis.c
   sse.c
   disconnect.c
   batch.c
@@ -44,7 +49,7 @@ add_executable(
   ${NG_OPENAPI_C}
   ${NG_UI_C})
 target_link_libraries(nashgridd PRIVATE ng_api PkgConfig::MHD PkgConfig::GNUTLS PkgConfig::ZLIB
-                                        Threads::Threads)
+                                        PkgConfig::HIREDIS Threads::Threads)
 target_compile_definitions(nashgridd PRIVATE NG_VERSION="${PROJECT_VERSION}")
 ng_target_defaults(nashgridd)
 target_include_directories(nashgridd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -2,6 +2,7 @@
 #include "config.h"
 
 #include "cors.h"
+#include "redis.h"
 
 #include <errno.h>
 #include <math.h>
@@ -41,7 +42,8 @@ typedef enum {
   OPT_LEVEL,
   OPT_PATH,
   OPT_BOOL,
-  OPT_ORIGINS
+  OPT_ORIGINS,
+  OPT_STORE
 } opt_kind;
 typedef struct {
   const char *flag;
@@ -96,6 +98,12 @@ static const opt_spec specs[] = {
      "jobs kept at once, finished or not; 503 when all are unfinished (1000)"},
     {"--job-store-bytes", "NASHGRID_JOB_STORE_BYTES", OPT_SIZE, 1024, SIZE_MAX,
      "requests and answers the job store keeps, serialised (268435456)"},
+    {"--job-store", "NASHGRID_JOB_STORE", OPT_STORE, 0, 0,
+     "where jobs live: memory (this process only) or redis://HOST[:PORT][/DB] (a queue and "
+     "results shared by every replica naming it) (memory)"},
+    {"--job-claim-timeout", "NASHGRID_JOB_CLAIM_TIMEOUT", OPT_SECONDS, 0, 0,
+     "with a redis:// store: seconds after which a job whose replica stopped refreshing its "
+     "claim is run again by another (30)"},
     {"--cache-mb", "NASHGRID_CACHE_MB", OPT_UINT, 0, 1048576,
      "MiB of analysed networks and damage tables kept for later requests, 0 disables (256)"},
     {"--cors-origin", "NASHGRID_CORS_ORIGIN", OPT_ORIGINS, 0, 0,
@@ -184,6 +192,23 @@ static bool apply(ng_server_config *cfg, size_t i, const char *value, const char
     }
     snprintf(cfg->cors_origins, sizeof cfg->cors_origins, "%s", value);
     return true;
+  case OPT_STORE: {
+    if (strcmp(value, "memory") == 0) {
+      cfg->jobs.store[0] = '\0';
+      return true;
+    }
+    ng_redis_url url;
+    char why[200];
+    if (strlen(value) >= sizeof cfg->jobs.store ||
+        !ng_redis_url_parse(value, &url, why, sizeof why)) {
+      snprintf(err, errsize, "%s: expected memory or redis://HOST[:PORT][/DB], got '%s'%s%s",
+               source, value, strlen(value) < sizeof cfg->jobs.store ? ": " : "",
+               strlen(value) < sizeof cfg->jobs.store ? why : "");
+      return false;
+    }
+    snprintf(cfg->jobs.store, sizeof cfg->jobs.store, "%s", value);
+    return true;
+  }
   case OPT_LEVEL: {
     ng_log_level level;
     if (!ng_log_level_parse(value, &level)) {
@@ -232,6 +257,8 @@ static bool apply(ng_server_config *cfg, size_t i, const char *value, const char
     cfg->jobs.max_jobs = (unsigned)u;
   else if (strcmp(f, "--job-store-bytes") == 0)
     cfg->jobs.max_bytes = (size_t)u;
+  else if (strcmp(f, "--job-claim-timeout") == 0)
+    cfg->jobs.claim_timeout_s = d;
   else if (strcmp(f, "--cache-mb") == 0)
     cfg->cache_mb = (unsigned)u;
   return true;
@@ -283,6 +310,7 @@ ng_config_action ng_server_config_parse(ng_server_config *cfg, int argc, char **
     if (!apply(cfg, i, value, specs[i].flag, err, errsize))
       return NG_CONFIG_ERROR;
   }
+  cfg->jobs.consumers = cfg->workers; /* a replica takes as many jobs as it has workers */
   if (cfg->api.default_time_limit_s > cfg->api.max_time_limit_s)
     cfg->api.default_time_limit_s = cfg->api.max_time_limit_s;
   if (!cfg->tls_cert[0] != !cfg->tls_key[0]) {
@@ -295,7 +323,7 @@ ng_config_action ng_server_config_parse(ng_server_config *cfg, int argc, char **
 }
 
 const char *ng_server_config_usage(void) {
-  static char text[6144];
+  static char text[8192];
   if (!text[0]) {
     size_t n = (size_t)snprintf(text, sizeof text,
                                 "usage: nashgridd [options]\n"

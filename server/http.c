@@ -500,6 +500,10 @@ static enum MHD_Result answer_get(request *req, const char *url) {
       ng_api_response resp = {503, false, json_pack("{s:s}", "status", "draining")};
       return respond_api(req, &resp, MHD_HTTP_HEADER_RETRY_AFTER, RETRY_AFTER_S);
     }
+    if (!ng_jobs_ready(http->jobs)) { /* a shared job store (--job-store) that cannot be reached */
+      ng_api_response resp = {503, false, json_pack("{s:s}", "status", "job_store_unreachable")};
+      return respond_api(req, &resp, MHD_HTTP_HEADER_RETRY_AFTER, RETRY_AFTER_S);
+    }
     return respond_json(req, 200, json_pack("{s:s}", "status", "ready"));
   case R_METRICS: {
     size_t len = 0;

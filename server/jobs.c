@@ -19,6 +19,8 @@
 #include "api/wire.h"
 #include "base/clock.h"
 #include "base/progress.h"
+#include "jobs_redis.h"
+#include "jobview.h"
 #include "log.h"
 
 #define LIST_DEFAULT 50
@@ -26,14 +28,14 @@
 /* Progress reaches streams at most this often (a fictitious play reports every round). */
 #define NOTIFY_INTERVAL_S 0.1
 
-typedef enum { J_QUEUED, J_RUNNING, J_SUCCEEDED, J_FAILED, J_CANCELLED, J_STATUS_COUNT } job_status;
-static const char *const status_names[J_STATUS_COUNT] = {"queued", "running", "succeeded", "failed",
-                                                         "cancelled"};
-
-/* The share of a job's fraction each phase fills, in phase order: analysis, damage table,
- * payoffs, solve (sweep values and samples are handled apart). */
-static const double band_lo[NG_PHASE_COUNT] = {0.0, 0.05, 0.5, 0.9, 0.0, 0.05};
-static const double band_hi[NG_PHASE_COUNT] = {0.05, 0.5, 0.9, 1.0, 1.0, 1.0};
+typedef ng_job_status job_status;
+#define J_QUEUED NG_JOB_QUEUED
+#define J_RUNNING NG_JOB_RUNNING
+#define J_SUCCEEDED NG_JOB_SUCCEEDED
+#define J_FAILED NG_JOB_FAILED
+#define J_CANCELLED NG_JOB_CANCELLED
+#define J_STATUS_COUNT NG_JOB_STATUS_COUNT
+#define status_names ng_job_status_names
 
 struct ng_job {
   char id[NG_JOB_ID_LEN + 1];
@@ -47,13 +49,9 @@ struct ng_job {
   bool listed;
   /* Under the store lock. */
   job_status status;
-  ng_phase phase;
-  size_t done, total;
-  size_t sweep_done, sweep_total;             /* a sweep's values; 0 of 0 for other kinds */
-  double fraction;                            /* monotone in [0, 1] */
+  ng_job_progress progress;
   double created_at, started_at, finished_at; /* Unix seconds; 0 not yet */
   double started_mono, finished_mono;         /* ng_clock_s */
-  double phase_mono;                          /* ng_clock_s when the current phase began */
   json_t *result;                             /* succeeded: the answer; failed: the problem */
   size_t bytes;                               /* request_len + serialised result */
   unsigned long version;                      /* bumped on every change streams should see */
@@ -64,7 +62,8 @@ struct ng_job {
 
 struct ng_jobs {
   ng_jobs_config cfg;
-  ng_api_config api; /* with the jobs' time limits */
+  ng_jobs_redis *redis; /* --job-store redis://: every call goes there; NULL: in memory */
+  ng_api_config api;    /* with the jobs' time limits */
   ng_api_config validate_api;
   ng_pool *pool;
   pthread_mutex_t lock;
@@ -81,6 +80,9 @@ void ng_jobs_config_init(ng_jobs_config *cfg) {
   cfg->retention_s = 3600.0;
   cfg->max_jobs = 1000;
   cfg->max_bytes = (size_t)256 << 20;
+  cfg->store[0] = '\0';
+  cfg->claim_timeout_s = 30.0;
+  cfg->consumers = 1;
 }
 
 static double wall_s(void) {
@@ -120,6 +122,14 @@ ng_jobs *ng_jobs_create(const ng_jobs_config *cfg, const ng_api_config *api, ng_
   jobs->api.default_time_limit_s = cfg->max_job_time_s;
   jobs->validate_api = jobs->api;
   jobs->pool = pool;
+  if (cfg->store[0]) {
+    jobs->redis = ng_jobs_redis_create(cfg, &jobs->api, pool);
+    if (!jobs->redis) {
+      pthread_mutex_destroy(&jobs->lock);
+      free(jobs);
+      return NULL;
+    }
+  }
   return jobs;
 }
 
@@ -228,27 +238,8 @@ static void on_progress(void *user, ng_phase phase, size_t done, size_t total) {
   ng_job *j = user;
   ng_jobs *jobs = j->jobs;
   pthread_mutex_lock(&jobs->lock);
-  bool new_phase = phase != j->phase;
-  if (phase == NG_PHASE_SWEEP) {
-    j->sweep_done = done;
-    j->sweep_total = total;
-  } else {
-    if (new_phase || done < j->done)
-      j->phase_mono = ng_clock_s();
-    j->phase = phase;
-    j->done = done;
-    j->total = total;
-  }
-  double inner = band_lo[j->phase] +
-                 (band_hi[j->phase] - band_lo[j->phase]) * (double)j->done / (double)j->total;
-  if (phase == NG_PHASE_SWEEP)
-    inner = 0.0;
-  double f = j->sweep_total ? ((double)j->sweep_done + inner) / (double)j->sweep_total : inner;
-  if (f > 1.0)
-    f = 1.0;
-  if (f > j->fraction)
-    j->fraction = f;
-  if (new_phase || phase == NG_PHASE_SWEEP || ng_clock_s() - j->notified_mono >= NOTIFY_INTERVAL_S)
+  bool now = ng_job_progress_update(&j->progress, phase, done, total, ng_clock_s());
+  if (now || ng_clock_s() - j->notified_mono >= NOTIFY_INTERVAL_S)
     changed_locked(j);
   pthread_mutex_unlock(&jobs->lock);
 }
@@ -300,10 +291,8 @@ static void job_run(void *arg) {
     }
     j->result = resp.body;
     resp.body = NULL;
-    if (ok) {
-      j->fraction = 1.0;
-      j->sweep_done = j->sweep_total;
-    }
+    if (ok)
+      ng_job_progress_complete(&j->progress);
     set_status_locked(jobs, j, ok ? J_SUCCEEDED : J_FAILED);
   }
   pthread_mutex_unlock(&jobs->lock);
@@ -319,60 +308,14 @@ static void job_done(void *arg) {
   pthread_mutex_unlock(&jobs->lock);
 }
 
-static json_t *timestamp(double unix_s) {
-  if (unix_s <= 0.0)
-    return json_null();
-  time_t t = (time_t)unix_s;
-  struct tm tm;
-  gmtime_r(&t, &tm);
-  char buf[80];
-  int ms = (int)((unix_s - (double)t) * 1e3);
-  if (ms > 999)
-    ms = 999;
-  snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900, tm.tm_mon + 1,
-           tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, ms);
-  return json_string(buf);
-}
-
 /* The job as JSON (under the lock): with its result or problem when full. NULL when out of
  * memory. */
 static json_t *job_json_locked(const ng_job *j, bool full) {
-  double now = ng_clock_s();
-  json_t *eta = json_null();
-  /* The rate of the phase running (its units are alike: states, rows, rounds) is the honest
-   * one; a sweep's values are alike too, so there it is the whole job's. The phases after the
-   * current one are not counted: they are short next to the damage table and the payoffs. */
-  if (j->status == J_RUNNING && j->sweep_total && j->fraction > 0.0 && j->fraction < 1.0)
-    eta = json_real((now - j->started_mono) * (1.0 - j->fraction) / j->fraction);
-  else if (j->status == J_RUNNING && j->done > 0 && j->done < j->total)
-    eta = json_real((now - j->phase_mono) * (double)(j->total - j->done) / (double)j->done);
-  else if (finished(j->status))
-    eta = json_real(0.0);
-  json_t *progress =
-      json_pack("{s:s?, s:I, s:I, s:f, s:o}", "phase",
-                j->status == J_QUEUED ? NULL : ng_phase_name(j->phase), "done", (json_int_t)j->done,
-                "total", (json_int_t)j->total, "fraction", j->fraction, "eta_s", eta);
-  if (progress && j->sweep_total)
-    json_object_set_new(progress, "values",
-                        json_pack("{s:I, s:I}", "done", (json_int_t)j->sweep_done, "total",
-                                  (json_int_t)j->sweep_total));
-  char location[64];
-  snprintf(location, sizeof location, "/v1/jobs/%s", j->id);
-  json_t *o = json_pack("{s:s, s:s, s:s, s:s, s:o, s:o, s:o, s:o}", "id", j->id, "kind", j->kind,
-                        "status", status_names[j->status], "href", location, "progress", progress,
-                        "created_at", timestamp(j->created_at), "started_at",
-                        timestamp(j->started_at), "finished_at", timestamp(j->finished_at));
-  if (!o)
-    return NULL;
-  if (full && j->result)
-    json_object_set(o, j->status == J_SUCCEEDED ? "result" : "problem", j->result);
-  if (full && j->status == J_CANCELLED)
-    json_object_set_new(o, "problem",
-                        json_pack("{s:s, s:s, s:i, s:s}", "type",
-                                  "tag:nashgrid,2026:problem/cancelled", "title", "Job cancelled",
-                                  "status", 409, "detail",
-                                  "the job was cancelled (DELETE) before it finished"));
-  return o;
+  ng_job_view v = {j->id,         j->kind,       j->status,      &j->progress, NAN,
+                   j->created_at, j->started_at, j->finished_at, j->result};
+  if (j->status == J_RUNNING)
+    v.eta_s = ng_job_progress_eta(&j->progress, j->started_mono, ng_clock_s());
+  return ng_job_view_json(&v, full);
 }
 
 static bool id_safe(const char *id) {
@@ -407,6 +350,18 @@ void ng_jobs_submit(ng_jobs *jobs, const char *body, size_t len, ng_api_response
   char kind[16];
   if (!ng_api_job_decode(body, len, &jobs->validate_api, &req, kind, sizeof kind, out))
     return;
+  if (jobs->redis) {
+    char id[NG_JOB_ID_LEN + 1];
+    if (!random_id(id)) {
+      ng_api_job_request_free(&req);
+      ng_wire_problem(500, "cannot create a job (no randomness)", out);
+      return;
+    }
+    ng_jobs_redis_submit(jobs->redis, id, kind, &req, out, retry_after);
+    if (out->status == 202)
+      snprintf(location, location_size, "/v1/jobs/%s", id);
+    return;
+  }
   ng_job *j = calloc(1, sizeof *j);
   if (!j || !random_id(j->id)) {
     free(j);
@@ -421,7 +376,7 @@ void ng_jobs_submit(ng_jobs *jobs, const char *body, size_t len, ng_api_response
   j->bytes = req.request_len;
   j->jobs = jobs;
   j->created_at = wall_s();
-  j->total = 1;
+  ng_job_progress_init(&j->progress);
   j->version = 1; /* a stream that has read nothing has seen version 0 */
   atomic_init(&j->cancel, false);
   pthread_mutex_lock(&jobs->lock);
@@ -467,6 +422,13 @@ void ng_jobs_submit(ng_jobs *jobs, const char *body, size_t len, ng_api_response
 }
 
 void ng_jobs_get(ng_jobs *jobs, const char *id, ng_api_response *out) {
+  if (jobs->redis) {
+    if (id_safe(id))
+      ng_jobs_redis_get(jobs->redis, id, out);
+    else
+      not_found(id, out);
+    return;
+  }
   pthread_mutex_lock(&jobs->lock);
   ng_job *j = find_locked(jobs, id);
   json_t *o = j ? job_json_locked(j, true) : NULL;
@@ -493,6 +455,10 @@ void ng_jobs_list(ng_jobs *jobs, const char *limit_text, ng_api_response *out) {
       return;
     }
   }
+  if (jobs->redis) {
+    ng_jobs_redis_list(jobs->redis, limit, out);
+    return;
+  }
   json_t *list = json_array();
   pthread_mutex_lock(&jobs->lock);
   expire_locked(jobs);
@@ -509,6 +475,13 @@ void ng_jobs_list(ng_jobs *jobs, const char *limit_text, ng_api_response *out) {
 }
 
 void ng_jobs_cancel(ng_jobs *jobs, const char *id, ng_api_response *out) {
+  if (jobs->redis) {
+    if (id_safe(id))
+      ng_jobs_redis_cancel(jobs->redis, id, out);
+    else
+      not_found(id, out);
+    return;
+  }
   pthread_mutex_lock(&jobs->lock);
   ng_job *j = find_locked(jobs, id);
   json_t *o = NULL;
@@ -535,7 +508,13 @@ void ng_jobs_cancel(ng_jobs *jobs, const char *id, ng_api_response *out) {
   out->body = o;
 }
 
+bool ng_jobs_ready(ng_jobs *jobs) {
+  return !jobs->redis || ng_jobs_redis_ready(jobs->redis);
+}
+
 bool ng_jobs_stop(ng_jobs *jobs, double timeout_s) {
+  if (jobs->redis)
+    return ng_jobs_redis_stop(jobs->redis, timeout_s);
   pthread_mutex_lock(&jobs->lock);
   for (ng_job *j = jobs->head; j; j = j->next)
     if (!finished(j->status)) {
@@ -556,6 +535,7 @@ bool ng_jobs_stop(ng_jobs *jobs, double timeout_s) {
 void ng_jobs_destroy(ng_jobs *jobs) {
   if (!jobs)
     return;
+  ng_jobs_redis_destroy(jobs->redis);
   for (ng_job *j = jobs->head, *next; j; j = next) {
     next = j->next;
     job_free(j);
@@ -587,6 +567,8 @@ append(char **buf, size_t *len, const char *fmt, ...) {
 }
 
 bool ng_jobs_metrics(ng_jobs *jobs, char **buf, size_t *len) {
+  if (jobs->redis)
+    return ng_jobs_redis_metrics(jobs->redis, buf, len);
   pthread_mutex_lock(&jobs->lock);
   expire_locked(jobs);
   bool ok = append(buf, len,
@@ -625,6 +607,18 @@ bool ng_jobs_metrics(ng_jobs *jobs, char **buf, size_t *len) {
 }
 
 ng_job *ng_jobs_find(ng_jobs *jobs, const char *id) {
+  if (jobs->redis) {
+    /* A handle of its id only: the stream reads the job from Redis at every event. */
+    if (!id_safe(id) || ng_jobs_redis_exists(jobs->redis, id) != 1)
+      return NULL;
+    ng_job *j = calloc(1, sizeof *j);
+    if (!j)
+      return NULL;
+    snprintf(j->id, sizeof j->id, "%s", id);
+    j->jobs = jobs;
+    j->refs = 1;
+    return j;
+  }
   pthread_mutex_lock(&jobs->lock);
   ng_job *j = find_locked(jobs, id);
   if (j)
@@ -645,6 +639,8 @@ char *ng_jobs_next_event(ng_jobs *jobs, ng_job *job, unsigned long *seen, bool *
                          ng_job_waiter *w, size_t *len) {
   *final = false;
   *len = 0;
+  if (jobs->redis)
+    return ng_jobs_redis_next_event(jobs->redis, job->id, seen, final, w, len);
   char *text = NULL;
   pthread_mutex_lock(&jobs->lock);
   if (*seen == job->version && !finished(job->status)) {
@@ -680,6 +676,10 @@ char *ng_jobs_next_event(ng_jobs *jobs, ng_job *job, unsigned long *seen, bool *
 }
 
 void ng_jobs_unwatch(ng_jobs *jobs, ng_job *job, ng_job_waiter *w) {
+  if (jobs->redis) {
+    ng_jobs_redis_unwatch(jobs->redis, w);
+    return;
+  }
   pthread_mutex_lock(&jobs->lock);
   for (ng_job_waiter **pp = &job->waiters; *pp; pp = &(*pp)->next)
     if (*pp == w) {

@@ -1,6 +1,8 @@
-/* jobs.h: the in-memory job store of nashgridd: long work (solve, sweep, simulate, import) run on
- * the worker pool in the background, with progress, cancellation, bounded retention and the
- * events a Server-Sent Events stream reads (server/sse.h). */
+/* jobs.h: the job store of nashgridd: long work (solve, sweep, simulate, import) run on the
+ * worker pool in the background, with progress, cancellation, bounded retention and the events a
+ * Server-Sent Events stream reads (server/sse.h). In memory by default; with a store URL
+ * (redis://) the jobs, their queue, progress and results live in Redis, shared by every replica
+ * that names the same store (server/jobs_redis.h), behind the same calls. */
 #ifndef NG_SERVER_JOBS_H
 #define NG_SERVER_JOBS_H
 
@@ -9,6 +11,9 @@
 
 #include "api/api.h"
 #include "pool.h"
+
+/* Longest store URL, terminating NUL included. */
+#define NG_JOB_STORE_URL_MAX 1024
 
 /* Length of a job id: 32 lowercase hex digits (128 bits from getrandom). */
 #define NG_JOB_ID_LEN 32
@@ -19,9 +24,14 @@ typedef struct ng_jobs_config {
   double retention_s;    /* finished jobs are dropped this long after they finished */
   unsigned max_jobs;     /* jobs kept at once, finished or not */
   size_t max_bytes;      /* requests and results kept at once, serialised */
+  /* The shared store: "" keeps the jobs in memory; "redis://HOST:PORT/DB" (server/redis.h). */
+  char store[NG_JOB_STORE_URL_MAX];
+  double claim_timeout_s; /* Redis: a claimed job idle this long is run again elsewhere */
+  unsigned consumers;     /* Redis: threads taking jobs from the queue (the pool's workers) */
 } ng_jobs_config;
 
-/* Defaults: 600 s per job, 3600 s retention, 1000 jobs, 256 MiB. */
+/* Defaults: 600 s per job, 3600 s retention, 1000 jobs, 256 MiB, in memory, a claim timeout of
+ * 30 s, 1 consumer. */
 void ng_jobs_config_init(ng_jobs_config *cfg);
 
 typedef struct ng_jobs ng_jobs;
@@ -31,9 +41,19 @@ typedef struct ng_job ng_job;
  * of api (copied; its time limits are replaced by cfg->max_job_time_s for jobs). NULL when out of
  * memory. */
 ng_jobs *ng_jobs_create(const ng_jobs_config *cfg, const ng_api_config *api, ng_pool *pool);
+/* (With cfg->store a redis:// URL, which the configuration has checked, the store connects
+ * lazily and starts cfg->consumers threads taking jobs from the shared queue; an unreachable
+ * server does not fail the creation: the calls answer 503 until it is back.) */
+
+/* Whether the store can take and answer jobs now: always for the memory store; for Redis, when
+ * the server answers a PING (within the connection's timeout, and not while a reconnection
+ * backs off). For /readyz. */
+bool ng_jobs_ready(ng_jobs *jobs);
 
 /* Cancels every job not yet finished (they stop at their next deadline check) and waits up to
- * timeout_s seconds for the running ones to end. True when none runs any more. */
+ * timeout_s seconds for the running ones to end. True when none runs any more. With Redis, the
+ * jobs are not cancelled in the store: the ones this replica runs are stopped and handed back
+ * to the queue for another replica, and the consumers stop taking jobs. */
 bool ng_jobs_stop(ng_jobs *jobs, double timeout_s);
 
 /* Frees the store and every job in it. Call after ng_jobs_stop returned true, or after the pool
