@@ -10,6 +10,8 @@ pkg_check_modules(BLAS REQUIRED IMPORTED_TARGET blas)
 pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)
 # SHA-256 of the cache's content addresses (api/digest.c); GnuTLS depends on it already.
 pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
+# hiredis: the shared job store of nashgridd (--job-store redis://, server/jobs_redis.c).
+pkg_check_modules(HIREDIS REQUIRED IMPORTED_TARGET hiredis)
 
 # GLPK ships no pkg-config file on Debian.
 find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)

@@ -3,8 +3,6 @@
 # GnuTLS checks the HTTPS certificate and key at start-up and speaks TLS for --healthcheck
 # (libmicrohttpd itself serves TLS through it).
 pkg_check_modules(GNUTLS REQUIRED IMPORTED_TARGET gnutls)
-# hiredis: the shared job store (--job-store redis://, server/jobs_redis.c).
-pkg_check_modules(HIREDIS REQUIRED IMPORTED_TARGET hiredis)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 # The OpenAPI contract, converted to JSON at build time and embedded (served at /openapi.json).
