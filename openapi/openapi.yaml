@@ -363,6 +363,12 @@ paths:
         Finished jobs are kept for `--job-retention` seconds within `--max-jobs` and
         `--job-store-bytes` (the oldest finished jobs go first); a store full of unfinished jobs,
         or a full worker queue, answers 503 with Retry-After. Ids are 128 random bits.
+
+        With a shared store (`--job-store redis://HOST:PORT/DB`) every replica naming it accepts
+        jobs into one queue, any replica's free workers take them, and any replica answers for any
+        id (GET, DELETE, events, the list); the bounds hold across the replicas, a job whose
+        replica dies is run again by another after `--job-claim-timeout` (at most 3 runs), and
+        while the store cannot be reached the job routes answer 503 (Retry-After on submissions).
       parameters:
         - $ref: '#/components/parameters/ContentEncoding'
       requestBody:
@@ -392,6 +398,8 @@ paths:
       tags: [jobs]
       operationId: listJobs
       summary: The jobs in the store, newest first, without their results.
+      description: |
+        With a shared store (`--job-store redis://`) the jobs of every replica, whichever answers.
       parameters:
         - name: limit
           in: query
@@ -405,6 +413,7 @@ paths:
               schema: { $ref: '#/components/schemas/JobList' }
         '400': { $ref: '#/components/responses/BadRequest' }
         '401': { $ref: '#/components/responses/Unauthorized' }
+        '503': { $ref: '#/components/responses/StoreUnreachable' }
   /v1/jobs/{id}:
     parameters:
       - name: id
@@ -415,6 +424,9 @@ paths:
       tags: [jobs]
       operationId: getJob
       summary: A job's status, progress and timestamps, and its result or problem once finished.
+      description: |
+        With a shared store (`--job-store redis://`) any replica answers for a job submitted to
+        any other; its progress is then at most about 0.2 s old.
       responses:
         '200':
           description: The job.
@@ -423,6 +435,7 @@ paths:
               schema: { $ref: '#/components/schemas/Job' }
         '401': { $ref: '#/components/responses/Unauthorized' }
         '404': { $ref: '#/components/responses/NotFound' }
+        '503': { $ref: '#/components/responses/StoreUnreachable' }
     delete:
       tags: [jobs]
       operationId: cancelJob
@@ -431,7 +444,8 @@ paths:
         The job is `cancelled` at once; its work stops at its next deadline check (every 256 grid
         steps of a damage integral, every joint payoff, every fictitious-play round), which frees
         its worker. A GLPK simplex run in progress is not interrupted: it ends at its own time
-        limit.
+        limit. With a shared store any replica cancels any job; the replica running it notices
+        within about 0.3 s.
       responses:
         '200':
           description: The job, now cancelled.
@@ -445,6 +459,7 @@ paths:
           content:
             application/problem+json:
               schema: { $ref: '#/components/schemas/Problem' }
+        '503': { $ref: '#/components/responses/StoreUnreachable' }
   /v1/jobs/{id}/events:
     parameters:
       - name: id
@@ -460,6 +475,8 @@ paths:
         `event: progress` at once and on every change (at most ten a second), each `data:` the job
         without result; then one `event: result` whose `data:` is the whole finished job
         (succeeded, failed or cancelled), and the stream ends. Each event has an `id:` that grows.
+        With a shared store (`--job-store redis://`) any replica streams any job, looking for
+        changes every 0.15 s.
       responses:
         '200':
           description: The event stream.
@@ -468,6 +485,7 @@ paths:
               schema: { type: string }
         '401': { $ref: '#/components/responses/Unauthorized' }
         '404': { $ref: '#/components/responses/NotFound' }
+        '503': { $ref: '#/components/responses/StoreUnreachable' }
   /v1/batch:
     post:
       tags: [jobs]
@@ -637,6 +655,14 @@ components:
           schema: { $ref: '#/components/schemas/Problem' }
     Overloaded:
       description: All workers busy and the queue full; retry after the Retry-After seconds.
+      headers:
+        Retry-After:
+          schema: { type: integer }
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
+    StoreUnreachable:
+      description: The shared job store (`--job-store redis://`) cannot be reached now; retry later.
       headers:
         Retry-After:
           schema: { type: integer }

@@ -1,5 +1,6 @@
 # nashgridd Deployment: stateless replicas behind the nashgrid Service, probed on /healthz and
 # /readyz, drained on shutdown (preStop delay, then SIGTERM, then up to --shutdown-grace seconds).
+# Their jobs live in the shared store (redis.yaml), so any replica answers for any job.
 apiVersion: apps/v1
 kind: Deployment
 metadata:
@@ -53,6 +54,12 @@ spec:
               containerPort: 8080
               protocol: TCP
           env:
+            # The shared job store (redis.yaml): one queue and one result store for every replica;
+            # a replica that dies mid-job has it run again by another after the claim timeout.
+            - name: NASHGRID_JOB_STORE
+              value: "redis://nashgrid-redis:6379/0"
+            - name: NASHGRID_JOB_CLAIM_TIMEOUT
+              value: "30"
             # One solver thread per CPU of the limit (rounded up).
             - name: NASHGRID_WORKERS
               valueFrom:

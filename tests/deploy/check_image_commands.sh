@@ -6,7 +6,10 @@
 # them, must listen on that port (flags in a command would win over the environment), pass the
 # Dockerfile's HEALTHCHECK command and the Deployment's probe paths (200), then exit 0 on SIGTERM,
 # after which the HEALTHCHECK must fail. So a deployment file that sets a value nashgridd rejects, or probes a
-# path it does not serve, fails here.
+# path it does not serve, fails here. An environment naming a shared job store
+# (NASHGRID_JOB_STORE=redis://HOST:PORT/DB) gets a redis-server started here on a free loopback port
+# in place of HOST:PORT (the database kept), since readiness needs the store to answer; without
+# redis-server that fails, as the readiness probe would.
 # Usage: check_image_commands.sh DOCKER_DIR NASHGRIDD. Exit 0 when all hold, 1 otherwise.
 set -euo pipefail
 dir=$1 daemon=$2
@@ -15,8 +18,13 @@ for tool in python3 curl; do
 done
 tmp=$(mktemp -d)
 pid=""
+redis_pid="" redis_port=""
 cleanup() {
   if [ -n "$pid" ]; then kill -KILL "$pid" 2>/dev/null || true; fi
+  if [ -n "$redis_pid" ]; then
+    kill -KILL "$redis_pid" 2>/dev/null || true
+    wait "$redis_pid" 2>/dev/null || true
+  fi
   rm -rf "$tmp"
 }
 trap cleanup EXIT
@@ -70,8 +78,32 @@ fail() {
 }
 [ "${hc[0]}" = nashgridd ] || fail "HEALTHCHECK must run nashgridd, not ${hc[0]}"
 
+# A redis-server on a free loopback port for the environments that name a job store.
+start_redis() {
+  [ -n "$redis_port" ] && return 0
+  command -v redis-server >/dev/null 2>&1 || return 1
+  redis_port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+  redis-server --port "$redis_port" --bind 127.0.0.1 --save "" --appendonly no --daemonize no \
+    --loglevel warning >"$tmp/redis.log" 2>&1 &
+  redis_pid=$!
+  for _ in $(seq 100); do
+    python3 -c 'import socket, sys; s = socket.create_connection(("127.0.0.1", int(sys.argv[1])), 1); s.sendall(b"PING\r\n"); sys.exit(0 if s.recv(7).startswith(b"+PONG") else 1)' "$redis_port" 2>/dev/null && return 0
+    sleep 0.05
+  done
+  return 1
+}
+
 for envname in compose k8s; do
   mapfile -t env <"$tmp/env.$envname"
+  for i in "${!env[@]}"; do
+    case "${env[$i]}" in
+      NASHGRID_JOB_STORE=redis://*)
+        db=$(sed -n 's|^NASHGRID_JOB_STORE=redis://[^/]*\(/[0-9]*\)\{0,1\}$|\1|p' <<<"${env[$i]}")
+        start_redis || fail "$envname environment: names a job store but redis-server cannot start here"
+        env[i]="NASHGRID_JOB_STORE=redis://127.0.0.1:${redis_port:-1}${db}"
+        ;;
+    esac
+  done
   mapfile -t cmd <"$tmp/cmd.$envname"
   before=$problems
   [ "${cmd[0]}" = nashgridd ] || fail "$envname: the command must start nashgridd, not ${cmd[0]}"

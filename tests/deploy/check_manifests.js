@@ -24,6 +24,11 @@ const MODELS = {
     require("kubernetes-models/policy/v1/PodDisruptionBudget").PodDisruptionBudget,
 };
 
+// The component label of the shared job store's Deployment and Service (redis.yaml); every other
+// Deployment and Service is nashgridd's.
+const STORE_COMPONENT = "job-store";
+const componentOf = (doc) => ((doc.metadata || {}).labels || {})["app.kubernetes.io/component"];
+
 // nashgridd's own defaults (server/config.c), used when a manifest does not set them.
 const DAEMON_PORT = 8080;
 const DEFAULT_SHUTDOWN_GRACE_S = 30;
@@ -125,7 +130,8 @@ function check(b) {
       } catch (e) {
         errs.push(`${where}: schema: ${e.message}`);
       }
-      (byKind[doc.kind] = byKind[doc.kind] || []).push({ where, doc });
+      const store = componentOf(doc) === STORE_COMPONENT ? "store" : "";
+      (byKind[store + doc.kind] = byKind[store + doc.kind] || []).push({ where, doc });
     });
   }
 
@@ -239,6 +245,41 @@ function check(b) {
   if (minA === undefined && get(pdb, "spec", "maxUnavailable") === undefined)
     errs.push(`${bw}: needs minAvailable or maxUnavailable`);
 
+  // The shared job store: one Redis Deployment (one replica: two would split the queue) and its
+  // Service, named by the daemons' NASHGRID_JOB_STORE.
+  const envStore = (c.env || []).find((e) => e.name === "NASHGRID_JOB_STORE");
+  if (envStore) {
+    const sd = (byKind.storeDeployment || [])[0];
+    const ss = (byKind.storeService || [])[0];
+    if (!sd || !ss || byKind.storeDeployment.length !== 1 || byKind.storeService.length !== 1) {
+      errs.push(`${dw}: NASHGRID_JOB_STORE needs exactly one Deployment and one Service labelled ` +
+                `component ${STORE_COMPONENT}`);
+    } else {
+      if (get(sd.doc, "spec", "replicas") !== 1)
+        errs.push(`${sd.where}: the job store must have spec.replicas 1 (two would split the queue)`);
+      const storeLabels = get(sd.doc, "spec", "template", "metadata", "labels") || {};
+      if (!selects(get(ss.doc, "spec", "selector"), storeLabels))
+        errs.push(`${ss.where}: spec.selector must select the job store's pods`);
+      if (selects(get(ss.doc, "spec", "selector"), podLabels) ||
+          selects(get(svc, "spec", "selector"), storeLabels))
+        errs.push(`${ss.where}: the job store's and nashgridd's Services must not select each other's pods`);
+      const m = /^redis:\/\/([^:/]+)(?::(\d+))?(?:\/\d+)?$/.exec(String(envStore.value || ""));
+      const svcPorts = (get(ss.doc, "spec", "ports") || []).map((p) => p.port);
+      if (!m || m[1] !== get(ss.doc, "metadata", "name") || !svcPorts.includes(Number(m[2] || 6379)))
+        errs.push(`${dw}: NASHGRID_JOB_STORE ${envStore.value} must name the job store's Service ` +
+                  `${get(ss.doc, "metadata", "name")} and one of its ports ${svcPorts.join(", ")}`);
+      const rc = (get(sd.doc, "spec", "template", "spec", "containers") || [])[0] || {};
+      for (const part of ["requests", "limits"])
+        for (const res of ["cpu", "memory"])
+          if (get(rc, "resources", part, res) === undefined)
+            errs.push(`${sd.where}: resources.${part}.${res} must be set`);
+      if (get(rc, "securityContext", "readOnlyRootFilesystem") !== true ||
+          get(rc, "securityContext", "allowPrivilegeEscalation") !== false)
+        errs.push(`${sd.where}: the job store needs a read-only root and no privilege escalation`);
+      if (!rc.readinessProbe) errs.push(`${sd.where}: the job store needs a readiness probe`);
+    }
+  }
+
   // Compose.
   errs.push(...validateCompose(b.compose));
   const cs = get(b.compose, "services", "nashgridd");
@@ -268,6 +309,15 @@ function check(b) {
       Number(cenv.NASHGRID_SHUTDOWN_GRACE || DEFAULT_SHUTDOWN_GRACE_S);
   if (!(durationS(cs.stop_grace_period || "10s") > cgrace))
     errs.push(`compose.yaml: stop_grace_period must exceed the drain bound ${cgrace} s`);
+  const cstore = Array.isArray(cenv) ? undefined : cenv.NASHGRID_JOB_STORE;
+  if (cstore !== undefined) {
+    const m = /^redis:\/\/([^:/]+)(?::(\d+))?(?:\/\d+)?$/.exec(String(cstore));
+    const host = m && m[1];
+    if (!host || !get(b.compose, "services", host))
+      errs.push(`compose.yaml: NASHGRID_JOB_STORE ${cstore} must name a service of the file`);
+    else if (!get(cs, "depends_on", host))
+      errs.push(`compose.yaml: nashgridd must depend_on its job store ${host}`);
+  }
   return errs;
 }
 
@@ -311,6 +361,16 @@ const MUTATIONS = [
   ["compose healthcheck without nashgridd", /healthcheck.test/,
    (b) => { b.compose.healthcheck.test = ["CMD", "true"]; }],
   ["compose stops too soon", /stop_grace_period/, (b) => { b.compose.stop_grace_period = "10s"; }],
+  ["job store URL names no Service", /NASHGRID_JOB_STORE .* must name the job store's Service/,
+   (b) => { b.deployment.spec.template.spec.containers[0].env.find((e) => e.name === "NASHGRID_JOB_STORE").value = "redis://elsewhere:6379/0"; }],
+  ["job store with two replicas", /spec.replicas 1/,
+   (b) => { b.storeDeployment.spec.replicas = 2; }],
+  ["job store without its Service", /exactly one Deployment and one Service/,
+   (b) => { for (const docs of Object.values(b.bundle.files)) { const i = docs.findIndex((d) => d.kind === "Service" && componentOf(d) === STORE_COMPONENT); if (i >= 0) docs.splice(i, 1); } }],
+  ["nashgrid Service selects the job store too", /must not select each other/,
+   (b) => { b.service.spec.selector = { "app.kubernetes.io/name": "nashgrid" }; }],
+  ["compose job store names no service", /compose.yaml: NASHGRID_JOB_STORE/,
+   (b) => { b.compose.environment.NASHGRID_JOB_STORE = "redis://cache:6379/0"; }],
   ["Dockerfile runs as root", /USER/,
    (b) => { b.bundle.dockerfile = b.bundle.dockerfile.replace(/^USER .*$/m, "USER root"); }],
 ];
@@ -318,8 +378,10 @@ const MUTATIONS = [
 // Handles into a deep copy of the bundle, so a mutation can name what it changes.
 function handles(bundle) {
   const b = structuredClone(bundle);
-  const find = (kind) => Object.values(b.files).flat().find((d) => d.kind === kind);
+  const find = (kind, store = false) => Object.values(b.files).flat()
+    .find((d) => d.kind === kind && (componentOf(d) === STORE_COMPONENT) === store);
   return { bundle: b, deployment: find("Deployment"), service: find("Service"),
+           storeDeployment: find("Deployment", true),
            hpa: find("HorizontalPodAutoscaler"), pdb: find("PodDisruptionBudget"),
            compose: b.compose.services.nashgridd };
 }
