@@ -261,7 +261,7 @@ static redisReply *eval(ng_redis *c, const char *script, int nkeys, const char *
   size_t argl[40];
   if (argc > 40)
     return NULL;
-  char nk[8];
+  char nk[16];
   snprintf(nk, sizeof nk, "%d", nkeys);
   argv[0] = "EVAL";
   argv[1] = script;
@@ -292,6 +292,8 @@ static void unreachable(ng_redis *c, ng_api_response *out) {
 static void format_double(char *buf, size_t size, double v) {
   snprintf(buf, size, "%.6f", v);
 }
+
+static void wake(ng_jobs_redis *r);
 
 /* --- the HTTP side --------------------------------------------------------------------------- */
 
@@ -547,6 +549,7 @@ void ng_jobs_redis_cancel(ng_jobs_redis *r, const char *id, ng_api_response *out
   } else {
     count_status(r, NG_JOB_CANCELLED, 0.0);
     log_state(id, NULL, "cancelled", NULL);
+    wake(r);
     answer_job(r, id, true, 200, out, NULL, NULL);
   }
   freeReplyObject(reply);
@@ -761,6 +764,14 @@ static void wake_all_locked(ng_jobs_redis *r) {
   r->waiters = NULL;
 }
 
+/* Resumes every waiting stream now: this replica changed a job, so the streams need not wait for
+ * the next tick to see it (changes by other replicas wait for the tick). */
+static void wake(ng_jobs_redis *r) {
+  pthread_mutex_lock(&r->lock);
+  wake_all_locked(r);
+  pthread_mutex_unlock(&r->lock);
+}
+
 static void *ticker_main(void *arg) {
   ng_jobs_redis *r = arg;
   pthread_mutex_lock(&r->lock);
@@ -861,6 +872,8 @@ static void report(consumer *c, const char *key, run *j, double started_mono, bo
   const char *args[] = {c->name, phase, done, total, sd, st, fraction, eta, write ? "1" : "0"};
   redisReply *reply = eval(&c->conn, lua_progress, 1, keys, 9, args, NULL);
   const char *s = ng_redis_text(reply);
+  if (s && write && strcmp(s, "running") == 0)
+    wake(c->store);
   if (s && strcmp(s, "running") != 0) {
     atomic_store(&j->cancel, true);
     if (strcmp(s, "cancelled") == 0)
@@ -966,6 +979,7 @@ static void run_entry(consumer *c, const char *entry, const char *id, bool recla
     pthread_mutex_unlock(&r->lock);
   }
   count_status(r, NG_JOB_RUNNING, 0.0);
+  wake(r);
   log_state(
       id, kind, "running",
       json_pack("{s:i, s:b, s:s}", "attempt", attempt, "reclaimed", reclaimed, "replica", c->name));
@@ -1063,6 +1077,7 @@ static void run_entry(consumer *c, const char *entry, const char *id, bool recla
     }
     free(text);
     if (s && strcmp(s, "ok") == 0) {
+      wake(r);
       count_status(r, ok ? NG_JOB_SUCCEEDED : NG_JOB_FAILED, run_s);
       log_state(id, kind, ok ? "succeeded" : "failed", json_pack("{s:f}", "run_ms", run_s * 1e3));
     }

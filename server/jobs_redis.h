@@ -64,8 +64,8 @@ int ng_jobs_redis_exists(ng_jobs_redis *r, const char *id);
 /* The next event of a stream of job id that has seen version *seen, as ng_jobs_next_event. When
  * nothing changed, w is registered and w->suspend called; the store resumes every registered
  * waiter every 150 ms (the stream then looks again), as it has no notification of changes made
- * by other replicas. NULL with *len 1 when the stream must end without a result (out of memory,
- * the job is gone, the store stops). */
+ * by other replicas, and at once when this replica changed a job. NULL with *len 1 when the stream
+ * must end without a result (out of memory, the job is gone, the store stops). */
 char *ng_jobs_redis_next_event(ng_jobs_redis *r, const char *id, unsigned long *seen, bool *final,
                                ng_job_waiter *w, size_t *len);
 

@@ -1,12 +1,19 @@
 #!/usr/bin/env node
-// bench/jobs/run.mjs: figures of the job path on the city (they are printed, not asserted):
-// jobs accepted per second (POST /v1/jobs from C concurrent keep-alive clients for S seconds,
-// with a store and queue large enough that none is refused), and the overhead of a job over the
-// synchronous solve (median of N sequential city solves, each as POST /v1/solve and as POST
-// /v1/jobs followed by its event stream to the result).
+// bench/jobs/run.mjs: figures of the job path on the city (they are printed, not asserted), for
+// each job store: the memory store, and the Redis store (--job-store redis://) on a redis-server
+// started here on a free loopback port without persistence (skipped, saying so, when
+// redis-server is not installed). For each: jobs accepted per second (POST /v1/jobs from C
+// concurrent keep-alive clients for S seconds, with a store and queue large enough that none is
+// refused), and the overhead of a job over the synchronous solve (median of N sequential city
+// solves, each as POST /v1/solve and as POST /v1/jobs followed by its event stream to the result;
+// the Redis store's streams look for changes every 0.15 s, which bounds that overhead from below
+// by the time to the next look).
 //   bench/jobs/run.mjs [seconds=5] [clients=8] [n=50]
-// Environment: NASHGRIDD (default build/server/nashgridd), NG_WORKERS (default 2).
-import { spawn } from 'node:child_process';
+// Environment: NASHGRIDD (default build/server/nashgridd), NG_WORKERS (default 2), NG_STORES
+// (default "memory,redis").
+import { spawn, spawnSync } from 'node:child_process';
+import { once } from 'node:events';
+import net from 'node:net';
 import http from 'node:http';
 import path from 'node:path';
 import { createInterface } from 'node:readline';
@@ -35,24 +42,64 @@ function send(port, method, p, body) {
 
 const median = (a) => [...a].sort((x, y) => x - y)[Math.floor(a.length / 2)];
 
-const child = spawn(daemon, ['--port', '0', '--bind', '127.0.0.1', '--log-level', 'warn',
-  '--workers', process.env.NG_WORKERS || '2', '--queue', '65536', '--max-jobs', '1000000',
-  '--job-store-bytes', String(2 ** 32)], { stdio: ['ignore', 'ignore', 'pipe'] });
-child.on('exit', (code) => {
-  if (code) {
-    console.error(`nashgridd exited with ${code}`);
-    process.exit(1);
-  }
-});
-const port = await new Promise((resolve) => {
-  createInterface({ input: child.stderr }).on('line', (l) => {
-    try {
-      const r = JSON.parse(l);
-      if (r.event === 'listening') resolve(r.port);
-    } catch { /* not ours */ }
+async function freePort() {
+  const srv = net.createServer();
+  srv.listen(0, '127.0.0.1');
+  await once(srv, 'listening');
+  const { port } = srv.address();
+  srv.close();
+  await once(srv, 'close');
+  return port;
+}
+
+function pong(port) {
+  return new Promise((resolve) => {
+    const sock = net.connect(port, '127.0.0.1');
+    sock.on('error', () => resolve(false));
+    sock.on('connect', () => sock.write('PING\r\n'));
+    sock.on('data', (d) => {
+      sock.destroy();
+      resolve(String(d).startsWith('+PONG'));
+    });
   });
-});
-try {
+}
+
+// A redis-server on a free loopback port, or null when none is installed.
+async function startRedis() {
+  if (spawnSync('redis-server', ['--version']).status !== 0) return null;
+  const port = await freePort();
+  const child = spawn('redis-server', ['--port', String(port), '--bind', '127.0.0.1', '--save', '',
+    '--appendonly', 'no', '--loglevel', 'warning'], { stdio: 'ignore' });
+  for (let i = 0; !(await pong(port)); i++) {
+    if (i > 100) throw new Error('redis-server did not answer');
+    await new Promise((res) => setTimeout(res, 50));
+  }
+  return { url: `redis://127.0.0.1:${port}/0`, stop: () => child.kill('SIGKILL') };
+}
+
+// Starts nashgridd with extra flags; resolves to {port, child}.
+async function startDaemon(extra) {
+  const child = spawn(daemon, ['--port', '0', '--bind', '127.0.0.1', '--log-level', 'warn',
+    '--workers', process.env.NG_WORKERS || '2', '--queue', '65536', '--max-jobs', '1000000',
+    '--job-store-bytes', String(2 ** 32), ...extra], { stdio: ['ignore', 'ignore', 'pipe'] });
+  child.on('exit', (code) => {
+    if (code) {
+      console.error(`nashgridd exited with ${code}`);
+      process.exit(1);
+    }
+  });
+  const port = await new Promise((resolve) => {
+    createInterface({ input: child.stderr }).on('line', (l) => {
+      try {
+        const r = JSON.parse(l);
+        if (r.event === 'listening') resolve(r.port);
+      } catch { /* not ours */ }
+    });
+  });
+  return { port, child };
+}
+
+async function measure(label, port) {
   const job = JSON.stringify({ kind: 'solve', request: CITY });
   let accepted = 0;
   let refused = 0;
@@ -64,7 +111,7 @@ try {
       else refused++;
     }
   }));
-  console.log(`jobs accepted: ${(accepted / seconds).toFixed(0)}/s over ${seconds} s from ${clients} clients (${refused} refused)`);
+  console.log(`${label}: jobs accepted: ${(accepted / seconds).toFixed(0)}/s over ${seconds} s from ${clients} clients (${refused} refused)`);
   // Let the backlog drain before timing single solves.
   for (;;) {
     const m = await send(port, 'GET', '/metrics');
@@ -89,8 +136,32 @@ try {
   }
   const ms = median(sync);
   const mj = median(viaJob);
-  console.log(`city solve, median of ${n}: synchronous ${ms.toFixed(2)} ms, as a job ${mj.toFixed(2)} ms (POST + event stream to the result): overhead ${(mj - ms).toFixed(2)} ms`);
+  console.log(`${label}: city solve, median of ${n}: synchronous ${ms.toFixed(2)} ms, as a job ${mj.toFixed(2)} ms (POST + event stream to the result): overhead ${(mj - ms).toFixed(2)} ms`);
+}
+
+const stores = (process.env.NG_STORES || 'memory,redis').split(',');
+try {
+  for (const store of stores) {
+    let redis = null;
+    const extra = [];
+    if (store === 'redis') {
+      redis = await startRedis();
+      if (!redis) {
+        console.log('redis store: skipped (redis-server is not installed)');
+        continue;
+      }
+      extra.push('--job-store', redis.url);
+    }
+    const d = await startDaemon(extra);
+    try {
+      await measure(`${store} store`, d.port);
+    } finally {
+      d.child.removeAllListeners('exit');
+      d.child.kill('SIGTERM');
+      await once(d.child, 'exit');
+      if (redis) redis.stop();
+    }
+  }
 } finally {
-  child.kill('SIGTERM');
   agent.destroy();
 }
