@@ -62,13 +62,15 @@ void ng_jobs_destroy(ng_jobs *jobs);
 
 /* POST /v1/jobs: decodes and validates body (api/jobs.h), stores the job and queues it on the
  * pool. 202 with the job and location filled ("/v1/jobs/<id>", size >= 48); a problem otherwise:
- * the request's own (400/422, pointers under /request), or 503 when the store or the pool is full
- * (*retry_after then true). */
+ * the request's own (400/422, pointers under /request), or 503 when the store or the pool is full,
+ * or a shared store cannot be reached (*retry_after then true). With a shared store the pool's
+ * fullness does not refuse a job: whichever replica has a free worker takes it. */
 void ng_jobs_submit(ng_jobs *jobs, const char *body, size_t len, ng_api_response *out,
                     char *location, size_t location_size, bool *retry_after);
 
 /* GET /v1/jobs/{id}: {id, kind, status, progress, created_at, started_at, finished_at, result |
- * problem}; 404 for an unknown (or expired) id. id is the path segment as received. */
+ * problem}; 404 for an unknown (or expired) id; 503 while a shared store cannot be reached. id is
+ * the path segment as received. */
 void ng_jobs_get(ng_jobs *jobs, const char *id, ng_api_response *out);
 
 /* GET /v1/jobs: {jobs: [summaries, newest first, at most limit], count, limit} (summaries have no

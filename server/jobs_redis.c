@@ -31,12 +31,18 @@
 #define K_JOB "nashgrid:job:"
 #define GROUP "nashgrid"
 
-#define COMMAND_TIMEOUT_S 1.5 /* longer than a blocking read */
-#define BLOCK_MS "500"        /* a consumer's wait for a new entry */
+#define COMMAND_TIMEOUT_S 1.5 /* a consumer's: longer than its blocking read */
+/* The HTTP side's: its commands run on libmicrohttpd's polling thread, so a Redis that hangs
+ * holds every request at most this long (then the connection backs off and requests answer 503
+ * at once). */
+#define FRONT_TIMEOUT_S 1.0
+#define BLOCK_MS "500" /* a consumer's wait for a new entry */
 #define PROGRESS_INTERVAL_S 0.2
 #define TICK_S 0.15
-#define IDLE_NAP_S 0.02 /* a consumer waiting for an idle worker */
-#define DOWN_NAP_S 0.1  /* a consumer waiting for the server to come back */
+#define IDLE_NAP_S 0.02         /* a consumer waiting for an idle worker */
+#define DOWN_NAP_S 0.1          /* a consumer waiting for the server to come back */
+#define DEAD_CONSUMER_S 3600.0  /* a consumer name unseen this long, holding nothing, is dropped */
+#define FORGET_INTERVAL_S 300.0 /* how often the first consumer looks for them */
 
 /* The pieces every script that makes room shares. KEYS[1..4]: index, finished, bytes, sizes. */
 #define LUA_COMMON                                                                                 \
@@ -1110,13 +1116,47 @@ static bool entry_of(const redisReply *entries, const char **entry, const char *
   return false;
 }
 
+/* KEYS: queue. ARGV: group, idle ms. Deletes the consumers holding no entry unseen that long, in
+ * one step (no entry can be delivered to one between the look and the deletion). How many. */
+static const char lua_forget[] =
+    "local n = 0\n"
+    "for _, c in ipairs(redis.call('XINFO', 'CONSUMERS', KEYS[1], ARGV[1])) do\n"
+    "  local f = {}\n"
+    "  for i = 1, #c, 2 do f[c[i]] = c[i + 1] end\n"
+    "  if f.name and f.pending == 0 and tonumber(f.idle) > tonumber(ARGV[2]) then\n"
+    "    redis.call('XGROUP', 'DELCONSUMER', KEYS[1], ARGV[1], f.name)\n"
+    "    n = n + 1\n"
+    "  end\n"
+    "end\n"
+    "return n\n";
+
+/* Drops the consumer names of replicas that stopped (every start makes new names): those that
+ * hold no entry and were not seen for DEAD_CONSUMER_S. One deleted while alive and idle is made
+ * again by its next read. */
+static void forget_dead_consumers(consumer *c) {
+  char idle[32];
+  snprintf(idle, sizeof idle, "%.0f", DEAD_CONSUMER_S * 1e3);
+  const char *keys[] = {K_QUEUE};
+  const char *args[] = {GROUP, idle};
+  redisReply *reply = eval(&c->conn, lua_forget, 1, keys, 2, args, NULL);
+  if (reply && reply->type == REDIS_REPLY_INTEGER && reply->integer > 0)
+    ng_log_event(NG_LOG_INFO, "job_consumers_forgotten",
+                 json_pack("{s:I}", "count", (json_int_t)reply->integer));
+  freeReplyObject(reply);
+}
+
 static void *consumer_main(void *arg) {
   consumer *c = arg;
   ng_jobs_redis *r = c->store;
   bool group = false;
   char idle_ms[32];
   snprintf(idle_ms, sizeof idle_ms, "%.0f", ceil(r->cfg.claim_timeout_s * 1e3));
+  double forgot = 0.0;
   while (!atomic_load(&r->stopping)) {
+    if (c == &r->consumers[0] && group && ng_clock_s() - forgot > FORGET_INTERVAL_S) {
+      forget_dead_consumers(c);
+      forgot = ng_clock_s();
+    }
     /* Take a job only when a worker is free for it, so that idle replicas take the rest. */
     if (ng_pool_running(r->pool) + ng_pool_waiting(r->pool) >= r->nconsumers) {
       nap(IDLE_NAP_S);
@@ -1211,7 +1251,7 @@ ng_jobs_redis *ng_jobs_redis_create(const ng_jobs_config *cfg, const ng_api_conf
   pthread_cond_init(&r->tick, NULL);
   atomic_init(&r->stopping, false);
   atomic_init(&r->ticker_exited, false);
-  ng_redis_init(&r->front, &url, COMMAND_TIMEOUT_S);
+  ng_redis_init(&r->front, &url, FRONT_TIMEOUT_S);
   char host[64] = "host", tag[9] = "00000000";
   gethostname(host, sizeof host - 1);
   host[sizeof host - 1] = '\0';

@@ -14,7 +14,8 @@
  * progress at most every 200 ms (and learns of a cancellation then), refreshes its claim every
  * third of the claim timeout, and before reading new entries reclaims (XAUTOCLAIM) entries idle
  * longer than the claim timeout: their replica died. A job is run at most NG_JOB_MAX_ATTEMPTS
- * times. */
+ * times. Consumer names of replicas gone for an hour, holding nothing, are dropped from the group
+ * (every start of a replica makes new names). */
 #ifndef NG_SERVER_JOBS_REDIS_H
 #define NG_SERVER_JOBS_REDIS_H
 
