@@ -7,7 +7,8 @@
 // refused), and the overhead of a job over the synchronous solve (median of N sequential city
 // solves, each as POST /v1/solve and as POST /v1/jobs followed by its event stream to the result;
 // the Redis store's streams look for changes every 0.15 s, which bounds that overhead from below
-// by the time to the next look).
+// by the time to the next look when the job runs on another replica: the Redis store is also
+// measured with two daemons, each job submitted to one and streamed from the other).
 //   bench/jobs/run.mjs [seconds=5] [clients=8] [n=50]
 // Environment: NASHGRIDD (default build/server/nashgridd), NG_WORKERS (default 2), NG_STORES
 // (default "memory,redis").
@@ -139,6 +140,25 @@ async function measure(label, port) {
   console.log(`${label}: city solve, median of ${n}: synchronous ${ms.toFixed(2)} ms, as a job ${mj.toFixed(2)} ms (POST + event stream to the result): overhead ${(mj - ms).toFixed(2)} ms`);
 }
 
+// The median time of n jobs each submitted to portA and streamed to its result from portB.
+async function measureAcross(label, portA, portB) {
+  const job = JSON.stringify({ kind: 'solve', request: CITY });
+  const times = [];
+  for (let i = 0; i < n; i++) {
+    const t0 = process.hrtime.bigint();
+    const r = await send(portA, 'POST', '/v1/jobs', job);
+    const id = JSON.parse(r.text).id;
+    const events = await send(portB, 'GET', `/v1/jobs/${id}/events`);
+    if (!events.text.includes('event: result')) throw new Error('no result event');
+    times.push(Number(process.hrtime.bigint() - t0) / 1e6);
+  }
+  const sorted = [...times].sort((x, y) => x - y);
+  const p90 = sorted[Math.min(sorted.length - 1, Math.floor(sorted.length * 0.9))];
+  // Whichever daemon has a free worker runs the job: when it is the streaming one, its stream is
+  // woken at once; otherwise the stream sees the result at its next look (0.15 s).
+  console.log(`${label}: city solve as a job submitted to one daemon and streamed from another, of ${n}: median ${median(times).toFixed(2)} ms, p90 ${p90.toFixed(2)} ms`);
+}
+
 const stores = (process.env.NG_STORES || 'memory,redis').split(',');
 try {
   for (const store of stores) {
@@ -153,12 +173,16 @@ try {
       extra.push('--job-store', redis.url);
     }
     const d = await startDaemon(extra);
+    const other = redis ? await startDaemon(extra) : null;
     try {
       await measure(`${store} store`, d.port);
+      if (other) await measureAcross(`${store} store`, d.port, other.port);
     } finally {
-      d.child.removeAllListeners('exit');
-      d.child.kill('SIGTERM');
-      await once(d.child, 'exit');
+      for (const x of [d, other].filter(Boolean)) {
+        x.child.removeAllListeners('exit');
+        x.child.kill('SIGTERM');
+        await once(x.child, 'exit');
+      }
       if (redis) redis.stop();
     }
   }
