@@ -240,21 +240,25 @@ test('a daemon killed mid-job loses nothing: the other reclaims the job after th
   const a = await startDaemon(['--job-store', redis.url, ...claim]);
   let b = null;
   try {
+    // The reference first: b's one worker must be free to take the job over.
+    const sync = await post(a.base, '/v1/solve', joint(3));
+    assert.equal(sync.status, 200, sync.text);
     const r = await post(a.base, '/v1/jobs', { kind: 'solve', request: joint(3) });
     assert.equal(r.status, 202, r.text);
     await poll(a.base, r.body.href, (j) => j.status === 'running' && j.progress.fraction > 0.1);
     b = await startDaemon(['--job-store', redis.url, ...claim]);
-    const sync = post(b.base, '/v1/solve', joint(3));
     a.child.kill('SIGKILL');
     const killed = Date.now();
-    const [done] = await poll(b.base, r.body.href, finished, 30000);
+    const [done] = await poll(b.base, r.body.href, finished, 60000);
     assert.equal(done.status, 'succeeded', JSON.stringify(done.problem));
-    const took = Date.now() - killed;
-    assert.ok(took >= 1500, `reclaimed after ${took} ms, before the claim timeout`);
-    assert.ok(took < 15000, `finished ${took} ms after the kill`);
-    assert.deepEqual(withoutElapsed(done.result), withoutElapsed((await sync).body));
+    assert.deepEqual(withoutElapsed(done.result), withoutElapsed(sync.body));
     const started = b.logs.filter((l) => l.event === 'job' && l.id === r.body.id && l.status === 'running');
     assert.equal(started.length, 1);
+    // Taken over once the claim (2 s) had been idle long enough, and not much later: the
+    // claim is looked for at every read, at least every 0.5 s.
+    const took = Date.parse(started[0].ts) - killed;
+    assert.ok(took >= 1500, `reclaimed ${took} ms after the kill, before the claim timeout`);
+    assert.ok(took < 5000, `reclaimed ${took} ms after the kill`);
     assert.equal(started[0].reclaimed, true);
     assert.equal(started[0].attempt, 2);
     assert.equal((await metrics(b)).nashgrid_job_reclaims_total, 1);
@@ -274,10 +278,12 @@ test('a daemon that shuts down hands its running job back at once; a job whose r
     b = await startDaemon(['--job-store', redis.url, '--workers', '1']);
     const t0 = Date.now();
     assert.equal(await a.stop(), 0);
-    const [done] = await poll(b.base, r.body.href, finished);
+    const [done] = await poll(b.base, r.body.href, finished, 60000);
     assert.equal(done.status, 'succeeded');
-    // Well before the default claim timeout (30 s): it was queued again, not reclaimed.
-    assert.ok(Date.now() - t0 < 10000, `${Date.now() - t0} ms`);
+    // Taken by b well before the default claim timeout (30 s): queued again, not reclaimed.
+    const run = b.logs.find((l) => l.event === 'job' && l.id === r.body.id && l.status === 'running');
+    assert.ok(Date.parse(run.ts) - t0 < 5000, `taken ${Date.parse(run.ts) - t0} ms after SIGTERM`);
+    assert.equal(run.reclaimed, false);
     assert.ok(a.logs.some((l) => l.event === 'job' && l.id === r.body.id && l.status === 'queued' &&
       l.reason === 'replica shutting down'));
     assert.equal((await metrics(b)).nashgrid_job_reclaims_total, 0);
