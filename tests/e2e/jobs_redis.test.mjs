@@ -73,7 +73,11 @@ async function startRedis(port) {
   return {
     port,
     url: `redis://127.0.0.1:${port}/0`,
+    // SIGSTOP: the server keeps its connections open and answers nothing (a hung Redis).
+    pause: () => child.kill('SIGSTOP'),
+    resume: () => child.kill('SIGCONT'),
     async stop() {
+      child.kill('SIGCONT');
       child.kill('SIGKILL');
       await exited;
     },
@@ -354,6 +358,47 @@ test('a Redis restart turns both daemons not ready, refuses jobs with 503, and b
   } finally {
     assert.equal(await a.stop(), 0);
     assert.equal(await b.stop(), 0);
+    await redis.stop();
+  }
+});
+
+test('a Redis that hangs bounds every answer by the connection timeout, and the daemon recovers', { skip }, async () => {
+  const redis = await startRedis(await freePort());
+  const d = await startDaemon(['--job-store', redis.url, '--workers', '1']);
+  try {
+    const r = await post(d.base, '/v1/jobs', { kind: 'solve', request: CITY });
+    assert.equal(r.status, 202, r.text);
+    await poll(d.base, r.body.href, finished);
+    redis.pause();
+    // The first call waits for the 1 s command timeout; then the connection backs off and the
+    // calls answer at once. Health never waits for the store.
+    const timed = async (f) => {
+      const t0 = Date.now();
+      const out = await f();
+      return [out, Date.now() - t0];
+    };
+    const [first, firstMs] = await timed(() => post(d.base, '/v1/jobs', { kind: 'solve', request: CITY }));
+    assert.equal(first.status, 503, first.text);
+    assert.equal(first.headers.get('retry-after'), '1');
+    assert.ok(firstMs < 2500, `first answer after ${firstMs} ms`);
+    const [got, gotMs] = await timed(() => get(d.base, r.body.href));
+    assert.equal(got.status, 503);
+    assert.ok(gotMs < 2500, `GET answered after ${gotMs} ms`);
+    const [health, healthMs] = await timed(() => get(d.base, '/healthz'));
+    assert.equal(health.status, 200);
+    assert.ok(healthMs < 2500, `healthz answered after ${healthMs} ms`);
+    assert.equal((await readyz(d, 503)).body.status, 'job_store_unreachable');
+    redis.resume();
+    await readyz(d, 200);
+    const back = await get(d.base, r.body.href);
+    assert.equal(back.status, 200, back.text);
+    assert.equal(back.body.status, 'succeeded');
+    const again = await post(d.base, '/v1/jobs', { kind: 'solve', request: CITY });
+    assert.equal(again.status, 202, again.text);
+    const [done] = await poll(d.base, again.body.href, finished, 15000);
+    assert.equal(done.status, 'succeeded');
+  } finally {
+    assert.equal(await d.stop(), 0);
     await redis.stop();
   }
 });
