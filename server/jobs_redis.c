@@ -1038,6 +1038,9 @@ static void run_entry(consumer *c, const char *entry, const char *id, bool recla
     pthread_mutex_unlock(&j.mu);
   }
   double run_s = ng_clock_s() - started;
+  /* Work that finished before the shutdown's cancellation reached it is kept, not run again. */
+  if (handback && submitted && j.resp.status >= 200 && j.resp.status < 300)
+    handback = false;
   if (submitted && !handback && !cancelled && !lost)
     report(c, key, &j, started, true, &cancelled, &lost); /* the last units done */
   if (handback) {
