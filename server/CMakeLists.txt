@@ -36,6 +36,9 @@ add_executable(
   signals.c
   healthcheck.c
   jobs.c
+  jobs_redis.c
+  jobview.c
+  redis.c
   sse.c
   disconnect.c
   batch.c
@@ -44,7 +47,7 @@ add_executable(
   ${NG_OPENAPI_C}
   ${NG_UI_C})
 target_link_libraries(nashgridd PRIVATE ng_api PkgConfig::MHD PkgConfig::GNUTLS PkgConfig::ZLIB
-                                        Threads::Threads)
+                                        PkgConfig::HIREDIS Threads::Threads)
 target_compile_definitions(nashgridd PRIVATE NG_VERSION="${PROJECT_VERSION}")
 ng_target_defaults(nashgridd)
 target_include_directories(nashgridd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
