@@ -28,6 +28,8 @@ add_executable(
   http.c
   body.c
   framing.c
+  head.c
+  door.c
   guard.c
   linger.c
   pool.c

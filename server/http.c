@@ -5,6 +5,7 @@
 
 #include <arpa/inet.h>
 #include <ctype.h>
+#include <errno.h>
 #include <fcntl.h>
 #include <netinet/in.h>
 #include <pthread.h>
@@ -29,8 +30,10 @@
 #include "body.h"
 #include "cors.h"
 #include "disconnect.h"
+#include "door.h"
 #include "framing.h"
 #include "guard.h"
+#include "head.h"
 #include "jobs.h"
 #include "linger.h"
 #include "log.h"
@@ -86,6 +89,9 @@ static const char *route_labels[R_COUNT];
 #define LINGER_SOCKETS 256
 /* The head deadline of a connection in the probe reserve: probes send their head at once. */
 #define NG_RESERVE_HEAD_S 2.0
+/* libmicrohttpd's memory per connection (its default is 32 KiB): a head of NG_HEAD_MAX_BYTES
+ * and a good margin past it fit, so that its own 414 and 431 are reached only far past ours. */
+#define NG_MHD_MEMORY_BYTES ((size_t)128 << 10)
 
 struct ng_http {
   ng_server_config cfg;
@@ -94,7 +100,8 @@ struct ng_http {
   ng_pool *pool;
   ng_linger *linger;
   ng_guard *guard;
-  atomic_long connections; /* open, for the probe reserve */
+  ng_door *door;           /* plain HTTP: the listener, judging each first head (door.h) */
+  atomic_long connections; /* open (in the door or libmicrohttpd), for the probe reserve */
   ng_jobs *jobs;
   struct MHD_Daemon *daemon;
   unsigned port;
@@ -725,6 +732,37 @@ static enum MHD_Result add_framing(void *cls, enum MHD_ValueKind kind, const cha
   return MHD_YES;
 }
 
+/* Adds the bytes a field (or an argument) takes in a head (MHD_KeyValueIterator): name, value
+ * and their separators. */
+static enum MHD_Result add_size(void *cls, enum MHD_ValueKind kind, const char *key,
+                                const char *value) {
+  (void)kind;
+  *(size_t *)cls += (key ? strlen(key) : 0) + (value ? strlen(value) : 0) + 4;
+  return MHD_YES;
+}
+
+/* The head bounds of head.h for the requests the door does not judge (TLS, and the later
+ * requests of a kept-alive connection): 414 for a target (path and arguments, as decoded) over
+ * NG_TARGET_MAX_BYTES, 431 for a head over NG_HEAD_MAX_BYTES; 0 when within both. */
+static int head_bounds(request *req, const char *url, char *why, size_t size) {
+  size_t target = strlen(url);
+  MHD_get_connection_values(req->conn, MHD_GET_ARGUMENT_KIND, add_size, &target);
+  if (target > NG_TARGET_MAX_BYTES) {
+    snprintf(why, size, "the request target has %zu bytes; this server accepts at most %zu", target,
+             NG_TARGET_MAX_BYTES);
+    return 414;
+  }
+  size_t head = target + strlen(req->method) + 12;
+  MHD_get_connection_values(req->conn, MHD_HEADER_KIND, add_size, &head);
+  if (head > NG_HEAD_MAX_BYTES) {
+    snprintf(why, size,
+             "the request's head has more than %zu bytes; this server accepts at most %zu",
+             NG_HEAD_MAX_BYTES, NG_HEAD_MAX_BYTES);
+    return 431;
+  }
+  return 0;
+}
+
 /* Gathers every Content-Encoding field of a request (MHD_KeyValueIterator). */
 static enum MHD_Result add_coding(void *cls, enum MHD_ValueKind kind, const char *key,
                                   const char *value) {
@@ -752,7 +790,9 @@ static enum MHD_Result begin(request *req, const char *url, const char *method,
   /* Whatever is answered here is answered before the body: the connection closes after it. */
   req->close_after = req->has_body;
   char why[200];
-  int bad = ng_framing_check(&framing, strcmp(version, MHD_HTTP_VERSION_1_0) != 0, why, sizeof why);
+  int bad = head_bounds(req, url, why, sizeof why);
+  if (!bad)
+    bad = ng_framing_check(&framing, strcmp(version, MHD_HTTP_VERSION_1_0) != 0, why, sizeof why);
   if (bad) {
     req->close_after = true;
     return respond_problem(req, bad, why, NULL, NULL);
@@ -1073,6 +1113,25 @@ static void *on_uri(void *cls, const char *uri, struct MHD_Connection *conn) {
   return NULL;
 }
 
+/* Writes a problem answer of status straight to socket fd (non-blocking; it fits in the socket
+ * buffer), with Connection: close: for answers libmicrohttpd cannot give (the connection is not,
+ * or no longer, its to write on). */
+static void send_problem(int fd, int status, const char *id, const char *detail) {
+  ng_api_response resp;
+  ng_wire_problem(status, detail, &resp);
+  size_t len = 0;
+  char *body = ng_wire_dump(resp.body, &len);
+  ng_api_response_clear(&resp);
+  char head[320];
+  int n = snprintf(head, sizeof head,
+                   "HTTP/1.1 %d %s\r\nConnection: close\r\nX-Request-Id: %s\r\n"
+                   "Content-Type: application/problem+json\r\nContent-Length: %zu\r\n\r\n",
+                   status, MHD_get_reason_phrase_for((unsigned)status), id, body ? len : 0);
+  if (n > 0 && (size_t)n < sizeof head && send(fd, head, (size_t)n, MSG_NOSIGNAL) == n && body)
+    (void)!send(fd, body, len, MSG_NOSIGNAL);
+  free(body);
+}
+
 /* The guard's answer to a head or body that came too slowly: a 408 problem written straight to
  * the socket (libmicrohttpd writes nothing while it reads a request), logged and counted. Over
  * TLS nothing is written (the record layer is the library's): the connection just closes. */
@@ -1089,26 +1148,65 @@ static void on_expired(void *cls, const ng_guard_conn *c, ng_guard_phase phase, 
     snprintf(detail, sizeof detail,
              "the body arrived slower than %u bytes per second (--min-body-rate) after %g s",
              http->cfg.min_body_rate, http->cfg.header_timeout_s);
-  if (!http->tls.cert) {
-    ng_api_response resp;
-    ng_wire_problem(408, detail, &resp);
-    size_t len = 0;
-    char *body = ng_wire_dump(resp.body, &len);
-    ng_api_response_clear(&resp);
-    char head[256];
-    int n = snprintf(head, sizeof head,
-                     "HTTP/1.1 408 Request Timeout\r\nConnection: close\r\nX-Request-Id: %s\r\n"
-                     "Content-Type: application/problem+json\r\nContent-Length: %zu\r\n\r\n",
-                     id, body ? len : 0);
-    if (n > 0 && (size_t)n < sizeof head && send(c->fd, head, (size_t)n, MSG_NOSIGNAL) == n && body)
-      (void)!send(c->fd, body, len, MSG_NOSIGNAL);
-    free(body);
-  }
+  if (!http->tls.cert)
+    send_problem(c->fd, 408, id, detail);
   /* A body's request is logged at its completion, with this status; a head has no request yet. */
   if (phase == NG_GUARD_HEAD) {
     ng_metrics_request(c->route, 408);
     ng_log_request(id, "-", route_labels[c->route], 408, waited_s * 1e3);
   }
+}
+
+/* The door's side (door.h): a new connection takes a slot, or is refused when every slot and
+ * the probe reserve are taken; over the configured limit it is in the reserve. */
+static bool door_arrive(void *cls, bool *reserve) {
+  ng_http *http = cls;
+  long open = atomic_fetch_add(&http->connections, 1) + 1;
+  if (open > (long)(http->cfg.connection_limit + http->cfg.probe_reserve)) {
+    atomic_fetch_sub(&http->connections, 1);
+    return false;
+  }
+  *reserve = open > (long)http->cfg.connection_limit;
+  return true;
+}
+
+/* A sound head: libmicrohttpd takes the connection (on_connection counts it again). */
+static void door_admit(void *cls, int fd, const struct sockaddr *addr, socklen_t addrlen) {
+  ng_http *http = cls;
+  atomic_fetch_sub(&http->connections, 1);
+  if (MHD_add_connection(http->daemon, fd, addr, addrlen) != MHD_YES)
+    ng_log_event(NG_LOG_WARN, "connection_not_added", json_pack("{s:s}", "error", strerror(errno)));
+}
+
+/* A head refused by the door: answered, logged and counted like every answer (under the route
+ * its target names), then closed lingering, so that a client still sending gets the answer. */
+static void door_refuse(void *cls, int fd, int status, const ng_head *h, bool reserve,
+                        double waited_s) {
+  ng_http *http = cls;
+  char id[20];
+  snprintf(id, sizeof id, "%08x%08x", http->id_prefix, atomic_fetch_add(&http->id_counter, 1u));
+  char detail[240];
+  if (status == 408)
+    snprintf(detail, sizeof detail,
+             "the request's head did not arrive within %g s (--header-timeout)",
+             reserve ? NG_RESERVE_HEAD_S : http->cfg.header_timeout_s);
+  else
+    snprintf(detail, sizeof detail, "%s", h->detail);
+  send_problem(fd, status, id, detail);
+  char path[sizeof h->target];
+  snprintf(path, sizeof path, "%s", origin_form(h->target));
+  path[strcspn(path, "?")] = '\0';
+  size_t route = h->line_complete ? route_of(path) : R_UNMATCHED;
+  ng_metrics_request(route, status);
+  ng_log_request(id, h->line_complete ? h->method : "-", route_labels[route], status,
+                 waited_s * 1e3);
+  ng_linger_add(http->linger, fd);
+  atomic_fetch_sub(&http->connections, 1);
+}
+
+static void door_gone(void *cls) {
+  ng_http *http = cls;
+  atomic_fetch_sub(&http->connections, 1);
 }
 
 static uint32_t random_prefix(void) {
@@ -1186,7 +1284,9 @@ ng_http *ng_http_start(const ng_server_config *cfg, const ng_auth *auth, ng_pool
   }
   struct MHD_OptionItem options[12] = {
       {MHD_OPTION_EXTERNAL_LOGGER, (intptr_t)on_mhd_log, http},
-      {MHD_OPTION_SOCK_ADDR, 0, addr},
+      /* Room for heads past nashgridd's own bounds (head.h), so that the access handler answers
+       * 414 and 431 on the requests the door does not see (TLS, kept-alive connections). */
+      {MHD_OPTION_CONNECTION_MEMORY_LIMIT, (intptr_t)NG_MHD_MEMORY_BYTES, NULL},
       {MHD_OPTION_CONNECTION_TIMEOUT, (intptr_t)cfg->connection_timeout_s, NULL},
       {MHD_OPTION_CONNECTION_LIMIT, (intptr_t)(cfg->connection_limit + cfg->probe_reserve), NULL},
       {MHD_OPTION_NOTIFY_COMPLETED, (intptr_t)on_completed, http},
@@ -1196,7 +1296,9 @@ ng_http *ng_http_start(const ng_server_config *cfg, const ng_auth *auth, ng_pool
       {MHD_OPTION_END, 0, NULL},
       {MHD_OPTION_END, 0, NULL},
       {MHD_OPTION_END, 0, NULL},
+      {MHD_OPTION_END, 0, NULL},
   };
+  size_t k = 8;
   if (cfg->tls_cert[0]) {
     if (MHD_is_feature_supported(MHD_FEATURE_TLS) != MHD_YES) {
       snprintf(err, errsize, "--tls-cert: this libmicrohttpd was built without TLS support");
@@ -1214,11 +1316,28 @@ ng_http *ng_http_start(const ng_server_config *cfg, const ng_auth *auth, ng_pool
       return NULL;
     }
     flags |= MHD_USE_TLS;
-    options[8] = (struct MHD_OptionItem){MHD_OPTION_HTTPS_MEM_CERT, 0, http->tls.cert};
-    options[9] = (struct MHD_OptionItem){MHD_OPTION_HTTPS_MEM_KEY, 0, http->tls.key};
+    options[k++] = (struct MHD_OptionItem){MHD_OPTION_SOCK_ADDR, 0, addr};
+    options[k++] = (struct MHD_OptionItem){MHD_OPTION_HTTPS_MEM_CERT, 0, http->tls.cert};
+    options[k++] = (struct MHD_OptionItem){MHD_OPTION_HTTPS_MEM_KEY, 0, http->tls.key};
+  } else {
+    /* Plain HTTP: the door (door.h) listens and hands libmicrohttpd the connections whose first
+     * head is sound, by MHD_add_connection from its own thread (which needs the MHD_USE_ITC that
+     * MHD_ALLOW_SUSPEND_RESUME implies). */
+    flags |= MHD_USE_NO_LISTEN_SOCKET;
   }
   http->daemon = MHD_start_daemon(flags, (uint16_t)cfg->port, NULL, NULL, on_request, http,
                                   MHD_OPTION_ARRAY, options, MHD_OPTION_END);
+  if (http->daemon && !cfg->tls_cert[0]) {
+    ng_door_limits dl = {(double)cfg->connection_timeout_s, cfg->header_timeout_s,
+                         NG_RESERVE_HEAD_S};
+    ng_door_calls calls = {door_arrive, door_admit, door_refuse, door_gone};
+    socklen_t addrlen = addr->sa_family == AF_INET6 ? sizeof in6 : sizeof in4;
+    http->door = ng_door_start(addr, addrlen, &dl, &calls, http);
+    if (!http->door) {
+      MHD_stop_daemon(http->daemon);
+      http->daemon = NULL;
+    }
+  }
   if (!http->daemon) {
     snprintf(err, errsize, "cannot listen on %s port %u (in use, or not permitted)%s", cfg->bind,
              cfg->port, cfg->tls_cert[0] ? ", or TLS could not start" : "");
@@ -1229,6 +1348,10 @@ ng_http *ng_http_start(const ng_server_config *cfg, const ng_auth *auth, ng_pool
     ng_linger_stop(http->linger);
     free(http);
     return NULL;
+  }
+  if (http->door) {
+    http->port = ng_door_port(http->door);
+    return http;
   }
   const union MHD_DaemonInfo *info = MHD_get_daemon_info(http->daemon, MHD_DAEMON_INFO_BIND_PORT);
   http->port = info ? info->port : cfg->port;
@@ -1242,6 +1365,9 @@ unsigned ng_http_port(const ng_http *http) {
 void ng_http_quiesce(ng_http *http) {
   atomic_store(&http->stopping, true);
   ng_jobs_stop(http->jobs, 0.0); /* cancelled: their streams end, their workers come free */
+  ng_door_quiesce(http->door);
+  if (http->door)
+    return;
   MHD_socket fd = MHD_quiesce_daemon(http->daemon);
   if (fd != MHD_INVALID_SOCKET)
     close(fd);
@@ -1289,6 +1415,7 @@ void ng_http_stop(ng_http *http) {
     ng_log_event(NG_LOG_WARN, "shutdown_with_solves_running", NULL);
     return;
   }
+  ng_door_stop(http->door);
   MHD_stop_daemon(http->daemon);
   ng_jobs_destroy(http->jobs);
   ng_guard_stop(http->guard);
