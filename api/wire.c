@@ -135,12 +135,21 @@ static const char *server_slug(int status, const char **title) {
   case 408:
     *title = "Request timeout";
     return "request-timeout";
+  case 414:
+    *title = "Request target too long";
+    return "target-too-long";
   case 415:
     *title = "Unsupported media type";
     return "unsupported-media-type";
+  case 431:
+    *title = "Request head too large";
+    return "head-too-large";
   case 501:
     *title = "Not implemented";
     return "not-implemented";
+  case 505:
+    *title = "HTTP version not supported";
+    return "http-version-not-supported";
   default:
     *title = NULL;
     return NULL;

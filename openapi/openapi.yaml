@@ -79,9 +79,17 @@ info:
       line, and its body must average `--min-body-rate` (1024 bytes/s) once that time has passed;
       both answer 408 (request-timeout) and close. `--probe-reserve` (8) connections over
       `--max-connections` serve only /healthz and /readyz (503 for anything else), so probes
-      answer while clients hold every other connection. Heads that libmicrohttpd 0.9.75 refuses
-      itself (a malformed Content-Length, 414, 431, 505) get the library's HTML answer; they are
-      logged and counted under the route `unmatched`.
+      answer while clients hold every other connection.
+    - Request heads: every status is one problem+json answer, logged and counted. A request line
+      other than `METHOD target HTTP/1.x`, a field line without `Name:` (or folded, or with a
+      control byte) or a Content-Length other than decimal digits answers 400 (413 past 2^63); a
+      target over 8192 bytes 414 (target-too-long); a head over 16384 bytes 431 (head-too-large);
+      another HTTP version 505 (http-version-not-supported); each closes the connection. On plain
+      HTTP the first head of a connection is judged before libmicrohttpd reads it; on later
+      requests of a kept-alive connection and over TLS the 414 and 431 bounds are checked by the
+      daemon, while a malformed Content-Length, request line, field line or version, a head over
+      128 KiB, and (anywhere) a malformed chunked body are still answered by libmicrohttpd 0.9.75
+      in HTML, logged and counted under the route `unmatched`.
     - Signals: SIGTERM, SIGINT and SIGQUIT drain (readiness 503, in-flight requests finish within
       `--shutdown-grace`; a solve still running then is answered 503 and the exit status is 3);
       SIGHUP is ignored; SIGUSR1 logs a status line.

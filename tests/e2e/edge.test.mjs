@@ -406,28 +406,87 @@ test('a body slower than --min-body-rate gets 408 once --header-timeout has pass
   }
 });
 
-test('heads libmicrohttpd refuses itself (bad Content-Length, 414, 431, 505) are logged and counted', async () => {
+// Checks that text holds exactly one response, complete: one status line and header block, a body
+// of exactly its Content-Length, and nothing after it.
+function assertOneResponse(text, what) {
+  assert.equal(text.match(/HTTP\/1\.[01] \d{3} /g)?.length ?? 0, 1, `one status line: ${what}`);
+  const end = text.indexOf('\r\n\r\n');
+  assert.ok(end > 0, what);
+  const [r] = parseResponses(text);
+  assert.equal(Buffer.byteLength(r.body, 'latin1'), Number(r.headers['content-length']), what);
+  assert.equal(text.length, end + 4 + Number(r.headers['content-length']), `nothing more: ${what}`);
+  return r;
+}
+
+test('every head the library would refuse itself is one problem+json, logged and counted', async () => {
   const d = await startDaemon();
   try {
     const long = 'a'.repeat(40000);
     const cases = [
-      [`${POST_HEAD}Content-Length: -1\r\n\r\n`, 400],
-      [`${POST_HEAD}Content-Length: 5, 5\r\n\r\n`, 400],
-      [`${POST_HEAD}Content-Length: 0x19\r\n\r\n`, 400],
-      [`GET /${long} HTTP/1.1\r\nHost: x\r\n\r\n`, 414],
-      [`GET /healthz HTTP/1.1\r\nHost: x\r\nX-Big: ${long}\r\n\r\n`, 431],
-      ['GET /healthz HTTP/2.5\r\nHost: x\r\n\r\n', 505],
+      [`${POST_HEAD}Content-Length: -1\r\n\r\n`, 400, /Content-Length '-1' is not a length/, MATRIX],
+      [`${POST_HEAD}Content-Length: 5, 5\r\n\r\n`, 400, /Content-Length '5, 5'/, MATRIX],
+      [`${POST_HEAD}Content-Length: +25\r\n\r\n`, 400, /Content-Length '\+25'/, MATRIX],
+      [`${POST_HEAD}Content-Length: 0x19\r\n\r\n`, 400, /Content-Length '0x19'/, MATRIX],
+      [`${POST_HEAD}Content-Length: abc\r\n\r\n`, 400, /Content-Length 'abc'/, MATRIX],
+      [`${POST_HEAD}Content-Length: 99999999999999999999\r\n\r\n`, 413, /past 2\^63/, MATRIX],
+      [`${POST_HEAD}X-No-Colon\r\n\r\n`, 400, /must read 'Name: value'/, MATRIX],
+      [`${POST_HEAD}X-Folded: a\r\n b\r\n\r\n`, 400, /obs-fold/, MATRIX],
+      [`GET /${long} HTTP/1.1\r\nHost: x\r\n\r\n`, 414, /target has more than 8192 bytes/, 'unmatched'],
+      [`GET /healthz HTTP/1.1\r\nHost: x\r\nX-Big: ${long}\r\n\r\n`, 431, /more than 16384 bytes/, '/healthz'],
+      ['GET /healthz HTTP/2.5\r\nHost: x\r\n\r\n', 505, /HTTP\/2\.5 is not supported/, '/healthz'],
+      ['GET /healthz HTTP/2.0\r\nHost: x\r\n\r\n', 505, /HTTP\/2\.0 is not supported/, '/healthz'],
+      ['GET /healthz FOO/1.0\r\nHost: x\r\n\r\n', 505, /'FOO\/1\.0' is not HTTP/, '/healthz'],
+      ['GET /healthz HTTP/1\r\nHost: x\r\n\r\n', 400, /HTTP\/<digit>\.<digit>/, '/healthz'],
+      ['GET\r\n\r\n', 400, /must read 'METHOD target HTTP\/1\.1'/, 'unmatched'],
     ];
-    for (const [raw, status] of cases) {
+    const counted = {};
+    for (const [raw, status, why, route] of cases) {
       const x = await exchange(d.port, raw);
-      assert.ok(x.closed, 'closed after the refusal');
-      assert.equal(parseResponses(x.text)[0].status, status, raw.slice(0, 60));
+      assert.ok(x.closed, `closed after the refusal: ${raw.slice(0, 60)}`);
+      const r = assertOneResponse(x.text, raw.slice(0, 60));
+      assertProblem(r, status, why);
+      assert.match(r.headers['x-request-id'], /^[0-9a-f]{16}$/);
+      const key = `nashgrid_http_requests_total{route="${route}",status="${status}"}`;
+      counted[key] = (counted[key] ?? 0) + 1;
     }
     const m = await metrics(d);
-    for (const [status, n] of [[400, 3], [414, 1], [431, 1], [505, 1]])
-      assert.equal(m[`nashgrid_http_requests_total{route="unmatched",status="${status}"}`], n, `status ${status}`);
-    const lines = d.logs.filter((l) => l.event === 'request' && l.route === 'unmatched');
-    assert.deepEqual(lines.map((l) => l.status).sort(), [400, 400, 400, 414, 431, 505]);
+    for (const [key, n] of Object.entries(counted)) assert.equal(m[key], n, key);
+    const lines = d.logs.filter((l) => l.event === 'request' && l.status >= 400);
+    assert.deepEqual(lines.map((l) => l.status).sort(), cases.map((c) => c[1]).sort());
+    // A sound head still goes through the door untouched, on a connection kept alive.
+    const ok = await exchange(d.port, [HEALTHZ, HEALTHZ], 500);
+    assert.deepEqual(parseResponses(ok.text).map((r) => r.status), [200, 200]);
+  } finally {
+    assert.equal(await d.stop(), 0);
+  }
+});
+
+test('on a kept-alive connection the handler answers 414 and 431 as problem+json', async () => {
+  const d = await startDaemon();
+  try {
+    const target = `/healthz?pad=${'a'.repeat(9000)}`;
+    const big = `X-Big: ${'b'.repeat(20000)}\r\n`;
+    for (const [second, status, why] of [
+      [`GET ${target} HTTP/1.1\r\nHost: x\r\n\r\n`, 414, /target has \d+ bytes; this server accepts at most 8192/],
+      [`GET /healthz HTTP/1.1\r\nHost: x\r\n${big}\r\n`, 431, /more than 16384 bytes/],
+    ]) {
+      const x = await exchange(d.port, [HEALTHZ, second]);
+      const rs = parseResponses(x.text);
+      assert.equal(rs.length, 2, x.text.slice(0, 300));
+      assert.equal(rs[0].status, 200);
+      assertProblem(rs[1], status, why);
+      assert.equal(rs[1].headers.connection, 'close');
+      assert.equal(x.text.match(/HTTP\/1\.1 \d{3} /g).length, 2);
+    }
+    const m = await metrics(d);
+    assert.equal(m['nashgrid_http_requests_total{route="/healthz",status="414"}'], 1);
+    assert.equal(m['nashgrid_http_requests_total{route="/healthz",status="431"}'], 1);
+    // What the door cannot see is still the library's: a malformed Content-Length on a kept-alive
+    // connection (README, "Limits") is answered by it, and logged and counted from its message.
+    const x = await exchange(d.port, [HEALTHZ, `${POST_HEAD}Content-Length: -1\r\n\r\n`]);
+    assert.deepEqual(parseResponses(x.text).map((r) => r.status).slice(0, 2), [200, 400]);
+    await waitMetrics(d, (mm) => mm['nashgrid_http_requests_total{route="unmatched",status="400"}'] === 1,
+      'the library\'s 400 to be counted');
   } finally {
     assert.equal(await d.stop(), 0);
   }
