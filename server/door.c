@@ -26,6 +26,7 @@ typedef struct waiting {
   bool reserve;
   double accepted_s; /* base/clock.h */
   double line_s;     /* when its request line was first seen complete; 0 until then */
+  double last_s;     /* when bytes last arrived (or the accept) */
   struct waiting *prev, *next;
 } waiting;
 
@@ -70,6 +71,7 @@ static void examine(ng_door *d, waiting *w, bool rdhup) {
   }
   if (n < 0)
     return;
+  w->last_s = ng_clock_s();
   ng_head h;
   int verdict = ng_head_judge(d->peek, (size_t)n, &h);
   if (verdict == NG_HEAD_INCOMPLETE) {
@@ -112,7 +114,7 @@ static void accept_all(ng_door *d) {
       free(w);
       continue;
     }
-    w->accepted_s = ng_clock_s();
+    w->accepted_s = w->last_s = ng_clock_s();
     struct epoll_event ev = {.events = EPOLLIN | EPOLLRDHUP | EPOLLET, .data.ptr = w};
     if (epoll_ctl(d->epoll_fd, EPOLL_CTL_ADD, w->fd, &ev) != 0) {
       close(w->fd);
@@ -134,11 +136,15 @@ static void check(ng_door *d) {
   double now = ng_clock_s();
   for (waiting *w = d->list, *next; w; w = next) {
     next = w->next;
-    if (w->line_s == 0.0) {
-      if (now - w->accepted_s > d->lim.idle_s)
-        drop(d, w);
+    /* Silent for the idle time (libmicrohttpd's --connection-timeout), or no request line
+     * within it: closed without an answer, as the library closes an idle connection. */
+    if (now - w->last_s > d->lim.idle_s ||
+        (w->line_s == 0.0 && now - w->accepted_s > d->lim.idle_s)) {
+      drop(d, w);
       continue;
     }
+    if (w->line_s == 0.0)
+      continue;
     if (now - w->line_s <= (w->reserve ? d->lim.reserve_head_s : d->lim.head_s))
       continue;
     ng_head h;

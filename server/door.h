@@ -14,7 +14,8 @@
 #include "head.h"
 
 typedef struct ng_door_limits {
-  double idle_s;         /* no request line this long after the accept: closed, no answer */
+  double idle_s;         /* no request line this long after the accept, or no byte this long:
+                          * closed without an answer */
   double head_s;         /* the head not complete this long after its request line: 408 */
   double reserve_head_s; /* the same for a connection in the probe reserve */
 } ng_door_limits;

@@ -44,7 +44,12 @@ static int judge_request_line(const char *buf, size_t n, ng_head *h) {
       return refuse(h, 400, "the request method must be a token (RFC 9110 section 9)");
   shown(h->method, sizeof h->method, buf, mlen);
   const char *target = sp1 + 1, *end = buf + n;
-  const char *sp2 = memchr(target, ' ', (size_t)(end - target));
+  /* The version follows the last space, as libmicrohttpd reads it: a space inside the target is
+   * then refused as such, not taken for a version. */
+  const char *sp2 = end;
+  while (sp2 > target && sp2[-1] != ' ')
+    sp2--;
+  sp2 = sp2 > target ? sp2 - 1 : NULL;
   size_t tlen = (size_t)((sp2 ? sp2 : end) - target);
   shown(h->target, sizeof h->target, target, tlen);
   h->line_complete = true;

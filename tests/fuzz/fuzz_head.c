@@ -1,0 +1,21 @@
+/* fuzz_head.c: the front door's head judge (server/head.c) on arbitrary bytes; seeds in
+ * tests/fuzz/heads. A verdict is always one of the statuses head.h names, and a sound head's
+ * length lies within the bytes given and the head bound. */
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+
+#include "head.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
+  ng_head h;
+  int v = ng_head_judge((const char *)data, size, &h);
+  if (v == NG_HEAD_SOUND && (h.head_len > size || h.head_len > NG_HEAD_MAX_BYTES))
+    abort();
+  if (v != NG_HEAD_INCOMPLETE && v != NG_HEAD_SOUND && v != 400 && v != 413 && v != 414 &&
+      v != 431 && v != 505)
+    abort();
+  return 0;
+}
