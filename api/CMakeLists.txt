@@ -22,6 +22,7 @@ add_library(
   export.c
   assemble.c
   simulate.c
+  simulate_stream.c
   import.c
   # jobs: decoding and validation up front of POST /v1/jobs
   jobs.c
@@ -33,6 +34,7 @@ add_library(
   wire.c
   # the one serialisation of answers: compact JSON, shortest round-trip reals
   json_write.c
+  stream.c
   dtoa.c)
 # Includes are qualified by folder ("api/solve.h"), as core's are by library ("model/damage.h").
 target_include_directories(ng_api PUBLIC ${PROJECT_SOURCE_DIR})

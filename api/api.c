@@ -101,6 +101,7 @@ void ng_api_config_init(ng_api_config *cfg) {
   cfg->max_sweep_values = 64;
   cfg->cache = NULL;
   cfg->arrival_s = 0;
+  cfg->stream = NULL;
 }
 
 double ng_api_deadline(const ng_api_config *cfg, double limit_s) {

@@ -21,6 +21,10 @@ typedef struct ng_api_config {
   /* Analysed networks and damage tables shared between requests (api/cache.h,
    * api/network_cache.h), borrowed; NULL: every request computes its own. */
   struct ng_cache *cache;
+  /* Where an endpoint whose answer can be large may put it as a stream (api/stream.h) instead of
+   * a body: it then answers 200 with out->body NULL and *stream set (owned by the caller).
+   * NULL: the caller takes bodies only. */
+  struct ng_api_stream **stream;
 } ng_api_config;
 
 /* The absolute deadline (base/clock.h) of a request with a time limit of limit_s seconds: from
@@ -28,7 +32,7 @@ typedef struct ng_api_config {
 double ng_api_deadline(const ng_api_config *cfg, double limit_s);
 
 /* Defaults: 256 MiB matrices, 10 s default and 60 s maximum time limit, 64 sweep values, no
- * cache, arrival 0. */
+ * cache, arrival 0, no streams. */
 void ng_api_config_init(ng_api_config *cfg);
 
 /* The answer to one request: an HTTP status and a JSON body. When problem is true the body is an

@@ -10,6 +10,7 @@
 #include "api/model_json.h"
 #include "api/network_cache.h"
 #include "api/problem.h"
+#include "api/simulate_stream.h"
 #include "base/clock.h"
 #include "base/progress.h"
 #include "model/model.h"
@@ -420,6 +421,44 @@ fail:
   return NULL;
 }
 
+/* Answers the series of sample as a stream (api/simulate_stream.h) in *stream, taking *series
+ * over (NULL after); false after adding a problem: the same 422 as encode_answer when the
+ * percentages overflow, 500 out of memory. */
+static bool stream_answer(ng_problem *p, const sim_request *r, double **series,
+                          ng_api_response *out, ng_api_stream **stream) {
+  size_t nt = r->nt;
+  double nominal = r->info.nominal_cost;
+  for (size_t k = 0; nominal > 0 && k < nt; k++)
+    if (!isfinite(100 * (*series)[nt + k] / nominal)) {
+      char np[NG_POINTER_MAX + 16];
+      ng_ptr_key(np, sizeof np, r->info.source, "nominal_cost");
+      ng_problem_add(p, 422, np,
+                     "the cost deviation in percent of nominal_cost (%g) overflows a double; "
+                     "give a larger nominal_cost",
+                     nominal);
+      return false;
+    }
+  const char **names = calloc(r->n_outs ? r->n_outs : 1, sizeof *names);
+  if (!names) {
+    ng_problem_add(p, 500, "", "out of memory encoding %zu samples", nt);
+    return false;
+  }
+  for (size_t o = 0; o < r->n_outs; o++)
+    names[o] = r->d.states[r->outs[o]].name;
+  ng_api_stream *s = ng_simulate_stream_new(*series, nt, r->n_outs, names, nominal);
+  *series = NULL;
+  free(names);
+  if (!s) {
+    ng_problem_add(p, 500, "", "out of memory encoding %zu samples", nt);
+    return false;
+  }
+  out->status = 200;
+  out->problem = false;
+  out->body = NULL;
+  *stream = s;
+  return true;
+}
+
 void ng_api_simulate(json_t *request, const ng_api_config *cfg, ng_api_response *out) {
   /* A simulation has no time limit of its own: the server's cap on any request bounds it,
    * checked between chunks of samples (1024 samples of 60 states take about 20 ms). */
@@ -436,6 +475,13 @@ void ng_api_simulate(json_t *request, const ng_api_config *cfg, ng_api_response 
   series = sample(&p, &r, deadline_s, cfg);
   if (!series)
     goto fail;
+  if (cfg->stream) {
+    if (!stream_answer(&p, &r, &series, out, cfg->stream))
+      goto fail;
+    ng_problem_clear(&p);
+    sim_request_free(&r);
+    return;
+  }
   body = encode_answer(&p, &r, series);
   if (!body)
     goto fail;

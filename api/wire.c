@@ -86,7 +86,8 @@ static void ensure_body(ng_api_response *out) {
 void ng_wire_handle(const ng_wire_endpoint *e, const char *body, size_t len,
                     const ng_api_config *cfg, ng_api_response *out) {
   ng_api_handle_body(e->handler, body, len, cfg, out);
-  ensure_body(out);
+  if (!(out->status == 200 && cfg->stream && *cfg->stream))
+    ensure_body(out);
 }
 
 void ng_wire_examples(const char *name, ng_api_response *out) {

@@ -22,6 +22,9 @@ void ng_server_config_init(ng_server_config *cfg) {
   cfg->header_timeout_s = 10.0;
   cfg->min_body_rate = 1024;
   cfg->probe_reserve = 8;
+  cfg->send_grace_s = 10.0;
+  cfg->min_send_rate = 1024;
+  cfg->answer_memory_bytes = (size_t)512 << 20;
   cfg->shutdown_grace_s = 30.0;
   cfg->log_level = NG_LOG_INFO;
   ng_api_config_init(&cfg->api);
@@ -76,6 +79,14 @@ static const opt_spec specs[] = {
     {"--min-body-rate", "NASHGRID_MIN_BODY_RATE", OPT_UINT, 0, 1u << 30,
      "bytes per second a body must average once --header-timeout has passed, else 408; 0 none "
      "(1024)"},
+    {"--send-grace", "NASHGRID_SEND_GRACE", OPT_SECONDS, 0, 0,
+     "seconds an answer may take to be read before --min-send-rate applies (10)"},
+    {"--min-send-rate", "NASHGRID_MIN_SEND_RATE", OPT_UINT, 0, 1u << 30,
+     "bytes per second a client must read an answer at, on average once --send-grace has "
+     "passed, else the connection closes; 0 none (1024)"},
+    {"--answer-memory", "NASHGRID_ANSWER_MEMORY", OPT_SIZE, 1 << 20, SIZE_MAX,
+     "bytes of answers held for their clients at once (buffered text, streamed series); over "
+     "it, 503 with Retry-After (536870912)"},
     {"--shutdown-grace", "NASHGRID_SHUTDOWN_GRACE", OPT_SECONDS, 0, 0,
      "seconds SIGTERM waits for in-flight requests (30)"},
     {"--log-level", "NASHGRID_LOG_LEVEL", OPT_LEVEL, 0, 0,
@@ -222,6 +233,12 @@ static bool apply(ng_server_config *cfg, size_t i, const char *value, const char
     cfg->header_timeout_s = d;
   else if (strcmp(f, "--min-body-rate") == 0)
     cfg->min_body_rate = (unsigned)u;
+  else if (strcmp(f, "--send-grace") == 0)
+    cfg->send_grace_s = d;
+  else if (strcmp(f, "--min-send-rate") == 0)
+    cfg->min_send_rate = (unsigned)u;
+  else if (strcmp(f, "--answer-memory") == 0)
+    cfg->answer_memory_bytes = (size_t)u;
   else if (strcmp(f, "--shutdown-grace") == 0)
     cfg->shutdown_grace_s = d;
   else if (strcmp(f, "--max-job-time") == 0)

@@ -23,7 +23,10 @@ typedef struct ng_server_config {
   double header_timeout_s;       /* a request's head must be in this long after its request line */
   unsigned min_body_rate;        /* bytes/s a body must average after header_timeout_s; 0: none */
   unsigned probe_reserve;        /* connections over the limit kept for /healthz and /readyz */
-  double shutdown_grace_s;       /* how long SIGTERM waits for in-flight requests */
+  double send_grace_s;           /* an answer is read at any rate for this long, then ... */
+  unsigned min_send_rate;     /* ... at least this many bytes/s on average, else closed; 0: none */
+  size_t answer_memory_bytes; /* answers held for their clients at once; over it 503 */
+  double shutdown_grace_s;    /* how long SIGTERM waits for in-flight requests */
   ng_log_level log_level;
   ng_api_config api;                   /* matrix limit and time limits passed to every handler */
   bool healthcheck;                    /* --healthcheck: probe 127.0.0.1:port/healthz and exit */
@@ -40,9 +43,9 @@ typedef struct ng_server_config {
 
 /* Defaults: port 8080 on 0.0.0.0, 2 workers, queue 64, 8 MiB bodies, 30 s connection timeout,
  * 1024 connections (and 8 more for probes), a 10 s head deadline, bodies of at least 1024 bytes/s
- * after it, 30 s shutdown grace, log level info, ng_api_config_init() limits, no token,
- * no TLS, /metrics protected when a token is set, ng_jobs_config_init() job
- * limits, a cache of 256 MiB, CORS for any origin ("*"). */
+ * after it, answers read at 1024 bytes/s after 10 s, 512 MiB of answers held, 30 s shutdown grace,
+ * log level info, ng_api_config_init() limits, no token, no TLS, /metrics protected when a token is
+ * set, ng_jobs_config_init() job limits, a cache of 256 MiB, CORS for any origin ("*"). */
 void ng_server_config_init(ng_server_config *cfg);
 
 /* What ng_server_config_parse asks its caller to do. */

@@ -36,6 +36,9 @@ static bool past_deadline(const ng_guard *g, const ng_guard_conn *c, double now_
   case NG_GUARD_BODY:
     return waited > g->limits.body_grace_s &&
            (double)c->body_bytes < g->limits.min_body_rate * (waited - g->limits.body_grace_s);
+  case NG_GUARD_SEND:
+    return g->limits.min_send_rate > 0 && waited > g->limits.send_grace_s &&
+           (double)c->body_bytes < g->limits.min_send_rate * (waited - g->limits.send_grace_s);
   case NG_GUARD_BUSY:
   default:
     return false;

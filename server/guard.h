@@ -14,7 +14,8 @@ typedef enum {
   NG_GUARD_IDLE, /* between requests: no request line yet */
   NG_GUARD_HEAD, /* the request line is in, the head is not complete */
   NG_GUARD_BODY, /* the head is in, the body is arriving */
-  NG_GUARD_BUSY  /* the request is being answered: no deadline here */
+  NG_GUARD_BUSY, /* the request is being answered: no deadline here */
+  NG_GUARD_SEND  /* its answer is being read by the client: at a minimum rate after a grace */
 } ng_guard_phase;
 
 typedef struct ng_guard_limits {
@@ -23,6 +24,9 @@ typedef struct ng_guard_limits {
   double reserve_head_s; /* the same for a connection in the reserve (probes send at once) */
   double body_grace_s;   /* BODY: no rate is asked for during the first seconds */
   double min_body_rate;  /* BODY: bytes per second on average after the grace, else 408 */
+  double send_grace_s;   /* SEND: no rate is asked for during the first seconds */
+  double min_send_rate;  /* SEND: bytes per second handed out on average after it, else closed;
+                          * 0: none */
 } ng_guard_limits;
 
 /* One connection, as the guard sees it. The caller reads fd, route and reserve; the rest is the
@@ -40,9 +44,10 @@ typedef struct ng_guard_conn {
 } ng_guard_conn;
 
 /* Called on the guard's thread, under its lock, for a connection past its deadline in phase
- * (HEAD or BODY: IDLE ones close without a call) after waited_s seconds in it: it may write an
- * answer on c->fd (non-blocking) and must not call back into the guard. The guard then shuts the
- * socket down, so libmicrohttpd closes the connection at its next read. */
+ * (HEAD, BODY or SEND, where nothing may be written: IDLE ones close without a call) after waited_s
+ * seconds in it: it may write an answer on c->fd (non-blocking) and must not call back into the
+ * guard. The guard then shuts the socket down, so libmicrohttpd closes the connection at its next
+ * read. */
 typedef void (*ng_guard_expiry)(void *cls, const ng_guard_conn *c, ng_guard_phase phase,
                                 double waited_s);
 
@@ -60,7 +65,8 @@ ng_guard_conn *ng_guard_open(ng_guard *g, int fd, bool reserve);
 /* Moves c to phase (its clock restarts) with route as its label. Thread-safe. */
 void ng_guard_enter(ng_guard *g, ng_guard_conn *c, ng_guard_phase phase, size_t route);
 
-/* Counts n more body bytes of c. Thread-safe. */
+/* Counts n more bytes of c's phase: body bytes received (BODY), answer bytes handed to the
+ * connection (SEND). Thread-safe. */
 void ng_guard_body(ng_guard *g, ng_guard_conn *c, size_t n);
 
 /* Whether the guard has ended c (its answer, if any, is written). Thread-safe. */

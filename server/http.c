@@ -38,6 +38,7 @@
 #include "linger.h"
 #include "log.h"
 #include "metrics.h"
+#include "send.h"
 #include "sse.h"
 #include "static.h"
 #include "tls.h"
@@ -138,6 +139,7 @@ typedef struct request {
   int result_status;
   char *result;
   size_t result_len;
+  ng_api_stream *stream; /* the answer as a stream (api/stream.h) instead of result */
   const char *result_type;
   int status; /* the status queued, for the log line and metrics; 0 if none */
   /* On http->solving while ST_SOLVING; under http->solving_lock. */
@@ -314,6 +316,19 @@ static void add_cors(request *req, struct MHD_Response *r) {
   MHD_add_response_header(r, "Access-Control-Expose-Headers", NG_CORS_EXPOSE);
 }
 
+static enum MHD_Result respond_problem(request *req, int status, const char *detail,
+                                       const char *extra_name, const char *extra_value);
+
+/* 503 for an answer that would take the memory answers hold past --answer-memory. */
+static enum MHD_Result respond_answer_memory(request *req) {
+  char detail[200];
+  snprintf(detail, sizeof detail,
+           "the answers being read by clients hold %zu bytes, near the server's bound of %zu "
+           "(--answer-memory); retry later",
+           ng_send_in_flight(), req->http->cfg.answer_memory_bytes);
+  return respond_problem(req, 503, detail, MHD_HTTP_HEADER_RETRY_AFTER, RETRY_AFTER_S);
+}
+
 /* Queues buf (malloc'ed, taken over; NULL means out of memory and answers an empty 500) with the
  * headers every answer carries: X-Request-Id, CORS, Content-Type, and Connection: close while
  * shutting down. */
@@ -324,18 +339,43 @@ static enum MHD_Result respond(request *req, int status, const char *type, char 
     len = 0;
     type = NULL;
   }
+  bool counted = buf && len > NG_SEND_BUFFERED_MAX, over = false;
+  conn_ctx *ctx = counted ? ctx_of(req->conn) : NULL;
   struct MHD_Response *r =
-      buf ? MHD_create_response_from_buffer(len, buf, MHD_RESPMEM_MUST_FREE)
-          : MHD_create_response_from_buffer(0, (void *)"", MHD_RESPMEM_PERSISTENT);
+      counted ? ng_send_buffer(buf, len, req->http->guard, ctx ? ctx->guard : NULL, &over)
+      : buf   ? MHD_create_response_from_buffer(len, buf, MHD_RESPMEM_MUST_FREE)
+              : MHD_create_response_from_buffer(0, (void *)"", MHD_RESPMEM_PERSISTENT);
+  if (over)
+    return respond_answer_memory(req);
   if (!r) {
-    free(buf);
+    if (!counted)
+      free(buf);
     return MHD_NO;
   }
   if (type)
     MHD_add_response_header(r, MHD_HTTP_HEADER_CONTENT_TYPE, type);
   if (extra_name)
     MHD_add_response_header(r, extra_name, extra_value);
-  return queue_response(req, status, r);
+  enum MHD_Result ok = queue_response(req, status, r);
+  if (ok == MHD_YES && counted)
+    guard_phase(req->http, req->conn, NG_GUARD_SEND, req->route);
+  return ok;
+}
+
+/* Queues the streamed answer of a solve (taken over), 200, sent chunked as it is written. */
+static enum MHD_Result respond_stream(request *req, ng_api_stream *s, const char *type) {
+  conn_ctx *ctx = ctx_of(req->conn);
+  bool over = false;
+  struct MHD_Response *r = ng_send_stream(s, req->http->guard, ctx ? ctx->guard : NULL, &over);
+  if (over)
+    return respond_answer_memory(req);
+  if (!r)
+    return MHD_NO;
+  MHD_add_response_header(r, MHD_HTTP_HEADER_CONTENT_TYPE, type);
+  enum MHD_Result ok = queue_response(req, 200, r);
+  if (ok == MHD_YES)
+    guard_phase(req->http, req->conn, NG_GUARD_SEND, req->route);
+  return ok;
 }
 
 /* Adds the headers every answer carries (X-Request-Id, CORS, Connection: close while shutting
@@ -399,6 +439,10 @@ static void solve_job(void *arg) {
   ng_progress_bind(&ctx);
   ng_api_config api = req->http->cfg.api;
   api.arrival_s = req->arrival_s;
+  /* /v1/simulate's answer (up to 1e6 numbers) is written from its series as it is sent. */
+  ng_api_stream *stream = NULL;
+  if (req->route == NG_WIRE_SIMULATE && req->format != NG_FORMAT_CSV)
+    api.stream = &stream;
   ng_wire_handle(req->endpoint, req->body.data, req->body.len, &api, &resp);
   ng_progress_bind(NULL);
   if (watch.gone)
@@ -407,7 +451,9 @@ static void solve_job(void *arg) {
                            "after_ms", seconds_since(&t0) * 1e3));
   req->result_status = resp.status ? resp.status : 500;
   req->result_type = ng_wire_content_type(&resp);
-  if (req->format == NG_FORMAT_CSV && req->result_status == 200) {
+  if (stream)
+    req->stream = stream;
+  else if (req->format == NG_FORMAT_CSV && req->result_status == 200) {
     req->result_type = NG_CSV_CONTENT_TYPE;
     req->result = ng_csv_encode((ng_wire_id)req->route, resp.body, &req->result_len);
   } else {
@@ -515,6 +561,8 @@ static enum MHD_Result answer_get(request *req, const char *url) {
       free(text);
       text = NULL;
     }
+    if (text)
+      ng_send_metrics(&text, &len);
     return respond(req, 200, "text/plain; version=0.0.4; charset=utf-8", text, len, NULL, NULL);
   }
   case R_OPENAPI: {
@@ -1002,6 +1050,11 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const 
     }
     return MHD_YES;
   case ST_SOLVED: {
+    if (req->stream) {
+      ng_api_stream *st = req->stream;
+      req->stream = NULL;
+      return respond_stream(req, st, req->result_type);
+    }
     char *buf = req->result;
     req->result = NULL;
     return respond(req, req->result_status, req->result_type, buf, req->result_len, NULL, NULL);
@@ -1074,6 +1127,7 @@ static void on_completed(void *cls, struct MHD_Connection *conn, void **con_cls,
   if (!req->cut_off) {
     ng_body_free(&req->body);
     free(req->result);
+    ng_api_stream_free(req->stream);
     free(req);
   }
   atomic_fetch_sub(&http->active, 1);
@@ -1139,6 +1193,15 @@ static void on_expired(void *cls, const ng_guard_conn *c, ng_guard_phase phase, 
   ng_http *http = cls;
   char id[20];
   snprintf(id, sizeof id, "%08x%08x", http->id_prefix, atomic_fetch_add(&http->id_counter, 1u));
+  if (phase == NG_GUARD_SEND) {
+    /* In the middle of an answer nothing more can be said: the connection closes (its request
+     * is logged at its completion as aborted) and is counted. */
+    ng_send_count_slow_reader();
+    ng_log_event(NG_LOG_WARN, "slow_reader",
+                 json_pack("{s:s, s:f, s:i}", "route", route_labels[c->route], "after_s", waited_s,
+                           "min_send_rate", (int)http->cfg.min_send_rate));
+    return;
+  }
   char detail[200];
   if (phase == NG_GUARD_HEAD)
     snprintf(detail, sizeof detail,
@@ -1265,8 +1328,14 @@ ng_http *ng_http_start(const ng_server_config *cfg, const ng_auth *auth, ng_pool
     free(http);
     return NULL;
   }
-  ng_guard_limits limits = {(double)cfg->connection_timeout_s, cfg->header_timeout_s,
-                            NG_RESERVE_HEAD_S, cfg->header_timeout_s, (double)cfg->min_body_rate};
+  ng_guard_limits limits = {(double)cfg->connection_timeout_s,
+                            cfg->header_timeout_s,
+                            NG_RESERVE_HEAD_S,
+                            cfg->header_timeout_s,
+                            (double)cfg->min_body_rate,
+                            cfg->send_grace_s,
+                            (double)cfg->min_send_rate};
+  ng_send_init(cfg->answer_memory_bytes);
   http->guard = ng_guard_start(&limits, on_expired, http);
   if (!http->guard) {
     snprintf(err, errsize, "cannot start the connection-deadline thread");

@@ -35,3 +35,5 @@ ng_add_unit_test(test_cache test_cache.c LIBS ng_api)
 ng_add_unit_test(test_network_cache test_network_cache.c LIBS ng_api)
 # The shortest round-trip number formatter and the JSON writer of answers.
 ng_add_unit_test(test_dtoa test_dtoa.c LIBS ng_api m)
+# /v1/simulate's answer streamed from its series, against the buffered text and a closed form.
+ng_add_unit_test(test_simulate_stream test_simulate_stream.c LIBS ng_api PkgConfig::JANSSON)
