@@ -1,0 +1,119 @@
+// answers.test.mjs: large answers at the HTTP edge: /v1/simulate streamed from its series (the same
+// bytes as the CLI's buffered answer), slow readers cut once --send-grace has passed without the
+// daemon's memory growing with them, and the bound on the memory answers hold (--answer-memory).
+import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
+import { readFileSync } from 'node:fs';
+import net from 'node:net';
+import { test } from 'node:test';
+
+import { NASHGRID, metrics, post, startDaemon, waitMetrics } from './harness.mjs';
+
+const SIM = '/v1/simulate';
+// 100000 samples of the city with two outputs and its nominal cost: 6 series, 6e5 numbers, about
+// 12 MB of JSON from 4.8 MB of series.
+const LARGE = {
+  network: { example: 'city' },
+  attack: { states: ['head.gs1', 'head.wt2'], start_s: 1, end_s: 4 },
+  horizon_s: 5, samples: 100000, outputs: ['head.gs1', 'head.wt2'],
+};
+
+// The peak resident memory of a process in KiB (VmHWM of /proc/<pid>/status).
+function peakKiB(pid) {
+  const m = /VmHWM:\s+(\d+) kB/.exec(readFileSync(`/proc/${pid}/status`, 'utf8'));
+  return Number(m[1]);
+}
+
+test('a streamed simulate answer is byte for byte the CLI\'s buffered one', async () => {
+  const d = await startDaemon();
+  try {
+    const req = { ...LARGE, samples: 20000 };
+    const r = await fetch(d.base + SIM, { method: 'POST', headers: { 'Content-Type': 'application/json' },
+      body: JSON.stringify(req) });
+    assert.equal(r.status, 200);
+    assert.equal(r.headers.get('transfer-encoding'), 'chunked');
+    assert.equal(r.headers.get('content-type'), 'application/json');
+    const streamed = await r.text();
+    const cli = spawnSync(NASHGRID, ['simulate', '-'], { input: JSON.stringify(req), maxBuffer: 1 << 26 });
+    assert.equal(cli.status, 0, cli.stderr.toString());
+    assert.equal(streamed, cli.stdout.toString().replace(/\n$/, ''));
+    const a = JSON.parse(streamed);
+    assert.equal(a.times_s.length, 20000);
+    assert.equal(a.times_s[19999], 5);
+    // The percentages are 100 * cost / nominal_cost, as the buffered answer computes them.
+    for (const k of [0, 7000, 19999])
+      assert.equal(a.cost_deviation_percent[k], (100 * a.cost_deviation[k]) / a.nominal_cost);
+  } finally {
+    assert.equal(await d.stop(), 0);
+  }
+});
+
+// Opens a connection that asks for body at path and then reads nothing after its first bytes;
+// resolves to {socket, bytes: () => bytes read}.
+function slowReader(port, path, body) {
+  return new Promise((resolve, reject) => {
+    const s = net.connect(port, '127.0.0.1');
+    let bytes = 0;
+    s.on('error', () => {});
+    s.once('data', (c) => {
+      bytes += c.length;
+      s.pause(); // the first bytes, then nothing: the kernel's buffers fill and stay full
+    });
+    s.on('connect', () => {
+      s.write(`POST ${path} HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n` +
+        `Content-Length: ${Buffer.byteLength(body)}\r\n\r\n${body}`);
+      resolve({ socket: s, bytes: () => bytes });
+    });
+    s.once('error', reject);
+  });
+}
+
+test('slow readers of large answers are cut after --send-grace and their memory is freed', async () => {
+  // 2 MB/s after 1 s: the socket buffers (a few MB) are soon short of it.
+  const d = await startDaemon(['--send-grace', '1', '--min-send-rate', '2000000']);
+  try {
+    const before = peakKiB(d.child.pid);
+    const body = JSON.stringify(LARGE);
+    const readers = [];
+    for (let i = 0; i < 6; i++) readers.push(await slowReader(d.port, SIM, body));
+    // A paused socket sees no end of stream, so the cut is seen from the daemon's side.
+    await waitMetrics(d, (m) => m.nashgrid_slow_readers_total === 6, 'six slow readers cut', 60000);
+    for (const r of readers) {
+      assert.ok(r.bytes() > 0, 'each got the start of its answer');
+      r.socket.destroy();
+    }
+    const m = await metrics(d);
+    assert.equal(m.nashgrid_answer_bytes_in_flight, 0);
+    assert.equal(m.nashgrid_answer_bytes_limit, 512 * 1024 * 1024);
+    const warned = d.logs.filter((l) => l.event === 'slow_reader');
+    assert.equal(warned.length, 6);
+    assert.ok(warned.every((l) => l.route === SIM && l.min_send_rate === 2000000));
+    // Six answers of 12 MB text buffered whole took 1.2 GB before; streamed, each holds its
+    // 4.8 MB of series and the socket buffers. A generous bound:
+    const peak = peakKiB(d.child.pid);
+    assert.ok(peak < 300 * 1024, `peak RSS ${peak} KiB (at start ${before} KiB)`);
+    // The daemon answers on: the same request read at full speed goes through.
+    const ok = await post(d.base, SIM, { ...LARGE, samples: 2000 });
+    assert.equal(ok.status, 200);
+  } finally {
+    assert.equal(await d.stop(), 0);
+  }
+});
+
+test('answers past --answer-memory are refused 503 with Retry-After; small ones go on', async () => {
+  const d = await startDaemon(['--answer-memory', String(1 << 20)]);
+  try {
+    const r = await post(d.base, SIM, LARGE);
+    assert.equal(r.status, 503);
+    assert.equal(r.headers.get('retry-after'), '1');
+    assert.equal(r.headers.get('content-type'), 'application/problem+json');
+    assert.match(r.body.detail, /near the server's bound of 1048576 \(--answer-memory\)/);
+    // 2000 samples hold 96 KB of series: within the bound.
+    assert.equal((await post(d.base, SIM, { ...LARGE, samples: 2000 })).status, 200);
+    const m = await metrics(d);
+    assert.equal(m[`nashgrid_http_requests_total{route="${SIM}",status="503"}`], 1);
+    assert.equal(m.nashgrid_answer_bytes_in_flight, 0);
+  } finally {
+    assert.equal(await d.stop(), 0);
+  }
+});
