@@ -51,6 +51,15 @@ void ng_api_assemble(json_t *request, const ng_api_config *cfg, ng_api_response 
     goto fail;
   if (!ng_dec_enum(&p, request, "", "matrices", false, formats, 0, &format))
     goto fail;
+  /* E and A dense are 2 n^2 numbers (at 8192 states about 2.7 GB of text): bounded before the
+   * analysis, pointing at the sparse form. */
+  if (format == 0 && d.n > 0 && d.n > NG_ASSEMBLE_MAX_DENSE_VALUES / 2 / d.n) {
+    ng_problem_add_typed(&p, 422, "limit-exceeded", "/matrices",
+                         "E and A of %zu states dense would be %zu numbers, more than the %d an "
+                         "answer may hold: ask for \"matrices\": \"triplets\" (the nonzeros only)",
+                         d.n, 2 * d.n * d.n, NG_ASSEMBLE_MAX_DENSE_VALUES);
+    goto fail;
+  }
   if (!ng_api_analyse_network(&p, &d, &info, &m))
     goto fail;
   json_t *body = ng_api_encode_descriptor_as(&d, format == 1);

@@ -117,3 +117,40 @@ test('answers past --answer-memory are refused 503 with Retry-After; small ones 
     assert.equal(await d.stop(), 0);
   }
 });
+
+// A chain of n tanks between two reservoirs (linear pipes, heads falling along it): n
+// differential states.
+function tankChain(n) {
+  const nodes = [{ id: 'r1', kind: 'reservoir', head: 10, subsystem: 'W' }];
+  const pipes = [];
+  let prev = 'r1';
+  for (let i = 0; i < n; i++) {
+    nodes.push({ id: `t${i}`, kind: 'tank', head: 10 - (9 * (i + 1)) / (n + 1), capacity: 2, subsystem: 'W' });
+    pipes.push({ from: prev, to: `t${i}`, coefficient: 0.5, exponent: 1 });
+    prev = `t${i}`;
+  }
+  nodes.push({ id: 'r2', kind: 'reservoir', head: 1, subsystem: 'W' });
+  pipes.push({ from: prev, to: 'r2', coefficient: 0.5, exponent: 1 });
+  return { components: { power: { buses: [], generators: [] }, water: { nodes, pipes } } };
+}
+
+test('a dense assembly over 2^21 numbers is refused at /matrices, pointing at triplets', async () => {
+  const d = await startDaemon();
+  try {
+    // 1025 states: 2 * 1025^2 = 2101250 numbers, past 2097152; refused before the analysis.
+    const t0 = Date.now();
+    const r = await post(d.base, '/v1/models/assemble', { network: tankChain(1025) });
+    assert.equal(r.status, 422, r.text.slice(0, 300));
+    assert.equal(r.body.type, 'tag:nashgrid,2026:problem/limit-exceeded');
+    assert.equal(r.body.errors[0].pointer, '/matrices');
+    assert.match(r.body.detail, /1025 states dense would be 2101250 numbers, more than the 2097152/);
+    assert.match(r.body.detail, /"matrices": "triplets"/);
+    assert.ok(Date.now() - t0 < 5000, `refused after ${Date.now() - t0} ms`);
+    // At the bound (1024 states: 2097152 numbers) the dense answer is given.
+    const small = await post(d.base, '/v1/models/assemble', { network: tankChain(40) });
+    assert.equal(small.status, 200);
+    assert.equal(small.body.E.length, 40);
+  } finally {
+    assert.equal(await d.stop(), 0);
+  }
+});
