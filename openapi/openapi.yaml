@@ -59,12 +59,21 @@ info:
       states) and a request that cannot fit in the time left answers 422 limit-exceeded at once,
       naming `/solver/time_limit_s` where the request has one, with the estimate and the job
       route that can run it.
-    - Answers are bounded: /v1/simulate holds at most 1e6 numbers (samples times series: times,
-      cost deviation, its absolute value and percentage, each output state), 422 at /samples,
-      /step_s or /outputs beyond; /v1/matrix-games/solve at most the matrix limit's rows and
-      columns; every other answer is bounded by the 8192-state model limit. A Gambit `.nfg` text
-      declaring more profiles than it can hold is refused (422 at /nfg) before its matrix is
-      allocated.
+    - Answers are bounded, each before it is built (422 limit-exceeded with the pointer of what
+      to reduce): /v1/simulate holds at most 1e6 numbers (samples times series: times, cost
+      deviation, its absolute value and percentage, each output state), 422 at /samples, /step_s
+      or /outputs beyond, and is streamed from its series as it is sent (chunked); the dense E and
+      A of /v1/models/assemble at most 2^21 numbers (1024 states), 422 at /matrices beyond (ask
+      for `"matrices": "triplets"`); `report.export` of /v1/solve at most 250000 profiles (422 at
+      /report/export); /v1/sweeps at most 64 solves;
+      /v1/matrix-games/solve a strategy entry per row and column, bounded by the body and the
+      matrix limit (a Gambit `.nfg` text declaring more profiles than it can hold is refused, 422
+      at /nfg, before its matrix is allocated); /v1/models/import proportional to the files sent;
+      batch lines and job results as their endpoints, job results within `--job-store-bytes`.
+    - Answers over 64 KiB must be read at `--min-send-rate` (1024 bytes/s) on average once
+      `--send-grace` (10 s) has passed, else the connection closes (counted in
+      nashgrid_slow_readers_total); the memory of the answers being read is bounded by
+      `--answer-memory` (512 MiB): an answer that would pass it is refused 503 with Retry-After.
     - HTTP framing (RFC 9112 §6) is checked before any body is read, and a refusal closes the
       connection: 400 for two Content-Length fields, Content-Length together with
       Transfer-Encoding, `chunked` not the last (or repeated) transfer coding, a transfer coding in
