@@ -24,6 +24,11 @@ function peakKiB(pid) {
   return Number(m[1]);
 }
 
+// Whether the process runs under AddressSanitizer (its runtime is mapped).
+function sanitized(pid) {
+  return readFileSync(`/proc/${pid}/maps`, 'utf8').includes('libasan');
+}
+
 test('a streamed simulate answer is byte for byte the CLI\'s buffered one', async () => {
   const d = await startDaemon();
   try {
@@ -89,9 +94,11 @@ test('slow readers of large answers are cut after --send-grace and their memory 
     assert.equal(warned.length, 6);
     assert.ok(warned.every((l) => l.route === SIM && l.min_send_rate === 2000000));
     // Six answers of 12 MB text buffered whole took 1.2 GB before; streamed, each holds its
-    // 4.8 MB of series and the socket buffers. A generous bound:
+    // 4.8 MB of series and the socket buffers (38 MB in all, measured). A generous bound, wider
+    // under a sanitizer (its quarantine keeps freed memory resident):
     const peak = peakKiB(d.child.pid);
-    assert.ok(peak < 300 * 1024, `peak RSS ${peak} KiB (at start ${before} KiB)`);
+    const bound = sanitized(d.child.pid) ? 800 : 300;
+    assert.ok(peak < bound * 1024, `peak RSS ${peak} KiB (at start ${before} KiB)`);
     // The daemon answers on: the same request read at full speed goes through.
     const ok = await post(d.base, SIM, { ...LARGE, samples: 2000 });
     assert.equal(ok.status, 200);
