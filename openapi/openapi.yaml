@@ -97,7 +97,7 @@ info:
       HTTP the first head of a connection is judged before libmicrohttpd reads it; on later
       requests of a kept-alive connection and over TLS the 414 and 431 bounds are checked by the
       daemon, while a malformed Content-Length, request line, field line or version, a head over
-      128 KiB, and (anywhere) a malformed chunked body are still answered by libmicrohttpd 0.9.75
+      64 KiB, and (anywhere) a malformed chunked body are still answered by libmicrohttpd 0.9.75
       in HTML, logged and counted under the route `unmatched`.
     - Signals: SIGTERM, SIGINT and SIGQUIT drain (readiness 503, in-flight requests finish within
       `--shutdown-grace`; a solve still running then is answered 503 and the exit status is 3);

@@ -92,7 +92,7 @@ static const char *route_labels[R_COUNT];
 #define NG_RESERVE_HEAD_S 2.0
 /* libmicrohttpd's memory per connection (its default is 32 KiB): a head of NG_HEAD_MAX_BYTES
  * and a good margin past it fit, so that its own 414 and 431 are reached only far past ours. */
-#define NG_MHD_MEMORY_BYTES ((size_t)128 << 10)
+#define NG_MHD_MEMORY_BYTES ((size_t)64 << 10)
 
 struct ng_http {
   ng_server_config cfg;
