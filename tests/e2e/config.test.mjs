@@ -42,10 +42,12 @@ test('--version, --help and bad settings', () => {
   const h = spawnSync(NASHGRIDD, ['--help'], { encoding: 'utf8' });
   assert.equal(h.status, 0);
   for (const f of ['--port', '--bind', '--workers', '--max-body', '--matrix-limit',
-    '--default-time-limit', '--max-time-limit', '--log-level', 'NASHGRID_PORT'])
+    '--default-time-limit', '--max-time-limit', '--log-level', 'NASHGRID_PORT', '--send-grace',
+    '--min-send-rate', '--answer-memory', 'NASHGRID_ANSWER_MEMORY'])
     assert.ok(h.stdout.includes(f), f);
   for (const args of [['--port', '70000'], ['--workers', '0'], ['--log-level', 'loud'],
-    ['--bind', 'not-an-address', '--port', '0'], ['--frobnicate']]) {
+    ['--bind', 'not-an-address', '--port', '0'], ['--frobnicate'], ['--answer-memory', '1000'],
+    ['--min-send-rate', '-1'], ['--send-grace', 'soon']]) {
     const r = spawnSync(NASHGRIDD, args, { encoding: 'utf8', timeout: 5000 });
     assert.notEqual(r.status, 0, args.join(' '));
     assert.match(r.stderr, /nashgridd: |startup_failed/, args.join(' '));
