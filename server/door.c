@@ -89,8 +89,19 @@ static void examine(ng_door *d, waiting *w, bool rdhup) {
   free(w);
 }
 
+/* Stops polling the listening socket until check() finds a free slot. */
+static void pause_listening(ng_door *d) {
+  if (d->listening)
+    epoll_ctl(d->epoll_fd, EPOLL_CTL_DEL, d->listen_fd, NULL);
+  d->listening = false;
+}
+
 static void accept_all(ng_door *d) {
   for (;;) {
+    if (d->calls.full(d->cls)) {
+      pause_listening(d);
+      return;
+    }
     waiting *w = ng_calloc(1, sizeof *w);
     if (!w)
       return;
@@ -102,8 +113,7 @@ static void accept_all(ng_door *d) {
       free(w);
       if (e != EAGAIN && e != EWOULDBLOCK && e != EINTR && e != ECONNABORTED) {
         /* Out of descriptors, say: pause accepting until the next check. */
-        epoll_ctl(d->epoll_fd, EPOLL_CTL_DEL, d->listen_fd, NULL);
-        d->listening = false;
+        pause_listening(d);
       }
       if (e == EINTR || e == ECONNABORTED)
         continue;
@@ -160,7 +170,7 @@ static void check(ng_door *d) {
     close(d->listen_fd);
     d->listen_fd = -1;
     d->listening = false;
-  } else if (d->listen_fd >= 0 && !d->listening) {
+  } else if (d->listen_fd >= 0 && !d->listening && !d->calls.full(d->cls)) {
     struct epoll_event ev = {.events = EPOLLIN, .data.ptr = NULL};
     d->listening = epoll_ctl(d->epoll_fd, EPOLL_CTL_ADD, d->listen_fd, &ev) == 0;
   }

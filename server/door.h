@@ -22,8 +22,11 @@ typedef struct ng_door_limits {
 
 /* The caller's side, each called on the door's thread. */
 typedef struct ng_door_calls {
-  /* A new connection: returns false to refuse it (closed at once: every slot is taken), else
-   * true with *reserve telling whether it is in the probe reserve. */
+  /* Whether every slot is taken: the door then stops accepting (new connections wait in the
+   * listen backlog, as libmicrohttpd leaves them at its limit) until one frees. */
+  bool (*full)(void *cls);
+  /* A new connection: returns false to refuse it (closed at once: every slot was taken in the
+   * meantime), else true with *reserve telling whether it is in the probe reserve. */
   bool (*arrive)(void *cls, bool *reserve);
   /* A sound head: fd (non-blocking, its bytes unread) is handed over and owned by the callee,
    * which counts the connection from here on. */

@@ -1220,7 +1220,14 @@ static void on_expired(void *cls, const ng_guard_conn *c, ng_guard_phase phase, 
   }
 }
 
-/* The door's side (door.h): a new connection takes a slot, or is refused when every slot and
+/* The door's side (door.h): whether every slot and the probe reserve are taken. */
+static bool door_full(void *cls) {
+  ng_http *http = cls;
+  return atomic_load(&http->connections) >=
+         (long)(http->cfg.connection_limit + http->cfg.probe_reserve);
+}
+
+/* A new connection takes a slot, or is refused when every slot and
  * the probe reserve are taken; over the configured limit it is in the reserve. */
 static bool door_arrive(void *cls, bool *reserve) {
   ng_http *http = cls;
@@ -1399,7 +1406,7 @@ ng_http *ng_http_start(const ng_server_config *cfg, const ng_auth *auth, ng_pool
   if (http->daemon && !cfg->tls_cert[0]) {
     ng_door_limits dl = {(double)cfg->connection_timeout_s, cfg->header_timeout_s,
                          NG_RESERVE_HEAD_S};
-    ng_door_calls calls = {door_arrive, door_admit, door_refuse, door_gone};
+    ng_door_calls calls = {door_full, door_arrive, door_admit, door_refuse, door_gone};
     socklen_t addrlen = addr->sa_family == AF_INET6 ? sizeof in6 : sizeof in4;
     http->door = ng_door_start(addr, addrlen, &dl, &calls, http);
     if (!http->door) {

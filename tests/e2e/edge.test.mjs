@@ -491,3 +491,34 @@ test('on a kept-alive connection the handler answers 414 and 431 as problem+json
     assert.equal(await d.stop(), 0);
   }
 });
+
+test('past every slot the door stops accepting: a new connection waits, then is served', async () => {
+  const d = await startDaemon(['--max-connections', '2', '--probe-reserve', '0',
+    '--connection-timeout', '3']);
+  try {
+    // The harness's readiness probe holds a kept-alive slot until the idle timeout closes it.
+    await sleep(3500);
+    const holders = [];
+    for (let i = 0; i < 2; i++) {
+      const s = net.connect(d.port, '127.0.0.1');
+      s.on('error', () => {});
+      await new Promise((r) => s.on('connect', r));
+      holders.push(s);
+    }
+    await sleep(300);
+    const t0 = Date.now();
+    const s = net.connect(d.port, '127.0.0.1');
+    s.on('error', () => {});
+    s.on('connect', () => s.write(HEALTHZ));
+    const first = new Promise((r) => s.once('data', (c) => r({ ms: Date.now() - t0, text: c.toString() })));
+    await sleep(800);
+    holders[0].destroy(); // a slot frees: the waiting connection is accepted and answered
+    const { ms, text } = await first;
+    assert.match(text, /^HTTP\/1\.1 200 /);
+    assert.ok(ms >= 750 && ms < 3000, `answered after ${ms} ms (a slot freed at 800 ms)`);
+    s.destroy();
+    holders[1].destroy();
+  } finally {
+    assert.equal(await d.stop(), 0);
+  }
+});
