@@ -86,7 +86,8 @@ static void ensure_body(ng_api_response *out) {
 void ng_wire_handle(const ng_wire_endpoint *e, const char *body, size_t len,
                     const ng_api_config *cfg, ng_api_response *out) {
   ng_api_handle_body(e->handler, body, len, cfg, out);
-  ensure_body(out);
+  if (!(out->status == 200 && cfg->stream && *cfg->stream))
+    ensure_body(out);
 }
 
 void ng_wire_examples(const char *name, ng_api_response *out) {
@@ -135,12 +136,21 @@ static const char *server_slug(int status, const char **title) {
   case 408:
     *title = "Request timeout";
     return "request-timeout";
+  case 414:
+    *title = "Request target too long";
+    return "target-too-long";
   case 415:
     *title = "Unsupported media type";
     return "unsupported-media-type";
+  case 431:
+    *title = "Request head too large";
+    return "head-too-large";
   case 501:
     *title = "Not implemented";
     return "not-implemented";
+  case 505:
+    *title = "HTTP version not supported";
+    return "http-version-not-supported";
   default:
     *title = NULL;
     return NULL;

@@ -59,12 +59,21 @@ info:
       cube, plus the sparse reduction of the algebraic states) and a request that cannot fit in the time left answers 422 limit-exceeded at once,
       naming `/solver/time_limit_s` where the request has one, with the estimate and the job
       route that can run it.
-    - Answers are bounded: /v1/simulate holds at most 1e6 numbers (samples times series: times,
-      cost deviation, its absolute value and percentage, each output state), 422 at /samples,
-      /step_s or /outputs beyond; /v1/matrix-games/solve at most the matrix limit's rows and
-      columns; every other answer is bounded by the 8192-state model limit. A Gambit `.nfg` text
-      declaring more profiles than it can hold is refused (422 at /nfg) before its matrix is
-      allocated.
+    - Answers are bounded, each before it is built (422 limit-exceeded with the pointer of what
+      to reduce): /v1/simulate holds at most 1e6 numbers (samples times series: times, cost
+      deviation, its absolute value and percentage, each output state), 422 at /samples, /step_s
+      or /outputs beyond, and is streamed from its series as it is sent (chunked); the dense E and
+      A of /v1/models/assemble at most 2^21 numbers (1024 states), 422 at /matrices beyond (ask
+      for `"matrices": "triplets"`); `report.export` of /v1/solve at most 250000 profiles (422 at
+      /report/export); /v1/sweeps at most 64 solves;
+      /v1/matrix-games/solve a strategy entry per row and column, bounded by the body and the
+      matrix limit (a Gambit `.nfg` text declaring more profiles than it can hold is refused, 422
+      at /nfg, before its matrix is allocated); /v1/models/import proportional to the files sent;
+      batch lines and job results as their endpoints, job results within `--job-store-bytes`.
+    - Answers over 64 KiB must be read at `--min-send-rate` (1024 bytes/s) on average once
+      `--send-grace` (10 s) has passed, else the connection closes (counted in
+      nashgrid_slow_readers_total); the memory of the answers being read is bounded by
+      `--answer-memory` (512 MiB): an answer that would pass it is refused 503 with Retry-After.
     - HTTP framing (RFC 9112 §6) is checked before any body is read, and a refusal closes the
       connection: 400 for two Content-Length fields, Content-Length together with
       Transfer-Encoding, `chunked` not the last (or repeated) transfer coding, a transfer coding in
@@ -79,9 +88,17 @@ info:
       line, and its body must average `--min-body-rate` (1024 bytes/s) once that time has passed;
       both answer 408 (request-timeout) and close. `--probe-reserve` (8) connections over
       `--max-connections` serve only /healthz and /readyz (503 for anything else), so probes
-      answer while clients hold every other connection. Heads that libmicrohttpd 0.9.75 refuses
-      itself (a malformed Content-Length, 414, 431, 505) get the library's HTML answer; they are
-      logged and counted under the route `unmatched`.
+      answer while clients hold every other connection.
+    - Request heads: every status is one problem+json answer, logged and counted. A request line
+      other than `METHOD target HTTP/1.x`, a field line without `Name:` (or folded, or with a
+      control byte) or a Content-Length other than decimal digits answers 400 (413 past 2^63); a
+      target over 8192 bytes 414 (target-too-long); a head over 16384 bytes 431 (head-too-large);
+      another HTTP version 505 (http-version-not-supported); each closes the connection. On plain
+      HTTP the first head of a connection is judged before libmicrohttpd reads it; on later
+      requests of a kept-alive connection and over TLS the 414 and 431 bounds are checked by the
+      daemon, while a malformed Content-Length, request line, field line or version, a head over
+      64 KiB, and (anywhere) a malformed chunked body are still answered by libmicrohttpd 0.9.75
+      in HTML, logged and counted under the route `unmatched`.
     - Signals: SIGTERM, SIGINT and SIGQUIT drain (readiness 503, in-flight requests finish within
       `--shutdown-grace`; a solve still running then is answered 503 and the exit status is 3);
       SIGHUP is ignored; SIGUSR1 logs a status line.

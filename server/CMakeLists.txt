@@ -28,6 +28,9 @@ add_executable(
   http.c
   body.c
   framing.c
+  head.c
+  door.c
+  send.c
   guard.c
   linger.c
   pool.c

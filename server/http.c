@@ -5,6 +5,7 @@
 
 #include <arpa/inet.h>
 #include <ctype.h>
+#include <errno.h>
 #include <fcntl.h>
 #include <netinet/in.h>
 #include <pthread.h>
@@ -29,12 +30,15 @@
 #include "body.h"
 #include "cors.h"
 #include "disconnect.h"
+#include "door.h"
 #include "framing.h"
 #include "guard.h"
+#include "head.h"
 #include "jobs.h"
 #include "linger.h"
 #include "log.h"
 #include "metrics.h"
+#include "send.h"
 #include "sse.h"
 #include "static.h"
 #include "tls.h"
@@ -86,6 +90,9 @@ static const char *route_labels[R_COUNT];
 #define LINGER_SOCKETS 256
 /* The head deadline of a connection in the probe reserve: probes send their head at once. */
 #define NG_RESERVE_HEAD_S 2.0
+/* libmicrohttpd's memory per connection (its default is 32 KiB): a head of NG_HEAD_MAX_BYTES
+ * and a good margin past it fit, so that its own 414 and 431 are reached only far past ours. */
+#define NG_MHD_MEMORY_BYTES ((size_t)64 << 10)
 
 struct ng_http {
   ng_server_config cfg;
@@ -94,7 +101,8 @@ struct ng_http {
   ng_pool *pool;
   ng_linger *linger;
   ng_guard *guard;
-  atomic_long connections; /* open, for the probe reserve */
+  ng_door *door;           /* plain HTTP: the listener, judging each first head (door.h) */
+  atomic_long connections; /* open (in the door or libmicrohttpd), for the probe reserve */
   ng_jobs *jobs;
   struct MHD_Daemon *daemon;
   unsigned port;
@@ -131,6 +139,7 @@ typedef struct request {
   int result_status;
   char *result;
   size_t result_len;
+  ng_api_stream *stream; /* the answer as a stream (api/stream.h) instead of result */
   const char *result_type;
   int status; /* the status queued, for the log line and metrics; 0 if none */
   /* On http->solving while ST_SOLVING; under http->solving_lock. */
@@ -307,6 +316,19 @@ static void add_cors(request *req, struct MHD_Response *r) {
   MHD_add_response_header(r, "Access-Control-Expose-Headers", NG_CORS_EXPOSE);
 }
 
+static enum MHD_Result respond_problem(request *req, int status, const char *detail,
+                                       const char *extra_name, const char *extra_value);
+
+/* 503 for an answer that would take the memory answers hold past --answer-memory. */
+static enum MHD_Result respond_answer_memory(request *req) {
+  char detail[200];
+  snprintf(detail, sizeof detail,
+           "the answers being read by clients hold %zu bytes, near the server's bound of %zu "
+           "(--answer-memory); retry later",
+           ng_send_in_flight(), req->http->cfg.answer_memory_bytes);
+  return respond_problem(req, 503, detail, MHD_HTTP_HEADER_RETRY_AFTER, RETRY_AFTER_S);
+}
+
 /* Queues buf (malloc'ed, taken over; NULL means out of memory and answers an empty 500) with the
  * headers every answer carries: X-Request-Id, CORS, Content-Type, and Connection: close while
  * shutting down. */
@@ -317,18 +339,43 @@ static enum MHD_Result respond(request *req, int status, const char *type, char 
     len = 0;
     type = NULL;
   }
+  bool counted = buf && len > NG_SEND_BUFFERED_MAX, over = false;
+  conn_ctx *ctx = counted ? ctx_of(req->conn) : NULL;
   struct MHD_Response *r =
-      buf ? MHD_create_response_from_buffer(len, buf, MHD_RESPMEM_MUST_FREE)
-          : MHD_create_response_from_buffer(0, (void *)"", MHD_RESPMEM_PERSISTENT);
+      counted ? ng_send_buffer(buf, len, req->http->guard, ctx ? ctx->guard : NULL, &over)
+      : buf   ? MHD_create_response_from_buffer(len, buf, MHD_RESPMEM_MUST_FREE)
+              : MHD_create_response_from_buffer(0, (void *)"", MHD_RESPMEM_PERSISTENT);
+  if (over)
+    return respond_answer_memory(req);
   if (!r) {
-    free(buf);
+    if (!counted)
+      free(buf);
     return MHD_NO;
   }
   if (type)
     MHD_add_response_header(r, MHD_HTTP_HEADER_CONTENT_TYPE, type);
   if (extra_name)
     MHD_add_response_header(r, extra_name, extra_value);
-  return queue_response(req, status, r);
+  enum MHD_Result ok = queue_response(req, status, r);
+  if (ok == MHD_YES && counted)
+    guard_phase(req->http, req->conn, NG_GUARD_SEND, req->route);
+  return ok;
+}
+
+/* Queues the streamed answer of a solve (taken over), 200, sent chunked as it is written. */
+static enum MHD_Result respond_stream(request *req, ng_api_stream *s, const char *type) {
+  conn_ctx *ctx = ctx_of(req->conn);
+  bool over = false;
+  struct MHD_Response *r = ng_send_stream(s, req->http->guard, ctx ? ctx->guard : NULL, &over);
+  if (over)
+    return respond_answer_memory(req);
+  if (!r)
+    return MHD_NO;
+  MHD_add_response_header(r, MHD_HTTP_HEADER_CONTENT_TYPE, type);
+  enum MHD_Result ok = queue_response(req, 200, r);
+  if (ok == MHD_YES)
+    guard_phase(req->http, req->conn, NG_GUARD_SEND, req->route);
+  return ok;
 }
 
 /* Adds the headers every answer carries (X-Request-Id, CORS, Connection: close while shutting
@@ -392,6 +439,10 @@ static void solve_job(void *arg) {
   ng_progress_bind(&ctx);
   ng_api_config api = req->http->cfg.api;
   api.arrival_s = req->arrival_s;
+  /* /v1/simulate's answer (up to 1e6 numbers) is written from its series as it is sent. */
+  ng_api_stream *stream = NULL;
+  if (req->route == NG_WIRE_SIMULATE && req->format != NG_FORMAT_CSV)
+    api.stream = &stream;
   ng_wire_handle(req->endpoint, req->body.data, req->body.len, &api, &resp);
   ng_progress_bind(NULL);
   if (watch.gone)
@@ -400,7 +451,9 @@ static void solve_job(void *arg) {
                            "after_ms", seconds_since(&t0) * 1e3));
   req->result_status = resp.status ? resp.status : 500;
   req->result_type = ng_wire_content_type(&resp);
-  if (req->format == NG_FORMAT_CSV && req->result_status == 200) {
+  if (stream)
+    req->stream = stream;
+  else if (req->format == NG_FORMAT_CSV && req->result_status == 200) {
     req->result_type = NG_CSV_CONTENT_TYPE;
     req->result = ng_csv_encode((ng_wire_id)req->route, resp.body, &req->result_len);
   } else {
@@ -512,6 +565,8 @@ static enum MHD_Result answer_get(request *req, const char *url) {
       free(text);
       text = NULL;
     }
+    if (text)
+      ng_send_metrics(&text, &len);
     return respond(req, 200, "text/plain; version=0.0.4; charset=utf-8", text, len, NULL, NULL);
   }
   case R_OPENAPI: {
@@ -729,6 +784,37 @@ static enum MHD_Result add_framing(void *cls, enum MHD_ValueKind kind, const cha
   return MHD_YES;
 }
 
+/* Adds the bytes a field (or an argument) takes in a head (MHD_KeyValueIterator): name, value
+ * and their separators. */
+static enum MHD_Result add_size(void *cls, enum MHD_ValueKind kind, const char *key,
+                                const char *value) {
+  (void)kind;
+  *(size_t *)cls += (key ? strlen(key) : 0) + (value ? strlen(value) : 0) + 4;
+  return MHD_YES;
+}
+
+/* The head bounds of head.h for the requests the door does not judge (TLS, and the later
+ * requests of a kept-alive connection): 414 for a target (path and arguments, as decoded) over
+ * NG_TARGET_MAX_BYTES, 431 for a head over NG_HEAD_MAX_BYTES; 0 when within both. */
+static int head_bounds(request *req, const char *url, char *why, size_t size) {
+  size_t target = strlen(url);
+  MHD_get_connection_values(req->conn, MHD_GET_ARGUMENT_KIND, add_size, &target);
+  if (target > NG_TARGET_MAX_BYTES) {
+    snprintf(why, size, "the request target has %zu bytes; this server accepts at most %zu", target,
+             NG_TARGET_MAX_BYTES);
+    return 414;
+  }
+  size_t head = target + strlen(req->method) + 12;
+  MHD_get_connection_values(req->conn, MHD_HEADER_KIND, add_size, &head);
+  if (head > NG_HEAD_MAX_BYTES) {
+    snprintf(why, size,
+             "the request's head has more than %zu bytes; this server accepts at most %zu",
+             NG_HEAD_MAX_BYTES, NG_HEAD_MAX_BYTES);
+    return 431;
+  }
+  return 0;
+}
+
 /* Gathers every Content-Encoding field of a request (MHD_KeyValueIterator). */
 static enum MHD_Result add_coding(void *cls, enum MHD_ValueKind kind, const char *key,
                                   const char *value) {
@@ -756,7 +842,9 @@ static enum MHD_Result begin(request *req, const char *url, const char *method,
   /* Whatever is answered here is answered before the body: the connection closes after it. */
   req->close_after = req->has_body;
   char why[200];
-  int bad = ng_framing_check(&framing, strcmp(version, MHD_HTTP_VERSION_1_0) != 0, why, sizeof why);
+  int bad = head_bounds(req, url, why, sizeof why);
+  if (!bad)
+    bad = ng_framing_check(&framing, strcmp(version, MHD_HTTP_VERSION_1_0) != 0, why, sizeof why);
   if (bad) {
     req->close_after = true;
     return respond_problem(req, bad, why, NULL, NULL);
@@ -966,6 +1054,11 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const 
     }
     return MHD_YES;
   case ST_SOLVED: {
+    if (req->stream) {
+      ng_api_stream *st = req->stream;
+      req->stream = NULL;
+      return respond_stream(req, st, req->result_type);
+    }
     char *buf = req->result;
     req->result = NULL;
     return respond(req, req->result_status, req->result_type, buf, req->result_len, NULL, NULL);
@@ -1038,6 +1131,7 @@ static void on_completed(void *cls, struct MHD_Connection *conn, void **con_cls,
   if (!req->cut_off) {
     ng_body_free(&req->body);
     free(req->result);
+    ng_api_stream_free(req->stream);
     free(req);
   }
   atomic_fetch_sub(&http->active, 1);
@@ -1077,6 +1171,25 @@ static void *on_uri(void *cls, const char *uri, struct MHD_Connection *conn) {
   return NULL;
 }
 
+/* Writes a problem answer of status straight to socket fd (non-blocking; it fits in the socket
+ * buffer), with Connection: close: for answers libmicrohttpd cannot give (the connection is not,
+ * or no longer, its to write on). */
+static void send_problem(int fd, int status, const char *id, const char *detail) {
+  ng_api_response resp;
+  ng_wire_problem(status, detail, &resp);
+  size_t len = 0;
+  char *body = ng_wire_dump(resp.body, &len);
+  ng_api_response_clear(&resp);
+  char head[320];
+  int n = snprintf(head, sizeof head,
+                   "HTTP/1.1 %d %s\r\nConnection: close\r\nX-Request-Id: %s\r\n"
+                   "Content-Type: application/problem+json\r\nContent-Length: %zu\r\n\r\n",
+                   status, MHD_get_reason_phrase_for((unsigned)status), id, body ? len : 0);
+  if (n > 0 && (size_t)n < sizeof head && send(fd, head, (size_t)n, MSG_NOSIGNAL) == n && body)
+    (void)!send(fd, body, len, MSG_NOSIGNAL);
+  free(body);
+}
+
 /* The guard's answer to a head or body that came too slowly: a 408 problem written straight to
  * the socket (libmicrohttpd writes nothing while it reads a request), logged and counted. Over
  * TLS nothing is written (the record layer is the library's): the connection just closes. */
@@ -1084,6 +1197,15 @@ static void on_expired(void *cls, const ng_guard_conn *c, ng_guard_phase phase, 
   ng_http *http = cls;
   char id[20];
   snprintf(id, sizeof id, "%08x%08x", http->id_prefix, atomic_fetch_add(&http->id_counter, 1u));
+  if (phase == NG_GUARD_SEND) {
+    /* In the middle of an answer nothing more can be said: the connection closes (its request
+     * is logged at its completion as aborted) and is counted. */
+    ng_send_count_slow_reader();
+    ng_log_event(NG_LOG_WARN, "slow_reader",
+                 json_pack("{s:s, s:f, s:i}", "route", route_labels[c->route], "after_s", waited_s,
+                           "min_send_rate", (int)http->cfg.min_send_rate));
+    return;
+  }
   char detail[200];
   if (phase == NG_GUARD_HEAD)
     snprintf(detail, sizeof detail,
@@ -1093,26 +1215,72 @@ static void on_expired(void *cls, const ng_guard_conn *c, ng_guard_phase phase, 
     snprintf(detail, sizeof detail,
              "the body arrived slower than %u bytes per second (--min-body-rate) after %g s",
              http->cfg.min_body_rate, http->cfg.header_timeout_s);
-  if (!http->tls.cert) {
-    ng_api_response resp;
-    ng_wire_problem(408, detail, &resp);
-    size_t len = 0;
-    char *body = ng_wire_dump(resp.body, &len);
-    ng_api_response_clear(&resp);
-    char head[256];
-    int n = snprintf(head, sizeof head,
-                     "HTTP/1.1 408 Request Timeout\r\nConnection: close\r\nX-Request-Id: %s\r\n"
-                     "Content-Type: application/problem+json\r\nContent-Length: %zu\r\n\r\n",
-                     id, body ? len : 0);
-    if (n > 0 && (size_t)n < sizeof head && send(c->fd, head, (size_t)n, MSG_NOSIGNAL) == n && body)
-      (void)!send(c->fd, body, len, MSG_NOSIGNAL);
-    free(body);
-  }
+  if (!http->tls.cert)
+    send_problem(c->fd, 408, id, detail);
   /* A body's request is logged at its completion, with this status; a head has no request yet. */
   if (phase == NG_GUARD_HEAD) {
     ng_metrics_request(c->route, 408);
     ng_log_request(id, "-", route_labels[c->route], 408, waited_s * 1e3);
   }
+}
+
+/* The door's side (door.h): whether every slot and the probe reserve are taken. */
+static bool door_full(void *cls) {
+  ng_http *http = cls;
+  return atomic_load(&http->connections) >=
+         (long)(http->cfg.connection_limit + http->cfg.probe_reserve);
+}
+
+/* A new connection takes a slot, or is refused when every slot and
+ * the probe reserve are taken; over the configured limit it is in the reserve. */
+static bool door_arrive(void *cls, bool *reserve) {
+  ng_http *http = cls;
+  long open = atomic_fetch_add(&http->connections, 1) + 1;
+  if (open > (long)(http->cfg.connection_limit + http->cfg.probe_reserve)) {
+    atomic_fetch_sub(&http->connections, 1);
+    return false;
+  }
+  *reserve = open > (long)http->cfg.connection_limit;
+  return true;
+}
+
+/* A sound head: libmicrohttpd takes the connection (on_connection counts it again). */
+static void door_admit(void *cls, int fd, const struct sockaddr *addr, socklen_t addrlen) {
+  ng_http *http = cls;
+  atomic_fetch_sub(&http->connections, 1);
+  if (MHD_add_connection(http->daemon, fd, addr, addrlen) != MHD_YES)
+    ng_log_event(NG_LOG_WARN, "connection_not_added", json_pack("{s:s}", "error", strerror(errno)));
+}
+
+/* A head refused by the door: answered, logged and counted like every answer (under the route
+ * its target names), then closed lingering, so that a client still sending gets the answer. */
+static void door_refuse(void *cls, int fd, int status, const ng_head *h, bool reserve,
+                        double waited_s) {
+  ng_http *http = cls;
+  char id[20];
+  snprintf(id, sizeof id, "%08x%08x", http->id_prefix, atomic_fetch_add(&http->id_counter, 1u));
+  char detail[240];
+  if (status == 408)
+    snprintf(detail, sizeof detail,
+             "the request's head did not arrive within %g s (--header-timeout)",
+             reserve ? NG_RESERVE_HEAD_S : http->cfg.header_timeout_s);
+  else
+    snprintf(detail, sizeof detail, "%s", h->detail);
+  send_problem(fd, status, id, detail);
+  char path[sizeof h->target];
+  snprintf(path, sizeof path, "%s", origin_form(h->target));
+  path[strcspn(path, "?")] = '\0';
+  size_t route = h->line_complete ? route_of(path) : R_UNMATCHED;
+  ng_metrics_request(route, status);
+  ng_log_request(id, h->line_complete ? h->method : "-", route_labels[route], status,
+                 waited_s * 1e3);
+  ng_linger_add(http->linger, fd);
+  atomic_fetch_sub(&http->connections, 1);
+}
+
+static void door_gone(void *cls) {
+  ng_http *http = cls;
+  atomic_fetch_sub(&http->connections, 1);
 }
 
 static uint32_t random_prefix(void) {
@@ -1171,8 +1339,14 @@ ng_http *ng_http_start(const ng_server_config *cfg, const ng_auth *auth, ng_pool
     free(http);
     return NULL;
   }
-  ng_guard_limits limits = {(double)cfg->connection_timeout_s, cfg->header_timeout_s,
-                            NG_RESERVE_HEAD_S, cfg->header_timeout_s, (double)cfg->min_body_rate};
+  ng_guard_limits limits = {(double)cfg->connection_timeout_s,
+                            cfg->header_timeout_s,
+                            NG_RESERVE_HEAD_S,
+                            cfg->header_timeout_s,
+                            (double)cfg->min_body_rate,
+                            cfg->send_grace_s,
+                            (double)cfg->min_send_rate};
+  ng_send_init(cfg->answer_memory_bytes);
   http->guard = ng_guard_start(&limits, on_expired, http);
   if (!http->guard) {
     snprintf(err, errsize, "cannot start the connection-deadline thread");
@@ -1190,7 +1364,9 @@ ng_http *ng_http_start(const ng_server_config *cfg, const ng_auth *auth, ng_pool
   }
   struct MHD_OptionItem options[12] = {
       {MHD_OPTION_EXTERNAL_LOGGER, (intptr_t)on_mhd_log, http},
-      {MHD_OPTION_SOCK_ADDR, 0, addr},
+      /* Room for heads past nashgridd's own bounds (head.h), so that the access handler answers
+       * 414 and 431 on the requests the door does not see (TLS, kept-alive connections). */
+      {MHD_OPTION_CONNECTION_MEMORY_LIMIT, (intptr_t)NG_MHD_MEMORY_BYTES, NULL},
       {MHD_OPTION_CONNECTION_TIMEOUT, (intptr_t)cfg->connection_timeout_s, NULL},
       {MHD_OPTION_CONNECTION_LIMIT, (intptr_t)(cfg->connection_limit + cfg->probe_reserve), NULL},
       {MHD_OPTION_NOTIFY_COMPLETED, (intptr_t)on_completed, http},
@@ -1200,7 +1376,9 @@ ng_http *ng_http_start(const ng_server_config *cfg, const ng_auth *auth, ng_pool
       {MHD_OPTION_END, 0, NULL},
       {MHD_OPTION_END, 0, NULL},
       {MHD_OPTION_END, 0, NULL},
+      {MHD_OPTION_END, 0, NULL},
   };
+  size_t k = 8;
   if (cfg->tls_cert[0]) {
     if (MHD_is_feature_supported(MHD_FEATURE_TLS) != MHD_YES) {
       snprintf(err, errsize, "--tls-cert: this libmicrohttpd was built without TLS support");
@@ -1218,11 +1396,28 @@ ng_http *ng_http_start(const ng_server_config *cfg, const ng_auth *auth, ng_pool
       return NULL;
     }
     flags |= MHD_USE_TLS;
-    options[8] = (struct MHD_OptionItem){MHD_OPTION_HTTPS_MEM_CERT, 0, http->tls.cert};
-    options[9] = (struct MHD_OptionItem){MHD_OPTION_HTTPS_MEM_KEY, 0, http->tls.key};
+    options[k++] = (struct MHD_OptionItem){MHD_OPTION_SOCK_ADDR, 0, addr};
+    options[k++] = (struct MHD_OptionItem){MHD_OPTION_HTTPS_MEM_CERT, 0, http->tls.cert};
+    options[k++] = (struct MHD_OptionItem){MHD_OPTION_HTTPS_MEM_KEY, 0, http->tls.key};
+  } else {
+    /* Plain HTTP: the door (door.h) listens and hands libmicrohttpd the connections whose first
+     * head is sound, by MHD_add_connection from its own thread (which needs the MHD_USE_ITC that
+     * MHD_ALLOW_SUSPEND_RESUME implies). */
+    flags |= MHD_USE_NO_LISTEN_SOCKET;
   }
   http->daemon = MHD_start_daemon(flags, (uint16_t)cfg->port, NULL, NULL, on_request, http,
                                   MHD_OPTION_ARRAY, options, MHD_OPTION_END);
+  if (http->daemon && !cfg->tls_cert[0]) {
+    ng_door_limits dl = {(double)cfg->connection_timeout_s, cfg->header_timeout_s,
+                         NG_RESERVE_HEAD_S};
+    ng_door_calls calls = {door_full, door_arrive, door_admit, door_refuse, door_gone};
+    socklen_t addrlen = addr->sa_family == AF_INET6 ? sizeof in6 : sizeof in4;
+    http->door = ng_door_start(addr, addrlen, &dl, &calls, http);
+    if (!http->door) {
+      MHD_stop_daemon(http->daemon);
+      http->daemon = NULL;
+    }
+  }
   if (!http->daemon) {
     snprintf(err, errsize, "cannot listen on %s port %u (in use, or not permitted)%s", cfg->bind,
              cfg->port, cfg->tls_cert[0] ? ", or TLS could not start" : "");
@@ -1233,6 +1428,10 @@ ng_http *ng_http_start(const ng_server_config *cfg, const ng_auth *auth, ng_pool
     ng_linger_stop(http->linger);
     free(http);
     return NULL;
+  }
+  if (http->door) {
+    http->port = ng_door_port(http->door);
+    return http;
   }
   const union MHD_DaemonInfo *info = MHD_get_daemon_info(http->daemon, MHD_DAEMON_INFO_BIND_PORT);
   http->port = info ? info->port : cfg->port;
@@ -1246,6 +1445,9 @@ unsigned ng_http_port(const ng_http *http) {
 void ng_http_quiesce(ng_http *http) {
   atomic_store(&http->stopping, true);
   ng_jobs_stop(http->jobs, 0.0); /* cancelled: their streams end, their workers come free */
+  ng_door_quiesce(http->door);
+  if (http->door)
+    return;
   MHD_socket fd = MHD_quiesce_daemon(http->daemon);
   if (fd != MHD_INVALID_SOCKET)
     close(fd);
@@ -1293,6 +1495,7 @@ void ng_http_stop(ng_http *http) {
     ng_log_event(NG_LOG_WARN, "shutdown_with_solves_running", NULL);
     return;
   }
+  ng_door_stop(http->door);
   MHD_stop_daemon(http->daemon);
   ng_jobs_destroy(http->jobs);
   ng_guard_stop(http->guard);
