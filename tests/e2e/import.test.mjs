@@ -123,21 +123,19 @@ test('the documented two-bus example imports as computed by hand', async () => {
   assert.match(inertia.rule, /H by default/);
 });
 
-test('case_ACTIVSg2000 imports, its analysis over a request\'s time and not solvable', async () => {
+test('case_ACTIVSg2000 imports whole; its analysis is estimated and refused when it cannot fit', async () => {
   const t = text('case_ACTIVSg2000.m');
   const { bus, gen, branch } = inService(t);
   const r = await importOk(matpower(t));
   assert.equal(r.body.components.power.buses.length, bus.length);
   assert.equal(r.body.components.power.generators.length, gen.length);
   assert.equal(r.body.components.power.lines.length, branch.length);
-  assert.deepEqual(r.body.model.solvable, false);
   assert.equal(r.body.model.states, bus.length + 2 * gen.length);
-  // within the 8192-state limit, but its analysis would outlast a request's default 10 s
+  // within the 8192-state limit, and its analysis (a sparse reduction of the 2000 bus angles, an
+  // eigen decomposition over the 864 generator states) estimated within a request's default 10 s
   assert.ok(r.body.model.states <= r.body.model.max_states);
   assert.equal(r.body.model.max_states, 8192);
-  assert.ok(r.body.model.analysis_estimate_s > 10, `${r.body.model.analysis_estimate_s} s`);
-  assert.equal(typeof r.body.model.reason, 'string');
-  assert.equal(r.body.diagnostics, undefined);
+  assert.equal(r.body.model.solvable, true, JSON.stringify(r.body.model));
   // the areas of mpc.bus become the subsystems of the buses
   const areas = new Set(bus.map((b) => `power-area-${b.cols[6]}`));
   assert.deepEqual(new Set(r.body.components.power.buses.map((b) => b.subsystem)), areas);
@@ -145,9 +143,9 @@ test('case_ACTIVSg2000 imports, its analysis over a request\'s time and not solv
   const gentype = t.split('\n').findIndex((l) => l.startsWith('mpc.gentype')) + 1;
   assert.ok(r.body.warnings.some((w) => w.source === 'power' && w.line === gentype),
     JSON.stringify(r.body.warnings));
-  // the same network refused by solve before its analysis, naming the time limit to raise and
-  // the job route that can run it
-  const s = await post(d.base, '/v1/solve', { network: { import: matpower(t) } });
+  // with a time limit its analysis cannot fit, the solve is refused before the analysis, naming
+  // the time limit to raise and the job route that can run it
+  const s = await post(d.base, '/v1/solve', { network: { import: matpower(t) }, solver: { time_limit_s: 0.2 } });
   assert.equal(s.status, 422, s.text.slice(0, 300));
   assert.equal(s.body.type, 'tag:nashgrid,2026:problem/limit-exceeded');
   assert.ok(s.body.errors.some((e) => e.pointer === '/solver/time_limit_s'), s.text.slice(0, 300));
