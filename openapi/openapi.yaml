@@ -516,7 +516,10 @@ paths:
         `{"id", "line", "status", "result" | "problem"}` (its pointers under `/request`, or into the
         line itself for a line that is not a request), streamed (chunked) in the order they
         finish. A bad line gets its own problem and the others go on. The body is bounded by
-        `--max-body` like every body.
+        `--max-body` like every body. The answers wait for their client: while 1 MiB of them is
+        unread no line is started, and a client that leaves them unread for longer than
+        `--send-grace` plus 1 MiB at `--min-send-rate` (10 s + 1024 s by default) has its
+        stream cut (the connection closes; `nashgrid_slow_readers_total` counts it).
       parameters:
         - name: concurrency
           in: query

@@ -10,11 +10,15 @@
 #include <string.h>
 
 #include "api/batch.h"
+#include "base/clock.h"
 #include "base/progress.h"
+#include "send.h"
 
 typedef struct batch {
   ng_api_config cfg;
   struct MHD_Connection *conn;
+  double wait_max_s;   /* how long a lane waits for the client to read, in all */
+  pthread_cond_t room; /* the client read, or went away */
   char *body;
   size_t len;
   pthread_mutex_t lock;
@@ -25,7 +29,8 @@ typedef struct batch {
   char *out;           /* answers not yet read */
   size_t out_len, out_off, out_cap;
   bool suspended;   /* the reader found nothing and suspended conn */
-  bool failed;      /* out of memory: the stream ends with an error */
+  bool failed;      /* out of memory or a client too slow: the stream ends with an error */
+  bool slow;        /* the client read too slowly */
   int refs;         /* the response's and each lane's */
   atomic_bool gone; /* the response was freed: the client went away */
 } batch;
@@ -35,6 +40,7 @@ static void release_locked(batch *b, bool *free_it) {
 }
 
 static void batch_free(batch *b) {
+  pthread_cond_destroy(&b->room);
   pthread_mutex_destroy(&b->lock);
   free(b->body);
   free(b->out);
@@ -84,10 +90,31 @@ static void lane(void *arg) {
   ng_progress ctx = {0};
   ctx.cancel = &b->gone;
   ng_progress_bind(&ctx);
+  double waited_s = 0.0;
   for (;;) {
     const char *line = NULL;
     size_t line_len = 0, line_no = 0;
     pthread_mutex_lock(&b->lock);
+    /* Backpressure: no next line while the client has NG_BATCH_UNREAD_MAX unread; a client that
+     * reads slower than the stated rate ends its batch. */
+    while (b->out_len - b->out_off > NG_BATCH_UNREAD_MAX && !atomic_load(&b->gone) && !b->failed) {
+      if (waited_s > b->wait_max_s) {
+        b->failed = true;
+        b->slow = true;
+        wake_locked(b);
+        break;
+      }
+      double t0 = ng_clock_s();
+      struct timespec until;
+      clock_gettime(CLOCK_REALTIME, &until);
+      until.tv_nsec += 200 * 1000 * 1000;
+      if (until.tv_nsec >= 1000000000L) {
+        until.tv_sec++;
+        until.tv_nsec -= 1000000000L;
+      }
+      pthread_cond_timedwait(&b->room, &b->lock, &until);
+      waited_s += ng_clock_s() - t0;
+    }
     bool more = !atomic_load(&b->gone) && !b->failed && !b->input_done &&
                 ng_api_batch_next(b->body, b->len, &b->pos, &b->line_no, &line, &line_len);
     if (!more)
@@ -127,11 +154,14 @@ static ssize_t batch_read(void *cls, uint64_t pos, char *buf, size_t max) {
   batch *b = cls;
   ssize_t ret;
   pthread_mutex_lock(&b->lock);
-  if (b->out_off < b->out_len) {
+  if (b->slow) {
+    ret = MHD_CONTENT_READER_END_WITH_ERROR; /* what is unread is dropped: the client is too slow */
+  } else if (b->out_off < b->out_len) {
     size_t n = b->out_len - b->out_off < max ? b->out_len - b->out_off : max;
     memcpy(buf, b->out + b->out_off, n);
     b->out_off += n;
     ret = (ssize_t)n;
+    pthread_cond_broadcast(&b->room);
   } else if (b->failed) {
     ret = MHD_CONTENT_READER_END_WITH_ERROR;
   } else if (b->lanes == 0) {
@@ -147,12 +177,18 @@ static ssize_t batch_read(void *cls, uint64_t pos, char *buf, size_t max) {
 
 static void batch_response_free(void *cls) {
   batch *b = cls;
+  pthread_mutex_lock(&b->lock);
   atomic_store(&b->gone, true);
+  bool slow = b->slow;
+  pthread_cond_broadcast(&b->room);
+  pthread_mutex_unlock(&b->lock);
+  if (slow)
+    ng_send_count_slow_reader();
   release(b);
 }
 
 struct MHD_Response *ng_batch_start(const char *body, size_t len, unsigned concurrency,
-                                    const ng_api_config *cfg, ng_pool *pool,
+                                    const ng_api_config *cfg, double wait_max_s, ng_pool *pool,
                                     struct MHD_Connection *conn, unsigned *lanes) {
   *lanes = 0;
   batch *b = calloc(1, sizeof *b);
@@ -164,6 +200,13 @@ struct MHD_Response *ng_batch_start(const char *body, size_t len, unsigned concu
     free(b);
     return NULL;
   }
+  if (pthread_cond_init(&b->room, NULL) != 0) {
+    pthread_mutex_destroy(&b->lock);
+    free(b->body);
+    free(b);
+    return NULL;
+  }
+  b->wait_max_s = wait_max_s;
   memcpy(b->body, body, len);
   b->len = len;
   b->cfg = *cfg;

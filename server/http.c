@@ -625,8 +625,13 @@ static enum MHD_Result answer_batch(request *req) {
     concurrency = (unsigned)v;
   }
   unsigned lanes = 0;
-  struct MHD_Response *r = ng_batch_start(req->body.data, req->body.len, concurrency,
-                                          &http->cfg.api, http->pool, req->conn, &lanes);
+  /* a client reading at the minimum rate drains the unread bound within this */
+  double wait_max_s =
+      http->cfg.send_grace_s +
+      (http->cfg.min_send_rate ? (double)NG_BATCH_UNREAD_MAX / http->cfg.min_send_rate : 86400.0);
+  struct MHD_Response *r =
+      ng_batch_start(req->body.data, req->body.len, concurrency, &http->cfg.api, wait_max_s,
+                     http->pool, req->conn, &lanes);
   if (!r)
     return respond_problem(req, 503,
                            "every solver worker is busy and the queue is full; retry later",

@@ -107,6 +107,42 @@ test('slow readers of large answers are cut after --send-grace and their memory 
   }
 });
 
+test('a batch whose client stops reading stops taking lines, and is cut; its worker is freed', async () => {
+  // 100 lines of 12 MB answers: 1.2 GB if the lanes ran on unread. They stop once 1 MiB is unread,
+  // and after --send-grace + 1 MiB / --min-send-rate (1 + 1 s here) the stream is cut.
+  const d = await startDaemon(['--workers', '1', '--send-grace', '1', '--min-send-rate', '1000000']);
+  try {
+    const lines = Array.from({ length: 100 }, (_, i) =>
+      JSON.stringify({ id: `s${i}`, endpoint: 'simulate', request: LARGE })).join('\n');
+    const head = `POST /v1/batch HTTP/1.1\r\nHost: x\r\nContent-Type: application/x-ndjson\r\n` +
+      `Content-Length: ${Buffer.byteLength(lines)}\r\n\r\n`;
+    const s = net.connect(d.port, '127.0.0.1');
+    s.on('error', () => {});
+    let bytes = 0;
+    s.once('data', (c) => {
+      bytes += c.length;
+      s.pause();
+    });
+    await new Promise((r) => s.on('connect', r));
+    s.write(head + lines);
+    await waitMetrics(d, (m) => m.nashgrid_slow_readers_total === 1, 'the batch cut', 60000);
+    assert.ok(bytes > 0, 'the client got the start of the stream');
+    const m = await metrics(d);
+    const ran = m['nashgrid_solves_total'] ?? 0;
+    // Its only worker is free again: a solve is answered at once.
+    const t0 = Date.now();
+    const ok = await post(d.base, '/v1/solve', { network: { example: 'city' }, game: { max_attacked_states: 2 } });
+    assert.equal(ok.status, 200, ok.text.slice(0, 300));
+    assert.ok(Date.now() - t0 < 5000, `${Date.now() - t0} ms`);
+    const peak = peakKiB(d.child.pid);
+    const bound = sanitized(d.child.pid) ? 800 : 300;
+    assert.ok(peak < bound * 1024, `peak RSS ${peak} KiB after ${ran} solves`);
+    s.destroy();
+  } finally {
+    assert.equal(await d.stop(), 0);
+  }
+});
+
 test('answers past --answer-memory are refused 503 with Retry-After; small ones go on', async () => {
   const d = await startDaemon(['--answer-memory', String(1 << 20)]);
   try {
