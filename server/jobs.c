@@ -5,7 +5,6 @@
 #include <errno.h>
 #include <math.h>
 #include <pthread.h>
-#include <stdarg.h>
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -544,64 +543,46 @@ void ng_jobs_destroy(ng_jobs *jobs) {
   free(jobs);
 }
 
-/* Appends printf text to *buf (growing it). */
-#if defined(__GNUC__)
-__attribute__((format(printf, 3, 4)))
-#endif
-static bool
-append(char **buf, size_t *len, const char *fmt, ...) {
-  char line[512];
-  va_list ap;
-  va_start(ap, fmt);
-  int n = vsnprintf(line, sizeof line, fmt, ap);
-  va_end(ap);
-  if (n < 0 || (size_t)n >= sizeof line)
-    return false;
-  char *grown = realloc(*buf, *len + (size_t)n + 1);
-  if (!grown)
-    return false;
-  memcpy(grown + *len, line, (size_t)n + 1);
-  *buf = grown;
-  *len += (size_t)n;
-  return true;
-}
-
 bool ng_jobs_metrics(ng_jobs *jobs, char **buf, size_t *len) {
   if (jobs->redis)
     return ng_jobs_redis_metrics(jobs->redis, buf, len);
   pthread_mutex_lock(&jobs->lock);
   expire_locked(jobs);
-  bool ok = append(buf, len,
-                   "# HELP nashgrid_jobs Jobs in the store by status.\n"
-                   "# TYPE nashgrid_jobs gauge\n");
+  bool ok = ng_job_appendf(buf, len,
+                           "# HELP nashgrid_jobs Jobs in the store by status.\n"
+                           "# TYPE nashgrid_jobs gauge\n");
   for (int s = 0; ok && s < J_STATUS_COUNT; s++)
-    ok = append(buf, len, "nashgrid_jobs{status=\"%s\"} %zu\n", status_names[s], jobs->live[s]);
-  ok = ok && append(buf, len,
-                    "# HELP nashgrid_jobs_total Jobs that reached each status since start.\n"
-                    "# TYPE nashgrid_jobs_total counter\n");
+    ok = ng_job_appendf(buf, len, "nashgrid_jobs{status=\"%s\"} %zu\n", status_names[s],
+                        jobs->live[s]);
+  ok =
+      ok && ng_job_appendf(buf, len,
+                           "# HELP nashgrid_jobs_total Jobs that reached each status since start.\n"
+                           "# TYPE nashgrid_jobs_total counter\n");
   for (int s = 0; ok && s < J_STATUS_COUNT; s++)
-    ok = append(buf, len, "nashgrid_jobs_total{status=\"%s\"} %lu\n", status_names[s],
-                jobs->by_status[s]);
-  ok = ok && append(buf, len,
-                    "# HELP nashgrid_job_duration_seconds Running time of finished jobs.\n"
-                    "# TYPE nashgrid_job_duration_seconds summary\n");
+    ok = ng_job_appendf(buf, len, "nashgrid_jobs_total{status=\"%s\"} %lu\n", status_names[s],
+                        jobs->by_status[s]);
+  ok = ok && ng_job_appendf(buf, len,
+                            "# HELP nashgrid_job_duration_seconds Running time of finished jobs.\n"
+                            "# TYPE nashgrid_job_duration_seconds summary\n");
   for (int s = J_SUCCEEDED; ok && s < J_STATUS_COUNT; s++)
-    ok = append(buf, len,
-                "nashgrid_job_duration_seconds_sum{status=\"%s\"} %.6f\n"
-                "nashgrid_job_duration_seconds_count{status=\"%s\"} %lu\n",
-                status_names[s], jobs->duration_sum_s[s], status_names[s], jobs->by_status[s]);
-  ok = ok && append(buf, len,
-                    "# HELP nashgrid_job_queue_depth Jobs waiting for a worker.\n"
-                    "# TYPE nashgrid_job_queue_depth gauge\n"
-                    "nashgrid_job_queue_depth %zu\n"
-                    "# HELP nashgrid_job_store_bytes Requests and answers the store holds.\n"
-                    "# TYPE nashgrid_job_store_bytes gauge\n"
-                    "nashgrid_job_store_bytes %zu\n"
-                    "# HELP nashgrid_jobs_refused_total Jobs refused with 503 (store or pool "
-                    "full).\n"
-                    "# TYPE nashgrid_jobs_refused_total counter\n"
-                    "nashgrid_jobs_refused_total %lu\n",
-                    jobs->live[J_QUEUED], jobs->bytes, jobs->refused_full);
+    ok = ng_job_appendf(buf, len,
+                        "nashgrid_job_duration_seconds_sum{status=\"%s\"} %.6f\n"
+                        "nashgrid_job_duration_seconds_count{status=\"%s\"} %lu\n",
+                        status_names[s], jobs->duration_sum_s[s], status_names[s],
+                        jobs->by_status[s]);
+  ok = ok &&
+       ng_job_appendf(buf, len,
+                      "# HELP nashgrid_job_queue_depth Jobs waiting for a worker.\n"
+                      "# TYPE nashgrid_job_queue_depth gauge\n"
+                      "nashgrid_job_queue_depth %zu\n"
+                      "# HELP nashgrid_job_store_bytes Requests and answers the store holds.\n"
+                      "# TYPE nashgrid_job_store_bytes gauge\n"
+                      "nashgrid_job_store_bytes %zu\n"
+                      "# HELP nashgrid_jobs_refused_total Jobs refused with 503 (store or pool "
+                      "full).\n"
+                      "# TYPE nashgrid_jobs_refused_total counter\n"
+                      "nashgrid_jobs_refused_total %lu\n",
+                      jobs->live[J_QUEUED], jobs->bytes, jobs->refused_full);
   pthread_mutex_unlock(&jobs->lock);
   return ok;
 }

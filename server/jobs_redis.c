@@ -5,7 +5,6 @@
 
 #include <math.h>
 #include <pthread.h>
-#include <stdarg.h>
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -581,28 +580,6 @@ bool ng_jobs_redis_ready(ng_jobs_redis *r) {
   return ok;
 }
 
-/* Appends printf text to *buf (growing it). */
-#if defined(__GNUC__)
-__attribute__((format(printf, 3, 4)))
-#endif
-static bool
-append(char **buf, size_t *len, const char *fmt, ...) {
-  char line[2048];
-  va_list ap;
-  va_start(ap, fmt);
-  int n = vsnprintf(line, sizeof line, fmt, ap);
-  va_end(ap);
-  if (n < 0 || (size_t)n >= sizeof line)
-    return false;
-  char *grown = realloc(*buf, *len + (size_t)n + 1);
-  if (!grown)
-    return false;
-  memcpy(grown + *len, line, (size_t)n + 1);
-  *buf = grown;
-  *len += (size_t)n;
-  return true;
-}
-
 bool ng_jobs_redis_metrics(ng_jobs_redis *r, char **buf, size_t *len) {
   static const char *const xlen[] = {"XLEN", K_QUEUE};
   static const char *const xpending[] = {"XPENDING", K_QUEUE, GROUP};
@@ -625,62 +602,65 @@ bool ng_jobs_redis_metrics(ng_jobs_redis *r, char **buf, size_t *len) {
     freeReplyObject(replies[i]);
   long long queued = in_stream > claimed ? in_stream - claimed : 0;
   pthread_mutex_lock(&r->lock);
-  bool ok = append(buf, len,
-                   "# HELP nashgrid_job_store_up Whether the shared job store (Redis) answered.\n"
-                   "# TYPE nashgrid_job_store_up gauge\n"
-                   "nashgrid_job_store_up %d\n"
-                   "# HELP nashgrid_jobs Jobs in the shared store by status, as far as the queue "
-                   "tells them apart (claimed jobs count as running).\n"
-                   "# TYPE nashgrid_jobs gauge\n"
-                   "nashgrid_jobs{status=\"queued\"} %lld\n"
-                   "nashgrid_jobs{status=\"running\"} %lld\n"
-                   "nashgrid_jobs{status=\"finished\"} %lld\n"
-                   "# HELP nashgrid_job_queue_depth Jobs in the shared queue not claimed by a "
-                   "replica.\n"
-                   "# TYPE nashgrid_job_queue_depth gauge\n"
-                   "nashgrid_job_queue_depth %lld\n"
-                   "# HELP nashgrid_job_store_jobs Jobs the shared store holds.\n"
-                   "# TYPE nashgrid_job_store_jobs gauge\n"
-                   "nashgrid_job_store_jobs %lld\n"
-                   "# HELP nashgrid_job_store_bytes Requests and answers the store holds.\n"
-                   "# TYPE nashgrid_job_store_bytes gauge\n"
-                   "nashgrid_job_store_bytes %.0f\n",
-                   up ? 1 : 0, queued, claimed, finished, queued, stored, store_bytes);
-  ok = ok && append(buf, len,
-                    "# HELP nashgrid_jobs_total Jobs that reached each status through this "
-                    "replica since start.\n"
-                    "# TYPE nashgrid_jobs_total counter\n");
+  bool ok =
+      ng_job_appendf(buf, len,
+                     "# HELP nashgrid_job_store_up Whether the shared job store (Redis) answered.\n"
+                     "# TYPE nashgrid_job_store_up gauge\n"
+                     "nashgrid_job_store_up %d\n"
+                     "# HELP nashgrid_jobs Jobs in the shared store by status, as far as the queue "
+                     "tells them apart (claimed jobs count as running).\n"
+                     "# TYPE nashgrid_jobs gauge\n"
+                     "nashgrid_jobs{status=\"queued\"} %lld\n"
+                     "nashgrid_jobs{status=\"running\"} %lld\n"
+                     "nashgrid_jobs{status=\"finished\"} %lld\n"
+                     "# HELP nashgrid_job_queue_depth Jobs in the shared queue not claimed by a "
+                     "replica.\n"
+                     "# TYPE nashgrid_job_queue_depth gauge\n"
+                     "nashgrid_job_queue_depth %lld\n"
+                     "# HELP nashgrid_job_store_jobs Jobs the shared store holds.\n"
+                     "# TYPE nashgrid_job_store_jobs gauge\n"
+                     "nashgrid_job_store_jobs %lld\n"
+                     "# HELP nashgrid_job_store_bytes Requests and answers the store holds.\n"
+                     "# TYPE nashgrid_job_store_bytes gauge\n"
+                     "nashgrid_job_store_bytes %.0f\n",
+                     up ? 1 : 0, queued, claimed, finished, queued, stored, store_bytes);
+  ok = ok && ng_job_appendf(buf, len,
+                            "# HELP nashgrid_jobs_total Jobs that reached each status through this "
+                            "replica since start.\n"
+                            "# TYPE nashgrid_jobs_total counter\n");
   for (int s = 0; ok && s < NG_JOB_STATUS_COUNT; s++)
-    ok = append(buf, len, "nashgrid_jobs_total{status=\"%s\"} %lu\n", ng_job_status_names[s],
-                r->by_status[s]);
-  ok = ok && append(buf, len,
-                    "# HELP nashgrid_job_duration_seconds Running time of the jobs this replica "
-                    "finished.\n"
-                    "# TYPE nashgrid_job_duration_seconds summary\n");
+    ok = ng_job_appendf(buf, len, "nashgrid_jobs_total{status=\"%s\"} %lu\n",
+                        ng_job_status_names[s], r->by_status[s]);
+  ok = ok &&
+       ng_job_appendf(buf, len,
+                      "# HELP nashgrid_job_duration_seconds Running time of the jobs this replica "
+                      "finished.\n"
+                      "# TYPE nashgrid_job_duration_seconds summary\n");
   for (int s = NG_JOB_SUCCEEDED; ok && s < NG_JOB_FAILED + 1; s++)
-    ok = append(buf, len,
-                "nashgrid_job_duration_seconds_sum{status=\"%s\"} %.6f\n"
-                "nashgrid_job_duration_seconds_count{status=\"%s\"} %lu\n",
-                ng_job_status_names[s], r->duration_sum_s[s], ng_job_status_names[s],
-                r->by_status[s]);
-  ok = ok && append(buf, len,
-                    "# HELP nashgrid_job_reclaims_total Jobs this replica took over from a "
-                    "replica that stopped refreshing its claim.\n"
-                    "# TYPE nashgrid_job_reclaims_total counter\n"
-                    "nashgrid_job_reclaims_total %lu\n"
-                    "# HELP nashgrid_job_handbacks_total Running jobs this replica queued again "
-                    "when it shut down.\n"
-                    "# TYPE nashgrid_job_handbacks_total counter\n"
-                    "nashgrid_job_handbacks_total %lu\n"
-                    "# HELP nashgrid_jobs_exhausted_total Jobs failed here because they were "
-                    "reclaimed too often.\n"
-                    "# TYPE nashgrid_jobs_exhausted_total counter\n"
-                    "nashgrid_jobs_exhausted_total %lu\n"
-                    "# HELP nashgrid_jobs_refused_total Jobs refused with 503 (store full or "
-                    "unreachable).\n"
-                    "# TYPE nashgrid_jobs_refused_total counter\n"
-                    "nashgrid_jobs_refused_total %lu\n",
-                    r->reclaims, r->handed_back, r->exhausted, r->refused);
+    ok = ng_job_appendf(buf, len,
+                        "nashgrid_job_duration_seconds_sum{status=\"%s\"} %.6f\n"
+                        "nashgrid_job_duration_seconds_count{status=\"%s\"} %lu\n",
+                        ng_job_status_names[s], r->duration_sum_s[s], ng_job_status_names[s],
+                        r->by_status[s]);
+  ok = ok &&
+       ng_job_appendf(buf, len,
+                      "# HELP nashgrid_job_reclaims_total Jobs this replica took over from a "
+                      "replica that stopped refreshing its claim.\n"
+                      "# TYPE nashgrid_job_reclaims_total counter\n"
+                      "nashgrid_job_reclaims_total %lu\n"
+                      "# HELP nashgrid_job_handbacks_total Running jobs this replica queued again "
+                      "when it shut down.\n"
+                      "# TYPE nashgrid_job_handbacks_total counter\n"
+                      "nashgrid_job_handbacks_total %lu\n"
+                      "# HELP nashgrid_jobs_exhausted_total Jobs failed here because they were "
+                      "reclaimed too often.\n"
+                      "# TYPE nashgrid_jobs_exhausted_total counter\n"
+                      "nashgrid_jobs_exhausted_total %lu\n"
+                      "# HELP nashgrid_jobs_refused_total Jobs refused with 503 (store full or "
+                      "unreachable).\n"
+                      "# TYPE nashgrid_jobs_refused_total counter\n"
+                      "nashgrid_jobs_refused_total %lu\n",
+                      r->reclaims, r->handed_back, r->exhausted, r->refused);
   pthread_mutex_unlock(&r->lock);
   return ok;
 }

@@ -2,7 +2,9 @@
 #include "jobview.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
@@ -127,4 +129,21 @@ json_t *ng_job_view_json(const ng_job_view *v, bool full) {
                                   "status", 409, "detail",
                                   "the job was cancelled (DELETE) before it finished"));
   return o;
+}
+
+bool ng_job_appendf(char **buf, size_t *len, const char *fmt, ...) {
+  char line[2048];
+  va_list ap;
+  va_start(ap, fmt);
+  int n = vsnprintf(line, sizeof line, fmt, ap);
+  va_end(ap);
+  if (n < 0 || (size_t)n >= sizeof line)
+    return false;
+  char *grown = realloc(*buf, *len + (size_t)n + 1);
+  if (!grown)
+    return false;
+  memcpy(grown + *len, line, (size_t)n + 1);
+  *buf = grown;
+  *len += (size_t)n;
+  return true;
 }

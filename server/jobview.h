@@ -69,4 +69,11 @@ typedef struct ng_job_view {
  * reference, NULL when out of memory. */
 json_t *ng_job_view_json(const ng_job_view *v, bool full);
 
+/* Appends printf text (one line of metrics, at most 2047 bytes) to the malloc'ed *buf of *len
+ * bytes, reallocating it. False when the text is longer or out of memory (*buf stays valid). */
+#if defined(__GNUC__)
+__attribute__((format(printf, 3, 4)))
+#endif
+bool ng_job_appendf(char **buf, size_t *len, const char *fmt, ...);
+
 #endif

@@ -224,6 +224,32 @@ export function randomMatrix(n, m, seed = 1) {
   return Array.from({ length: n }, () => Array.from({ length: m }, next));
 }
 
+// Reads a Server-Sent Events stream to its end: resolves to {status, headers, events: [{id,
+// event, data}]}.
+export function readEvents(base, path) {
+  return new Promise((resolve, reject) => {
+    const req = http.get(new URL(path, base), (res) => {
+      let text = '';
+      res.setEncoding('utf8');
+      res.on('data', (c) => (text += c));
+      res.on('error', reject);
+      res.on('end', () => {
+        const events = text.split('\n\n').filter((b) => b.trim()).map((block) => {
+          const e = {};
+          for (const line of block.split('\n')) {
+            const i = line.indexOf(': ');
+            e[line.slice(0, i)] = line.slice(i + 2);
+          }
+          e.data = JSON.parse(e.data);
+          return e;
+        });
+        resolve({ status: res.statusCode, headers: res.headers, events });
+      });
+    });
+    req.on('error', reject);
+  });
+}
+
 export const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
 // The daemon's /metrics, parsed (parseMetrics).

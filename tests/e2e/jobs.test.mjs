@@ -8,7 +8,7 @@ import path from 'node:path';
 import { test } from 'node:test';
 
 import {
-  CITY, REPO_ROOT, get, metrics, post, request, sleep, startDaemon,
+  CITY, REPO_ROOT, get, metrics, post, readEvents, request, sleep, startDaemon,
 } from './harness.mjs';
 
 // The city with joint impact: K = 3 takes about 1.5 s here, K = 4 about 8 s.
@@ -35,32 +35,6 @@ async function poll(base, href, pred, timeoutMs = 30000) {
     if (Date.now() - t0 > timeoutMs) assert.fail(`job ${href} still ${r.body.status}`);
     await sleep(20);
   }
-}
-
-// Reads a Server-Sent Events stream to its end: resolves to {status, headers, events: [{id,
-// event, data}]}.
-function readEvents(base, path) {
-  return new Promise((resolve, reject) => {
-    const req = http.get(new URL(path, base), (res) => {
-      let text = '';
-      res.setEncoding('utf8');
-      res.on('data', (c) => (text += c));
-      res.on('error', reject);
-      res.on('end', () => {
-        const events = text.split('\n\n').filter((b) => b.trim()).map((block) => {
-          const e = {};
-          for (const line of block.split('\n')) {
-            const i = line.indexOf(': ');
-            e[line.slice(0, i)] = line.slice(i + 2);
-          }
-          e.data = JSON.parse(e.data);
-          return e;
-        });
-        resolve({ status: res.statusCode, headers: res.headers, events });
-      });
-    });
-    req.on('error', reject);
-  });
 }
 
 test('a joint job rises monotonically to 1, streams its progress and equals the synchronous answer', async () => {

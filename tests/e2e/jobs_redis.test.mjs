@@ -7,11 +7,10 @@
 import assert from 'node:assert/strict';
 import { execFileSync, spawn, spawnSync } from 'node:child_process';
 import { once } from 'node:events';
-import http from 'node:http';
 import net from 'node:net';
 import { test } from 'node:test';
 
-import { CITY, NASHGRIDD, get, metrics, post, request, sleep, startDaemon } from './harness.mjs';
+import { CITY, NASHGRIDD, get, metrics, post, readEvents, request, sleep, startDaemon } from './harness.mjs';
 
 const REDIS = (() => {
   const r = spawnSync('redis-server', ['--version'], { encoding: 'utf8' });
@@ -109,31 +108,6 @@ async function readyz(d, status, timeoutMs = 10000) {
     if (Date.now() - t0 > timeoutMs) assert.fail(`readyz stayed ${r.status}, wanted ${status}`);
     await sleep(50);
   }
-}
-
-// Reads a Server-Sent Events stream to its end: resolves to {status, headers, events}.
-function readEvents(base, path) {
-  return new Promise((resolve, reject) => {
-    const req = http.get(new URL(path, base), (res) => {
-      let text = '';
-      res.setEncoding('utf8');
-      res.on('data', (c) => (text += c));
-      res.on('error', reject);
-      res.on('end', () => {
-        const events = text.split('\n\n').filter((b) => b.trim()).map((block) => {
-          const e = {};
-          for (const line of block.split('\n')) {
-            const i = line.indexOf(': ');
-            e[line.slice(0, i)] = line.slice(i + 2);
-          }
-          e.data = JSON.parse(e.data);
-          return e;
-        });
-        resolve({ status: res.statusCode, headers: res.headers, events });
-      });
-    });
-    req.on('error', reject);
-  });
 }
 
 // The daemon (of ds) whose log says it started job id (waiting up to 2 s for the line).
