@@ -638,20 +638,8 @@ char *ng_jobs_next_event(ng_jobs *jobs, ng_job *job, unsigned long *seen, bool *
   json_t *o = job_json_locked(job, *final);
   unsigned long version = job->version;
   pthread_mutex_unlock(&jobs->lock);
-  size_t n = 0;
-  char *data = o ? ng_wire_dump(o, &n) : NULL;
-  json_decref(o);
-  if (data) {
-    const char *name = *final ? "result" : "progress";
-    size_t size = n + 64;
-    text = malloc(size);
-    if (text)
-      *len = (size_t)snprintf(text, size, "id: %lu\nevent: %s\ndata: %s\n\n", version, name, data);
-  }
-  free(data);
-  if (!text)
-    *len = 1;
-  else
+  text = ng_job_event_text(o, version, *final, len);
+  if (text)
     *seen = version;
   return text;
 }

@@ -708,21 +708,8 @@ char *ng_jobs_redis_next_event(ng_jobs_redis *r, const char *id, unsigned long *
   *final = ng_job_finished(status);
   json_t *o = ng_job_view_json(&v, *final);
   json_decref(result);
-  size_t n = 0;
-  char *data = o ? ng_wire_dump(o, &n) : NULL;
-  json_decref(o);
-  char *text = NULL;
-  if (data) {
-    size_t size = n + 64;
-    text = malloc(size);
-    if (text)
-      *len = (size_t)snprintf(text, size, "id: %lu\nevent: %s\ndata: %s\n\n", version,
-                              *final ? "result" : "progress", data);
-  }
-  free(data);
-  if (!text)
-    *len = 1;
-  else
+  char *text = ng_job_event_text(o, version, *final, len);
+  if (text)
     *seen = version;
   return text;
 }

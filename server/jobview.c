@@ -8,6 +8,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "api/wire.h"
+
 const char *const ng_job_status_names[NG_JOB_STATUS_COUNT] = {"queued", "running", "succeeded",
                                                               "failed", "cancelled"};
 
@@ -146,4 +148,22 @@ bool ng_job_appendf(char **buf, size_t *len, const char *fmt, ...) {
   *buf = grown;
   *len += (size_t)n;
   return true;
+}
+
+char *ng_job_event_text(json_t *o, unsigned long version, bool final, size_t *len) {
+  size_t n = 0;
+  char *data = o ? ng_wire_dump(o, &n) : NULL;
+  json_decref(o);
+  char *text = NULL;
+  if (data) {
+    size_t size = n + 64;
+    text = malloc(size);
+    if (text)
+      *len = (size_t)snprintf(text, size, "id: %lu\nevent: %s\ndata: %s\n\n", version,
+                              final ? "result" : "progress", data);
+  }
+  free(data);
+  if (!text)
+    *len = 1;
+  return text;
 }

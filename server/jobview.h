@@ -69,6 +69,11 @@ typedef struct ng_job_view {
  * reference, NULL when out of memory. */
 json_t *ng_job_view_json(const ng_job_view *v, bool full);
 
+/* The Server-Sent Event of a job's view o (taken over; NULL gives NULL): "id: <version>", "event:
+ * result" when final else "event: progress", and o as data, ending with a blank line. Malloc'ed,
+ * length in *len; NULL when out of memory (*len then 1, as ng_jobs_next_event says). */
+char *ng_job_event_text(json_t *o, unsigned long version, bool final, size_t *len);
+
 /* Appends printf text (one line of metrics, at most 2047 bytes) to the malloc'ed *buf of *len
  * bytes, reallocating it. False when the text is longer or out of memory (*buf stays valid). */
 #if defined(__GNUC__)

@@ -224,6 +224,20 @@ export function randomMatrix(n, m, seed = 1) {
   return Array.from({ length: n }, () => Array.from({ length: m }, next));
 }
 
+// Polls GET href on base every 20 ms until pred(job) holds; resolves to [job, every job seen].
+export async function pollJob(base, href, pred, timeoutMs = 30000) {
+  const seen = [];
+  const t0 = Date.now();
+  for (;;) {
+    const r = await get(base, href);
+    assert.equal(r.status, 200, r.text);
+    seen.push(r.body);
+    if (pred(r.body)) return [r.body, seen];
+    if (Date.now() - t0 > timeoutMs) assert.fail(`job ${href} still ${r.body.status}`);
+    await sleep(20);
+  }
+}
+
 // Reads a Server-Sent Events stream to its end: resolves to {status, headers, events: [{id,
 // event, data}]}.
 export function readEvents(base, path) {

@@ -8,7 +8,7 @@ import path from 'node:path';
 import { test } from 'node:test';
 
 import {
-  CITY, REPO_ROOT, get, metrics, post, readEvents, request, sleep, startDaemon,
+  CITY, REPO_ROOT, get, metrics, post, pollJob, readEvents, request, sleep, startDaemon,
 } from './harness.mjs';
 
 // The city with joint impact: K = 3 takes about 1.5 s here, K = 4 about 8 s.
@@ -23,20 +23,6 @@ function withoutElapsed(body) {
   return copy;
 }
 
-// Polls GET /v1/jobs/{id} every 20 ms until pred(job) holds; resolves to [job, every job seen].
-async function poll(base, href, pred, timeoutMs = 30000) {
-  const seen = [];
-  const t0 = Date.now();
-  for (;;) {
-    const r = await get(base, href);
-    assert.equal(r.status, 200, r.text);
-    seen.push(r.body);
-    if (pred(r.body)) return [r.body, seen];
-    if (Date.now() - t0 > timeoutMs) assert.fail(`job ${href} still ${r.body.status}`);
-    await sleep(20);
-  }
-}
-
 test('a joint job rises monotonically to 1, streams its progress and equals the synchronous answer', async () => {
   const d = await startDaemon(['--workers', '1']);
   try {
@@ -49,7 +35,7 @@ test('a joint job rises monotonically to 1, streams its progress and equals the 
     assert.equal(r.body.href, r.headers.get('location'));
     assert.ok(['queued', 'running'].includes(r.body.status), r.body.status);
     const stream = readEvents(d.base, `${r.body.href}/events`);
-    const [done, seen] = await poll(d.base, r.body.href, (j) => j.status !== 'queued' &&
+    const [done, seen] = await pollJob(d.base, r.body.href, (j) => j.status !== 'queued' &&
       j.status !== 'running');
     assert.equal(done.status, 'succeeded', JSON.stringify(done.problem));
     const fractions = seen.map((j) => j.progress.fraction);
@@ -103,7 +89,7 @@ test('cancelling a running joint job frees its worker within a second', async ()
   try {
     const r = await post(d.base, '/v1/jobs', { kind: 'solve', request: joint(4) });
     assert.equal(r.status, 202, r.text);
-    await poll(d.base, r.body.href, (j) => j.status === 'running' && j.progress.phase === 'payoffs');
+    await pollJob(d.base, r.body.href, (j) => j.status === 'running' && j.progress.phase === 'payoffs');
     const t0 = Date.now();
     const del = await request(d.base, 'DELETE', r.body.href);
     assert.equal(del.status, 200, del.text);
@@ -181,7 +167,7 @@ test('sweep, simulate and import jobs give the synchronous answers', async () =>
       assert.equal(sync.status, 200, sync.text);
       const r = await post(d.base, '/v1/jobs', { kind, request: req });
       assert.equal(r.status, 202, r.text);
-      const [done] = await poll(d.base, r.body.href, (j) => j.status === 'succeeded' || j.status === 'failed');
+      const [done] = await pollJob(d.base, r.body.href, (j) => j.status === 'succeeded' || j.status === 'failed');
       assert.equal(done.status, 'succeeded', JSON.stringify(done.problem));
       assert.equal(done.kind, kind);
       assert.deepEqual(withoutElapsed(done.result), withoutElapsed(sync.body));
@@ -199,7 +185,7 @@ test('finished jobs expire after the retention and the oldest go first past --ma
     for (let i = 0; i < 3; i++) {
       const r = await post(d.base, '/v1/jobs', { kind: 'solve', request: CITY });
       assert.equal(r.status, 202, r.text);
-      await poll(d.base, r.body.href, (j) => j.status === 'succeeded');
+      await pollJob(d.base, r.body.href, (j) => j.status === 'succeeded');
       ids.push(r.body.id);
     }
     const list = (await get(d.base, '/v1/jobs')).body;
@@ -241,7 +227,7 @@ test('a store full of unfinished jobs answers 503 with Retry-After; an answer ov
   try {
     const r = await post(small.base, '/v1/jobs', { kind: 'solve', request: CITY });
     assert.equal(r.status, 202, r.text);
-    const [done] = await poll(small.base, r.body.href, (j) => j.status === 'failed' || j.status === 'succeeded');
+    const [done] = await pollJob(small.base, r.body.href, (j) => j.status === 'failed' || j.status === 'succeeded');
     assert.equal(done.status, 'failed');
     assert.equal(done.problem.status, 507);
     assert.ok((await metrics(small)).nashgrid_job_store_bytes <= 1024);
@@ -255,7 +241,7 @@ test('--max-job-time bounds a job apart from the synchronous limit', async () =>
   try {
     const r = await post(d.base, '/v1/jobs', { kind: 'solve', request: joint(4) });
     assert.equal(r.status, 202, r.text);
-    const [done] = await poll(d.base, r.body.href, (j) => j.status === 'failed' || j.status === 'succeeded');
+    const [done] = await pollJob(d.base, r.body.href, (j) => j.status === 'failed' || j.status === 'succeeded');
     assert.equal(done.status, 'failed');
     assert.equal(done.problem.status, 504);
     assert.ok(Date.parse(done.finished_at) - Date.parse(done.started_at) < 2000);
@@ -265,7 +251,7 @@ test('--max-job-time bounds a job apart from the synchronous limit', async () =>
   const env = await startDaemon([], { NASHGRID_MAX_JOB_TIME: '0.5' });
   try {
     const r = await post(env.base, '/v1/jobs', { kind: 'solve', request: joint(4) });
-    const [done] = await poll(env.base, r.body.href, (j) => j.status === 'failed' || j.status === 'succeeded');
+    const [done] = await pollJob(env.base, r.body.href, (j) => j.status === 'failed' || j.status === 'succeeded');
     assert.equal(done.problem.status, 504);
   } finally {
     assert.equal(await env.stop(), 0);
@@ -341,7 +327,7 @@ test('SIGTERM cancels the running and queued jobs, ends their streams and exits 
   const b = await post(d.base, '/v1/jobs', { kind: 'solve', request: joint(4) });
   assert.equal(a.status, 202);
   assert.equal(b.status, 202);
-  await poll(d.base, a.body.href, (j) => j.status === 'running');
+  await pollJob(d.base, a.body.href, (j) => j.status === 'running');
   const stream = readEvents(d.base, `${b.body.href}/events`);
   await sleep(200);
   const t0 = Date.now();

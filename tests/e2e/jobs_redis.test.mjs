@@ -10,7 +10,7 @@ import { once } from 'node:events';
 import net from 'node:net';
 import { test } from 'node:test';
 
-import { CITY, NASHGRIDD, get, metrics, post, readEvents, request, sleep, startDaemon } from './harness.mjs';
+import { CITY, NASHGRIDD, get, metrics, post, pollJob, readEvents, request, sleep, startDaemon } from './harness.mjs';
 
 const REDIS = (() => {
   const r = spawnSync('redis-server', ['--version'], { encoding: 'utf8' });
@@ -83,20 +83,6 @@ async function startRedis(port) {
   };
 }
 
-// Polls GET href on base every 25 ms until pred(job) holds; resolves to [job, every job seen].
-async function poll(base, href, pred, timeoutMs = 30000) {
-  const seen = [];
-  const t0 = Date.now();
-  for (;;) {
-    const r = await get(base, href);
-    assert.equal(r.status, 200, r.text);
-    seen.push(r.body);
-    if (pred(r.body)) return [r.body, seen];
-    if (Date.now() - t0 > timeoutMs) assert.fail(`job ${href} still ${r.body.status}`);
-    await sleep(25);
-  }
-}
-
 const finished = (j) => ['succeeded', 'failed', 'cancelled'].includes(j.status);
 
 // Waits until GET /readyz answers status on d.
@@ -132,7 +118,7 @@ test('a job submitted to one daemon is read, listed and streamed from the other,
     assert.match(r.body.id, /^[0-9a-f]{32}$/);
     assert.equal(r.headers.get('location'), `/v1/jobs/${r.body.id}`);
     const stream = readEvents(b.base, `${r.body.href}/events`);
-    const [done, seen] = await poll(b.base, r.body.href, finished);
+    const [done, seen] = await pollJob(b.base, r.body.href, finished);
     assert.equal(done.status, 'succeeded', JSON.stringify(done.problem));
     assert.deepEqual(withoutElapsed(done.result), withoutElapsed(sync.body));
     const fractions = seen.map((j) => j.progress.fraction);
@@ -184,7 +170,7 @@ test('a job cancelled through the other daemon stops its work within a second', 
   try {
     const r = await post(a.base, '/v1/jobs', { kind: 'solve', request: joint(4) });
     assert.equal(r.status, 202, r.text);
-    await poll(b.base, r.body.href, (j) => j.status === 'running' && j.progress.phase === 'payoffs');
+    await pollJob(b.base, r.body.href, (j) => j.status === 'running' && j.progress.phase === 'payoffs');
     const runner = await runnerOf([a, b], r.body.id);
     const other = runner === a ? b : a;
     const t0 = Date.now();
@@ -223,11 +209,11 @@ test('a daemon killed mid-job loses nothing: the other reclaims the job after th
     assert.equal(sync.status, 200, sync.text);
     const r = await post(a.base, '/v1/jobs', { kind: 'solve', request: joint(3) });
     assert.equal(r.status, 202, r.text);
-    await poll(a.base, r.body.href, (j) => j.status === 'running' && j.progress.fraction > 0.1);
+    await pollJob(a.base, r.body.href, (j) => j.status === 'running' && j.progress.fraction > 0.1);
     b = await startDaemon(['--job-store', redis.url, ...claim]);
     a.child.kill('SIGKILL');
     const killed = Date.now();
-    const [done] = await poll(b.base, r.body.href, finished, 60000);
+    const [done] = await pollJob(b.base, r.body.href, finished, 60000);
     assert.equal(done.status, 'succeeded', JSON.stringify(done.problem));
     assert.deepEqual(withoutElapsed(done.result), withoutElapsed(sync.body));
     const started = b.logs.filter((l) => l.event === 'job' && l.id === r.body.id && l.status === 'running');
@@ -252,11 +238,11 @@ test('a daemon that shuts down hands its running job back at once; a job whose r
   let b = null;
   try {
     const r = await post(a.base, '/v1/jobs', { kind: 'solve', request: joint(3) });
-    await poll(a.base, r.body.href, (j) => j.status === 'running');
+    await pollJob(a.base, r.body.href, (j) => j.status === 'running');
     b = await startDaemon(['--job-store', redis.url, '--workers', '1']);
     const t0 = Date.now();
     assert.equal(await a.stop(), 0);
-    const [done] = await poll(b.base, r.body.href, finished, 60000);
+    const [done] = await pollJob(b.base, r.body.href, finished, 60000);
     assert.equal(done.status, 'succeeded');
     // Taken by b well before the default claim timeout (30 s): queued again, not reclaimed.
     const run = b.logs.find((l) => l.event === 'job' && l.id === r.body.id && l.status === 'running');
@@ -274,12 +260,12 @@ test('a daemon that shuts down hands its running job back at once; a job whose r
     let d = await startDaemon(claim);
     const r = await post(d.base, '/v1/jobs', { kind: 'solve', request: joint(4) });
     for (let attempt = 1; attempt <= 3; attempt++) {
-      await poll(d.base, r.body.href, (j) => j.status === 'running' &&
+      await pollJob(d.base, r.body.href, (j) => j.status === 'running' &&
         d.logs.some((l) => l.event === 'job' && l.id === r.body.id && l.attempt === attempt));
       d.child.kill('SIGKILL');
       d = await startDaemon(claim);
     }
-    const [done] = await poll(d.base, r.body.href, finished, 15000);
+    const [done] = await pollJob(d.base, r.body.href, finished, 15000);
     assert.equal(done.status, 'failed');
     assert.equal(done.problem.status, 500);
     assert.match(done.problem.detail, /started 3 times/);
@@ -300,7 +286,7 @@ test('a Redis restart turns both daemons not ready, refuses jobs with 503, and b
     await readyz(b, 200);
     const before = await post(a.base, '/v1/jobs', { kind: 'solve', request: CITY });
     assert.equal(before.status, 202);
-    await poll(b.base, before.body.href, finished);
+    await pollJob(b.base, before.body.href, finished);
     await redis.stop();
     const down = await readyz(a, 503);
     assert.equal(down.body.status, 'job_store_unreachable');
@@ -326,7 +312,7 @@ test('a Redis restart turns both daemons not ready, refuses jobs with 503, and b
     for (const d of [a, b]) {
       const r = await post(d.base, '/v1/jobs', { kind: 'solve', request: CITY });
       assert.equal(r.status, 202, r.text);
-      const [done] = await poll(d === a ? b.base : a.base, r.body.href, finished, 15000);
+      const [done] = await pollJob(d === a ? b.base : a.base, r.body.href, finished, 15000);
       assert.equal(done.status, 'succeeded', JSON.stringify(done.problem));
     }
   } finally {
@@ -342,7 +328,7 @@ test('a Redis that hangs bounds every answer by the connection timeout, and the 
   try {
     const r = await post(d.base, '/v1/jobs', { kind: 'solve', request: CITY });
     assert.equal(r.status, 202, r.text);
-    await poll(d.base, r.body.href, finished);
+    await pollJob(d.base, r.body.href, finished);
     redis.pause();
     // The first call waits for the 1 s command timeout; then the connection backs off and the
     // calls answer at once. Health never waits for the store.
@@ -369,7 +355,7 @@ test('a Redis that hangs bounds every answer by the connection timeout, and the 
     assert.equal(back.body.status, 'succeeded');
     const again = await post(d.base, '/v1/jobs', { kind: 'solve', request: CITY });
     assert.equal(again.status, 202, again.text);
-    const [done] = await poll(d.base, again.body.href, finished, 15000);
+    const [done] = await pollJob(d.base, again.body.href, finished, 15000);
     assert.equal(done.status, 'succeeded');
   } finally {
     assert.equal(await d.stop(), 0);
@@ -396,7 +382,7 @@ test('the store bounds hold across replicas and finished jobs expire after the r
     // Cancelled jobs are finished: they make room, the oldest going first.
     const e = await post(b.base, '/v1/jobs', { kind: 'solve', request: CITY });
     assert.equal(e.status, 202, e.text);
-    const [done] = await poll(a.base, e.body.href, finished);
+    const [done] = await pollJob(a.base, e.body.href, finished);
     assert.equal(done.status, 'succeeded');
     assert.equal((await get(a.base, x.body.href)).status, 404);
     const list = (await get(a.base, '/v1/jobs')).body;

@@ -128,6 +128,37 @@ static void test_job_json_shows_phase_eta_and_outcome_by_status(void **state) {
   json_decref(answer);
 }
 
+/* An event is "id", "event" and the view as one line of data, then a blank line; the text of
+ * appended metrics lines is kept in order. */
+static void test_event_text_and_metric_lines(void **state) {
+  (void)state;
+  size_t len = 0;
+  char *e = ng_job_event_text(json_pack("{s:s, s:f}", "status", "running", "fraction", 0.5), 7,
+                              false, &len);
+  assert_non_null(e);
+  assert_string_equal(
+      e, "id: 7\nevent: progress\ndata: {\"status\":\"running\",\"fraction\":0.5}\n\n");
+  assert_int_equal(len, strlen(e));
+  free(e);
+  e = ng_job_event_text(json_pack("{s:s}", "status", "succeeded"), 9, true, &len);
+  assert_string_equal(e, "id: 9\nevent: result\ndata: {\"status\":\"succeeded\"}\n\n");
+  free(e);
+  assert_null(ng_job_event_text(NULL, 1, false, &len));
+  assert_int_equal(len, 1);
+  char *buf = NULL;
+  len = 0;
+  assert_true(ng_job_appendf(&buf, &len, "a %d\n", 1));
+  assert_true(ng_job_appendf(&buf, &len, "b %s\n", "x"));
+  assert_string_equal(buf, "a 1\nb x\n");
+  assert_int_equal(len, 8);
+  char big[3000];
+  memset(big, 'y', sizeof big - 1);
+  big[sizeof big - 1] = '\0';
+  assert_false(ng_job_appendf(&buf, &len, "%s", big)); /* longer than a line may be */
+  assert_int_equal(len, 8);
+  free(buf);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_progress_fraction_fills_the_phase_bands),
@@ -135,6 +166,7 @@ int main(void) {
       cmocka_unit_test(test_eta_is_the_rate_of_the_phase_or_of_the_sweep),
       cmocka_unit_test(test_statuses_parse_by_their_api_names),
       cmocka_unit_test(test_job_json_shows_phase_eta_and_outcome_by_status),
+      cmocka_unit_test(test_event_text_and_metric_lines),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
