@@ -123,7 +123,7 @@ test('the documented two-bus example imports as computed by hand', async () => {
   assert.match(inertia.rule, /H by default/);
 });
 
-test('case_ACTIVSg2000 imports whole; its analysis is estimated and refused when it cannot fit', async () => {
+test('case_ACTIVSg2000 imports whole and its analysis fits a request\'s default time', async () => {
   const t = text('case_ACTIVSg2000.m');
   const { bus, gen, branch } = inService(t);
   const r = await importOk(matpower(t));
@@ -143,14 +143,11 @@ test('case_ACTIVSg2000 imports whole; its analysis is estimated and refused when
   const gentype = t.split('\n').findIndex((l) => l.startsWith('mpc.gentype')) + 1;
   assert.ok(r.body.warnings.some((w) => w.source === 'power' && w.line === gentype),
     JSON.stringify(r.body.warnings));
-  // with a time limit its analysis cannot fit, the solve is refused before the analysis, naming
-  // the time limit to raise and the job route that can run it
-  const s = await post(d.base, '/v1/solve', { network: { import: matpower(t) }, solver: { time_limit_s: 0.2 } });
-  assert.equal(s.status, 422, s.text.slice(0, 300));
-  assert.equal(s.body.type, 'tag:nashgrid,2026:problem/limit-exceeded');
-  assert.ok(s.body.errors.some((e) => e.pointer === '/solver/time_limit_s'), s.text.slice(0, 300));
-  assert.match(s.body.detail, /\(2864 states\) would take about/);
-  assert.match(s.body.detail, /\/v1\/jobs/);
+  // the analysis ran: every generator contributes its two differential states (the refusal of an
+  // analysis that cannot fit is tested on a network that parses at once, in edge.test.mjs: here
+  // the parsing alone can outlast a small limit under a sanitizer)
+  assert.equal(r.body.model.differential, 2 * gen.length);
+  assert.equal(r.body.model.algebraic, bus.length);
 });
 
 test('a solve on an imported case9 is exact and equals the solve on its components', async () => {
