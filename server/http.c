@@ -636,16 +636,8 @@ static enum MHD_Result answer_batch(request *req) {
     return respond_problem(req, 503,
                            "every solver worker is busy and the queue is full; retry later",
                            MHD_HTTP_HEADER_RETRY_AFTER, RETRY_AFTER_S);
-  MHD_add_response_header(r, "X-Request-Id", req->id);
-  add_cors(req, r);
   MHD_add_response_header(r, MHD_HTTP_HEADER_CONTENT_TYPE, "application/x-ndjson");
-  enum MHD_Result ok = MHD_queue_response(req->conn, MHD_HTTP_OK, r);
-  MHD_destroy_response(r);
-  if (ok == MHD_YES) {
-    req->status = MHD_HTTP_OK;
-    req->state = ST_ANSWERED;
-  }
-  return ok;
+  return queue_response(req, MHD_HTTP_OK, r);
 }
 
 /* Answers a CORS preflight (OPTIONS) of a route whose methods are allowed: 204 with the CORS
@@ -654,20 +646,12 @@ static enum MHD_Result answer_preflight(request *req, const char *allowed) {
   struct MHD_Response *r = MHD_create_response_from_buffer(0, (void *)"", MHD_RESPMEM_PERSISTENT);
   if (!r)
     return MHD_NO;
-  MHD_add_response_header(r, "X-Request-Id", req->id);
-  add_cors(req, r);
   MHD_add_response_header(r, "Access-Control-Allow-Methods", allowed);
   MHD_add_response_header(r, "Access-Control-Allow-Headers",
                           "Content-Type, Content-Encoding, Authorization, X-Request-Id, Accept");
   MHD_add_response_header(r, "Access-Control-Max-Age", "600");
   MHD_add_response_header(r, MHD_HTTP_HEADER_ALLOW, allowed);
-  enum MHD_Result ok = MHD_queue_response(req->conn, MHD_HTTP_NO_CONTENT, r);
-  MHD_destroy_response(r);
-  if (ok == MHD_YES) {
-    req->status = MHD_HTTP_NO_CONTENT;
-    req->state = ST_ANSWERED;
-  }
-  return ok;
+  return queue_response(req, MHD_HTTP_NO_CONTENT, r);
 }
 
 /* Answers the job routes but POST /v1/jobs (which reads a body like an endpoint): the list,
@@ -708,17 +692,9 @@ static enum MHD_Result answer_jobs(request *req, const char *url, const char *me
     struct MHD_Response *r = ng_sse_response(http->jobs, job, req->conn);
     if (!r)
       return MHD_NO;
-    MHD_add_response_header(r, "X-Request-Id", req->id);
-    add_cors(req, r);
     MHD_add_response_header(r, MHD_HTTP_HEADER_CONTENT_TYPE, "text/event-stream");
     MHD_add_response_header(r, MHD_HTTP_HEADER_CACHE_CONTROL, "no-cache");
-    enum MHD_Result ok = MHD_queue_response(req->conn, MHD_HTTP_OK, r);
-    MHD_destroy_response(r);
-    if (ok == MHD_YES) {
-      req->status = MHD_HTTP_OK;
-      req->state = ST_ANSWERED;
-    }
-    return ok;
+    return queue_response(req, MHD_HTTP_OK, r);
   }
   char detail[160];
   snprintf(detail, sizeof detail, "%s does not accept %s; use %s", route_labels[req->route],
