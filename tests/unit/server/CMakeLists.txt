@@ -9,3 +9,8 @@ ng_add_unit_test(test_redis test_redis.c ${NG_SERVER_DIR}/redis.c LIBS PkgConfig
 target_include_directories(test_redis PRIVATE ${NG_SERVER_DIR})
 ng_add_unit_test(test_jobview test_jobview.c ${NG_SERVER_DIR}/jobview.c LIBS ng_api PkgConfig::JANSSON)
 target_include_directories(test_jobview PRIVATE ${NG_SERVER_DIR})
+# test_flow also runs the fuzz_flow harness on each seed of tests/fuzz/flow.
+ng_add_unit_test(test_flow test_flow.c ${NG_SERVER_DIR}/flow.c
+                 ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_flow.c)
+target_include_directories(test_flow PRIVATE ${NG_SERVER_DIR})
+target_compile_definitions(test_flow PRIVATE NG_FLOW_CORPUS="${PROJECT_SOURCE_DIR}/tests/fuzz/flow")
