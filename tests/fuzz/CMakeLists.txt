@@ -85,3 +85,12 @@ target_compile_options(fuzz_head PRIVATE -fsanitize=fuzzer)
 target_link_options(fuzz_head PRIVATE -fsanitize=fuzzer)
 ng_target_defaults(fuzz_head)
 add_dependencies(ng_fuzzers fuzz_head)
+# fuzz_flow: the front door's scanners of chunked request bodies and of answers (server/flow.c),
+# each fed its input whole and split; seeds in tests/fuzz/flow, which test_flow replays (with every
+# split) in the normal build.
+add_executable(fuzz_flow fuzz_flow.c ${PROJECT_SOURCE_DIR}/server/flow.c)
+target_include_directories(fuzz_flow PRIVATE ${PROJECT_SOURCE_DIR}/server)
+target_compile_options(fuzz_flow PRIVATE -fsanitize=fuzzer)
+target_link_options(fuzz_flow PRIVATE -fsanitize=fuzzer)
+ng_target_defaults(fuzz_flow)
+add_dependencies(ng_fuzzers fuzz_flow)
