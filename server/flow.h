@@ -31,13 +31,13 @@ enum {
  * field line: a token, ':', a value without control bytes other than tab), each ending CRLF, and
  * an empty line CRLF. Anything else is refused with a detail saying what was expected. */
 typedef struct ng_chunks {
-  int state;          /* private */
-  uint64_t left;      /* private: data bytes left in the current chunk */
-  size_t line;        /* private: bytes of the current line so far */
-  size_t digits;      /* private */
-  size_t trailer;     /* private: bytes of the trailer section so far */
-  size_t held;        /* see ng_chunks_held */
-  char detail[160];   /* the reason of a refusal, one line */
+  int state;        /* private */
+  uint64_t left;    /* private: the chunk size as its digits come, then its data bytes left */
+  size_t line;      /* private: bytes of the current chunk-size or trailer line */
+  size_t digits;    /* private: hex digits of the current chunk size */
+  size_t trailer;   /* private: bytes of the trailer section so far */
+  size_t held;      /* see ng_chunks_held */
+  char detail[160]; /* the reason of a refusal, one line */
 } ng_chunks;
 
 void ng_chunks_init(ng_chunks *c);
@@ -70,8 +70,8 @@ typedef struct ng_replies {
   unsigned long done; /* final answers whose last byte has been scanned */
   bool broken;        /* bytes that are no HTTP/1.1 answer were seen; the rest is ignored */
   /* private: */
-  uint64_t heads;      /* bit i: the i-th pending request (oldest is bit 0) was HEAD */
-  unsigned pending;    /* requests passed on, not yet answered */
+  uint64_t heads;   /* bit i: the i-th pending request (oldest is bit 0) was HEAD */
+  unsigned pending; /* requests passed on, not yet answered */
   int state;
   int status;
   uint64_t left;

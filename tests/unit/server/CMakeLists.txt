@@ -1,6 +1,6 @@
 # server/: the pure pieces of the daemon, compiled from their sources (no sockets, no
-# libmicrohttpd): request heads, redis:// URLs and reply decoding, progress fractions and the
-# job's JSON.
+# libmicrohttpd): request heads, chunked request bodies and answers (flow), redis:// URLs and
+# reply decoding, progress fractions and the job's JSON.
 set(NG_SERVER_DIR ${PROJECT_SOURCE_DIR}/server)
 ng_add_unit_test(test_head test_head.c ${NG_SERVER_DIR}/head.c)
 target_include_directories(test_head PRIVATE ${NG_SERVER_DIR})
