@@ -65,6 +65,10 @@ int ng_framing_check(const ng_framing *f, bool http11, char *detail, size_t size
     snprintf(detail, size, "the request has %zu Host headers; one is allowed", f->hosts);
     return 400;
   }
+  return ng_framing_check_length(f, http11, detail, size);
+}
+
+int ng_framing_check_length(const ng_framing *f, bool http11, char *detail, size_t size) {
   if (f->content_lengths > 1) {
     snprintf(detail, size, "the request has %zu Content-Length headers; one is allowed",
              f->content_lengths);

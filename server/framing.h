@@ -32,4 +32,7 @@ void ng_framing_add(ng_framing *f, const char *name, const char *value);
  * no Host in HTTP/1.1 or more than one Host; 501 for a transfer coding other than chunked. */
 int ng_framing_check(const ng_framing *f, bool http11, char *detail, size_t size);
 
+/* ng_framing_check without the Host rules: only what decides where the body ends. */
+int ng_framing_check_length(const ng_framing *f, bool http11, char *detail, size_t size);
+
 #endif

@@ -6,6 +6,8 @@
 #include <string.h>
 #include <strings.h>
 
+#include "framing.h"
+
 /* tchar of RFC 9110 §5.6.2. */
 static bool is_tchar(unsigned char c) {
   if ((c >= '0' && c <= '9') || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'))
@@ -76,6 +78,8 @@ static int judge_request_line(const char *buf, size_t n, ng_head *h) {
   }
   if (vlen != 8 || v[5] < '0' || v[5] > '9' || v[6] != '.' || v[7] < '0' || v[7] > '9')
     return refuse(h, 400, "the HTTP version must read HTTP/<digit>.<digit>");
+  h->http10 = v[5] == '1' && v[7] == '0';
+  h->head_method = mlen == 4 && memcmp(buf, "HEAD", 4) == 0;
   if (v[5] != '1') {
     char detail[80];
     snprintf(detail, sizeof detail, "HTTP/%c.%c is not supported; this server speaks HTTP/1.1",
@@ -87,6 +91,7 @@ static int judge_request_line(const char *buf, size_t n, ng_head *h) {
 
 /* Judges a Content-Length value (optional white space around it already allowed). */
 static int judge_length(const char *v, size_t n, ng_head *h) {
+  h->length = 0;
   while (n && (*v == ' ' || *v == '\t'))
     v++, n--;
   while (n && (v[n - 1] == ' ' || v[n - 1] == '\t'))
@@ -111,11 +116,12 @@ static int judge_length(const char *v, size_t n, ng_head *h) {
     return refuse(h, 400, "Content-Length is empty: it must be decimal digits");
   if (over)
     return refuse(h, 413, "Content-Length is past 2^63 bytes");
+  h->length = value;
   return 0;
 }
 
-/* Judges one field line buf[0, n) (without its line ending). */
-static int judge_field(const char *buf, size_t n, ng_head *h) {
+/* Judges one field line buf[0, n) (without its line ending) and adds it to f. */
+static int judge_field(const char *buf, size_t n, ng_head *h, ng_framing *f) {
   if (buf[0] == ' ' || buf[0] == '\t')
     return refuse(h, 400,
                   "a field line continues the one before it (obs-fold, RFC 9112 "
@@ -134,8 +140,22 @@ static int judge_field(const char *buf, size_t n, ng_head *h) {
     if ((c < 0x20 && c != '\t') || c == 0x7f)
       return refuse(h, 400, "a field value holds a control byte");
   }
-  if (nlen == 14 && strncasecmp(buf, "Content-Length", 14) == 0)
+  if (nlen == 14 && strncasecmp(buf, "Content-Length", 14) == 0) {
+    ng_framing_add(f, "Content-Length", "");
     return judge_length(v, vlen, h);
+  }
+  if (nlen == 17 && strncasecmp(buf, "Transfer-Encoding", 17) == 0) {
+    char value[512];
+    while (vlen && (*v == ' ' || *v == '\t'))
+      v++, vlen--;
+    while (vlen && (v[vlen - 1] == ' ' || v[vlen - 1] == '\t'))
+      vlen--;
+    if (vlen >= sizeof value)
+      return refuse(h, 501, "the Transfer-Encoding value is too long; send 'chunked' alone");
+    memcpy(value, v, vlen);
+    value[vlen] = '\0';
+    ng_framing_add(f, "Transfer-Encoding", value);
+  }
   return 0;
 }
 
@@ -177,6 +197,8 @@ int ng_head_judge(const char *buf, size_t len, ng_head *h) {
   }
   size_t n = content_len(buf, p, (size_t)lf);
   int status = judge_request_line(buf + p, n, h);
+  ng_framing f;
+  ng_framing_init(&f);
   if (status)
     return status;
   for (size_t i = 0; i < n; i++)
@@ -192,9 +214,15 @@ int ng_head_judge(const char *buf, size_t len, ng_head *h) {
       h->head_len = (size_t)lf + 1;
       if (h->head_len > NG_HEAD_MAX_BYTES)
         break;
+      status = ng_framing_check_length(&f, !h->http10, h->detail, sizeof h->detail);
+      if (status)
+        return status;
+      h->chunked = f.transfer_encodings > 0;
+      if (h->chunked)
+        h->length = 0;
       return NG_HEAD_SOUND;
     }
-    status = judge_field(buf + p, n, h);
+    status = judge_field(buf + p, n, h, &f);
     if (status)
       return status;
     p = (size_t)lf + 1;

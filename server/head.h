@@ -25,16 +25,24 @@ typedef struct ng_head {
   char method[16];    /* printable ASCII, cut */
   char target[128];   /* printable ASCII, cut: for the log line and the route label */
   size_t head_len;    /* bytes of the head with its empty line, once complete */
-  char detail[200];   /* the reason of a refusal, one line */
+  /* Once complete and sound: how the body is framed (RFC 9112 §6.3). */
+  bool http10;               /* the version is HTTP/1.0 */
+  bool head_method;          /* the method is HEAD: its answer has no body */
+  bool chunked;              /* Transfer-Encoding: chunked (the one coding framing.h accepts) */
+  unsigned long long length; /* else the Content-Length, 0 without one */
+  char detail[200];          /* the reason of a refusal, one line */
 } ng_head;
 
 /* Judges the first len bytes of a connection (buf need not be NUL-terminated; leading empty
  * lines are skipped as RFC 9112 §2.2 allows). Returns NG_HEAD_INCOMPLETE while the head may still
  * be sound, NG_HEAD_SOUND once it is complete and sound, else the status to answer: 400 for a
  * malformed request line, field line (no colon, white space before it, a folded line, a control
- * byte) or Content-Length (not 1*DIGIT), 413 for a Content-Length past 2^63, 414 for a target
+ * byte) or Content-Length (not 1*DIGIT), for a framing framing.h refuses (a repeated
+ * Content-Length, a length with a transfer coding, chunked not alone), 501 for a transfer coding
+ * other than chunked, 413 for a Content-Length past 2^63, 414 for a target
  * over NG_TARGET_MAX_BYTES, 431 for a head over NG_HEAD_MAX_BYTES, 505 for a version other than
- * HTTP/1.x. h is filled in every case (detail when refused). Reads at most len bytes. */
+ * HTTP/1.x. h is filled in every case (detail when refused). Reads at most len bytes. Host is
+ * not judged here: the access handler answers its faults (framing.h). */
 int ng_head_judge(const char *buf, size_t len, ng_head *h);
 
 #endif

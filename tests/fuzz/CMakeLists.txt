@@ -79,7 +79,8 @@ ng_target_defaults(fuzz_epanet)
 add_dependencies(ng_fuzzers fuzz_epanet)
 # fuzz_head: the front door's judge of request heads (server/head.c); seeds in tests/fuzz/heads,
 # whose verdicts test_head checks in the normal build.
-add_executable(fuzz_head fuzz_head.c ${PROJECT_SOURCE_DIR}/server/head.c)
+add_executable(fuzz_head fuzz_head.c ${PROJECT_SOURCE_DIR}/server/head.c
+                         ${PROJECT_SOURCE_DIR}/server/framing.c)
 target_include_directories(fuzz_head PRIVATE ${PROJECT_SOURCE_DIR}/server)
 target_compile_options(fuzz_head PRIVATE -fsanitize=fuzzer)
 target_link_options(fuzz_head PRIVATE -fsanitize=fuzzer)

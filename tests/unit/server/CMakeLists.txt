@@ -2,7 +2,7 @@
 # libmicrohttpd): request heads, chunked request bodies and answers (flow), redis:// URLs and
 # reply decoding, progress fractions and the job's JSON.
 set(NG_SERVER_DIR ${PROJECT_SOURCE_DIR}/server)
-ng_add_unit_test(test_head test_head.c ${NG_SERVER_DIR}/head.c)
+ng_add_unit_test(test_head test_head.c ${NG_SERVER_DIR}/head.c ${NG_SERVER_DIR}/framing.c)
 target_include_directories(test_head PRIVATE ${NG_SERVER_DIR})
 target_compile_definitions(test_head PRIVATE NG_HEAD_CORPUS="${PROJECT_SOURCE_DIR}/tests/fuzz/heads")
 ng_add_unit_test(test_redis test_redis.c ${NG_SERVER_DIR}/redis.c LIBS PkgConfig::HIREDIS)

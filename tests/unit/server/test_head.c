@@ -1,4 +1,4 @@
-/* test_head.c: the front door's judge of a first request head (server/head.h), on heads written
+/* test_head.c: the front door's judge of each request head (server/head.h), on heads written
  * by hand and on the seed corpus tests/fuzz/heads, whose file names start with the verdict. */
 #include <dirent.h>
 #include <setjmp.h>
@@ -29,6 +29,49 @@ static void test_head_sound_gives_method_target_and_length(void **state) {
   assert_string_equal(h.method, "POST");
   assert_string_equal(h.target, "/v1/solve?x=1");
   assert_int_equal(h.head_len, strlen(head));
+}
+
+/* A sound head says how its body is framed: its Content-Length, chunked (which then has no
+ * length), or no body; and whether it is HEAD or HTTP/1.0. */
+static void test_head_gives_the_framing_of_its_body(void **state) {
+  (void)state;
+  ng_head h;
+  assert_int_equal(judge("POST / HTTP/1.1\r\nHost: a\r\nContent-Length: 1234567\r\n\r\n", &h),
+                   NG_HEAD_SOUND);
+  assert_true(h.length == 1234567ull && !h.chunked && !h.head_method && !h.http10);
+  assert_int_equal(judge("POST / HTTP/1.1\r\nHost: a\r\nTransfer-Encoding:  Chunked \r\n\r\n", &h),
+                   NG_HEAD_SOUND);
+  assert_true(h.chunked && h.length == 0);
+  assert_int_equal(judge("HEAD /healthz HTTP/1.0\r\n\r\n", &h), NG_HEAD_SOUND);
+  assert_true(h.head_method && h.http10 && !h.chunked && h.length == 0);
+  assert_int_equal(judge("GET / HTTP/1.1\r\nHost: a\r\n\r\n", &h), NG_HEAD_SOUND);
+  assert_true(!h.chunked && h.length == 0 && !h.head_method && !h.http10);
+}
+
+/* A framing two parsers could read differently is refused before any body byte is passed on:
+ * two lengths, a length with a coding, chunked not alone or in HTTP/1.0 (400), another coding
+ * (501). Host is left to the access handler. */
+static void test_head_refuses_ambiguous_framing(void **state) {
+  (void)state;
+  ng_head h;
+  assert_int_equal(
+      judge("POST / HTTP/1.1\r\nHost: a\r\nContent-Length: 5\r\nContent-Length: 5\r\n\r\n", &h),
+      400);
+  assert_non_null(strstr(h.detail, "2 Content-Length headers"));
+  assert_int_equal(judge("POST / HTTP/1.1\r\nHost: a\r\nContent-Length: 5\r\n"
+                         "Transfer-Encoding: chunked\r\n\r\n",
+                         &h),
+                   400);
+  assert_non_null(strstr(h.detail, "both Content-Length and Transfer-Encoding"));
+  assert_int_equal(judge("POST / HTTP/1.1\r\nTransfer-Encoding: chunked, chunked\r\n\r\n", &h),
+                   400);
+  assert_int_equal(judge("POST / HTTP/1.0\r\nTransfer-Encoding: chunked\r\n\r\n", &h), 400);
+  assert_int_equal(judge("POST / HTTP/1.1\r\nTransfer-Encoding: gzip, chunked\r\n\r\n", &h), 501);
+  assert_string_equal(h.detail,
+                      "Transfer-Encoding 'gzip, chunked' is not supported: send the body with "
+                      "Content-Length or 'Transfer-Encoding: chunked' (Content-Encoding: gzip "
+                      "compresses it)");
+  assert_int_equal(judge("GET / HTTP/1.1\r\n\r\n", &h), NG_HEAD_SOUND);
 }
 
 /* Every prefix of a sound head is incomplete, never refused: the door waits for more bytes. */
@@ -152,6 +195,8 @@ static void test_head_seed_corpus_verdicts(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_head_sound_gives_method_target_and_length),
+      cmocka_unit_test(test_head_gives_the_framing_of_its_body),
+      cmocka_unit_test(test_head_refuses_ambiguous_framing),
       cmocka_unit_test(test_head_every_prefix_of_a_sound_head_is_incomplete),
       cmocka_unit_test(test_head_content_length_must_be_digits),
       cmocka_unit_test(test_head_versions),
