@@ -93,12 +93,13 @@ info:
       other than `METHOD target HTTP/1.x`, a field line without `Name:` (or folded, or with a
       control byte) or a Content-Length other than decimal digits answers 400 (413 past 2^63); a
       target over 8192 bytes 414 (target-too-long); a head over 16384 bytes 431 (head-too-large);
-      another HTTP version 505 (http-version-not-supported); each closes the connection. On plain
-      HTTP the first head of a connection is judged before libmicrohttpd reads it; on later
-      requests of a kept-alive connection and over TLS the 414 and 431 bounds are checked by the
-      daemon, while a malformed Content-Length, request line, field line or version, a head over
-      64 KiB, and (anywhere) a malformed chunked body are still answered by libmicrohttpd 0.9.75
-      in HTML, logged and counted under the route `unmatched`.
+      another HTTP version 505 (http-version-not-supported); a chunked body with a malformed size
+      line (1 to 15 hex digits, extensions, CRLF; at most 4096 bytes), data not followed by CRLF,
+      or malformed trailers (at most 16384 bytes) 400; each closes the connection. The daemon's
+      front door judges every head and follows every body of every connection, on plain HTTP
+      and over TLS (which it terminates), so libmicrohttpd never answers one of these itself. On
+      a kept-alive or pipelined connection the refusal follows the answers to the requests
+      before it. Plain HTTP sent to the HTTPS port is answered 400 in plain text.
     - Signals: SIGTERM, SIGINT and SIGQUIT drain (readiness 503, in-flight requests finish within
       `--shutdown-grace`; a solve still running then is answered 503 and the exit status is 3);
       SIGHUP is ignored; SIGUSR1 logs a status line.

@@ -30,6 +30,7 @@ add_executable(
   framing.c
   head.c
   door.c
+  flow.c
   send.c
   guard.c
   linger.c

@@ -134,7 +134,7 @@ typedef struct request {
   ng_body body;     /* the body of a POST to an endpoint, decoded */
   size_t discarded; /* body bytes of a request that takes none */
   bool has_body;    /* the head announces a body (a nonzero Content-Length or a transfer coding) */
-  bool close_after; /* answered before its body was read: close, lingering (linger.h) */
+  bool close_after; /* answered before its body was read: close (the door lingers, door.h) */
   /* Filled by the worker. */
   int result_status;
   char *result;
@@ -226,13 +226,11 @@ static size_t route_of(const char *url) {
   return job_route(url);
 }
 
-/* What nashgridd keeps per connection (MHD_OPTION_NOTIFY_CONNECTION): its deadlines (guard.h,
- * whose descriptor of the socket also serves to linger), whether to linger on close, and, when
- * the guard could not follow it, a descriptor of its own for that. */
+/* What nashgridd keeps per connection (MHD_OPTION_NOTIFY_CONNECTION): its deadlines (guard.h).
+ * libmicrohttpd's socket is its end of the door's socketpair (door.h): the door lingers on the
+ * client's socket when the connection closes. */
 typedef struct conn_ctx {
   ng_guard_conn *guard; /* NULL: unguarded */
-  bool linger;
-  int linger_fd; /* -1 unless lingering without a guard */
 } conn_ctx;
 
 static conn_ctx *ctx_of(struct MHD_Connection *conn) {
@@ -250,8 +248,6 @@ static void on_connection(void *cls, struct MHD_Connection *conn, void **socket_
     if (c) {
       const union MHD_ConnectionInfo *fi =
           MHD_get_connection_info(conn, MHD_CONNECTION_INFO_CONNECTION_FD);
-      c->linger = false;
-      c->linger_fd = -1;
       c->guard =
           fi ? ng_guard_open(http->guard, fi->connect_fd, open > (long)http->cfg.connection_limit)
              : NULL;
@@ -264,29 +260,10 @@ static void on_connection(void *cls, struct MHD_Connection *conn, void **socket_
   if (!c)
     return;
   int fd = ng_guard_close(http->guard, c->guard);
-  if (c->linger && fd >= 0)
-    ng_linger_add(http->linger, fd);
-  else if (fd >= 0)
+  if (fd >= 0)
     close(fd);
-  if (c->linger_fd >= 0)
-    ng_linger_add(http->linger, c->linger_fd);
   free(c);
   *socket_context = NULL;
-}
-
-/* Keeps a descriptor of conn's socket past libmicrohttpd's close, so that the close does not
- * reset a connection with unread input: on_connection hands it to the lingering thread. */
-static void linger_on_close(struct MHD_Connection *conn) {
-  conn_ctx *c = ctx_of(conn);
-  if (!c)
-    return;
-  c->linger = true;
-  if (c->guard)
-    return;
-  const union MHD_ConnectionInfo *fi =
-      MHD_get_connection_info(conn, MHD_CONNECTION_INFO_CONNECTION_FD);
-  if (fi && c->linger_fd < 0)
-    c->linger_fd = fcntl(fi->connect_fd, F_DUPFD_CLOEXEC, 0);
 }
 
 /* Moves conn's guard (if any) to phase. */
@@ -392,8 +369,6 @@ static enum MHD_Result queue_response(request *req, int status, struct MHD_Respo
   if (ok == MHD_YES) {
     req->status = status;
     req->state = ST_ANSWERED;
-    if (req->close_after)
-      linger_on_close(req->conn);
   }
   return ok;
 }
@@ -1124,15 +1099,25 @@ __attribute__((format(printf, 2, 0)))
 #endif
 static void
 on_mhd_log(void *cls, const char *fmt, va_list ap) {
+  /* libmicrohttpd's socket is its end of the door's socketpair (AF_UNIX), where the TCP options
+   * it tries before and after each answer (0.9.75 cannot be told the socket is not TCP) fail:
+   * their messages say nothing about the connection, whose TCP socket the door holds. */
+  static const char *const socket_option_noise[] = {"Setting %s option to %s state failed",
+                                                    "Failed to push the data from buffers",
+                                                    "Zero-send failed"};
+  for (size_t i = 0; i < sizeof socket_option_noise / sizeof *socket_option_noise; i++)
+    if (strncmp(fmt, socket_option_noise[i], strlen(socket_option_noise[i])) == 0)
+      return;
   char msg[512];
   vsnprintf(msg, sizeof msg, fmt, ap);
   size_t n = strlen(msg);
   while (n && (msg[n - 1] == '\n' || msg[n - 1] == '\r'))
     msg[--n] = '\0';
   ng_log_event(NG_LOG_WARN, "libmicrohttpd", json_pack("{s:s}", "message", msg));
-  /* A head the library refuses itself (a malformed Content-Length, 414, 431, 505) never reaches
-   * the access handler, and 0.9.75 has no hook to answer it instead: its answer is only known
-   * from this message, so it is logged and counted here. */
+  /* A request the library refuses itself never reaches the access handler, and 0.9.75 has no
+   * hook to answer it instead. The door (door.h) refuses every such head and body first, so this
+   * should not happen; should it, the answer is only known from this message, and it is logged
+   * and counted here. */
   const char *code = strstr(msg, "HTTP response code is ");
   if (code) {
     ng_http *http = cls;
@@ -1152,28 +1137,41 @@ static void *on_uri(void *cls, const char *uri, struct MHD_Connection *conn) {
   return NULL;
 }
 
-/* Writes a problem answer of status straight to socket fd (non-blocking; it fits in the socket
- * buffer), with Connection: close: for answers libmicrohttpd cannot give (the connection is not,
- * or no longer, its to write on). */
-static void send_problem(int fd, int status, const char *id, const char *detail) {
+/* Writes a whole problem answer of status, with Connection: close, into buf (cap bytes): for
+ * answers libmicrohttpd cannot give (the connection is not, or no longer, its to write on).
+ * Returns its length, 0 when it does not fit or memory runs out. */
+static size_t format_problem(char *buf, size_t cap, int status, const char *id,
+                             const char *detail) {
   ng_api_response resp;
   ng_wire_problem(status, detail, &resp);
   size_t len = 0;
   char *body = ng_wire_dump(resp.body, &len);
   ng_api_response_clear(&resp);
-  char head[320];
-  int n = snprintf(head, sizeof head,
+  if (!body)
+    return 0;
+  int n = snprintf(buf, cap,
                    "HTTP/1.1 %d %s\r\nConnection: close\r\nX-Request-Id: %s\r\n"
                    "Content-Type: application/problem+json\r\nContent-Length: %zu\r\n\r\n",
-                   status, MHD_get_reason_phrase_for((unsigned)status), id, body ? len : 0);
-  if (n > 0 && (size_t)n < sizeof head && send(fd, head, (size_t)n, MSG_NOSIGNAL) == n && body)
-    (void)!send(fd, body, len, MSG_NOSIGNAL);
+                   status, MHD_get_reason_phrase_for((unsigned)status), id, len);
+  size_t total = n > 0 && (size_t)n < cap && len <= cap - (size_t)n ? (size_t)n + len : 0;
+  if (total)
+    memcpy(buf + n, body, len);
   free(body);
+  return total;
 }
 
-/* The guard's answer to a head or body that came too slowly: a 408 problem written straight to
- * the socket (libmicrohttpd writes nothing while it reads a request), logged and counted. Over
- * TLS nothing is written (the record layer is the library's): the connection just closes. */
+/* Writes a problem answer straight to libmicrohttpd's socket fd (non-blocking; it fits in the
+ * socket buffer), whence the door relays it: for an answer while libmicrohttpd reads a request,
+ * when it writes nothing itself. */
+static void send_problem(int fd, int status, const char *id, const char *detail) {
+  char buf[2048];
+  size_t n = format_problem(buf, sizeof buf, status, id, detail);
+  if (n)
+    (void)!send(fd, buf, n, MSG_NOSIGNAL);
+}
+
+/* The guard's answer to a body that came too slowly: a 408 problem written straight to the
+ * socket (libmicrohttpd writes nothing while it reads a request), logged and counted. */
 static void on_expired(void *cls, const ng_guard_conn *c, ng_guard_phase phase, double waited_s) {
   ng_http *http = cls;
   char id[20];
@@ -1196,8 +1194,7 @@ static void on_expired(void *cls, const ng_guard_conn *c, ng_guard_phase phase, 
     snprintf(detail, sizeof detail,
              "the body arrived slower than %u bytes per second (--min-body-rate) after %g s",
              http->cfg.min_body_rate, http->cfg.header_timeout_s);
-  if (!http->tls.cert)
-    send_problem(c->fd, 408, id, detail);
+  send_problem(c->fd, 408, id, detail);
   /* A body's request is logged at its completion, with this status; a head has no request yet. */
   if (phase == NG_GUARD_HEAD) {
     ng_metrics_request(c->route, 408);
@@ -1225,18 +1222,21 @@ static bool door_arrive(void *cls, bool *reserve) {
   return true;
 }
 
-/* A sound head: libmicrohttpd takes the connection (on_connection counts it again). */
-static void door_admit(void *cls, int fd, const struct sockaddr *addr, socklen_t addrlen) {
+/* A sound first head: libmicrohttpd takes the connection (on_connection counts it again). */
+static bool door_admit(void *cls, int fd, const struct sockaddr *addr, socklen_t addrlen) {
   ng_http *http = cls;
-  atomic_fetch_sub(&http->connections, 1);
-  if (MHD_add_connection(http->daemon, fd, addr, addrlen) != MHD_YES)
+  if (MHD_add_connection(http->daemon, fd, addr, addrlen) != MHD_YES) {
     ng_log_event(NG_LOG_WARN, "connection_not_added", json_pack("{s:s}", "error", strerror(errno)));
+    return false; /* libmicrohttpd has closed fd */
+  }
+  atomic_fetch_sub(&http->connections, 1);
+  return true;
 }
 
-/* A head refused by the door: answered, logged and counted like every answer (under the route
- * its target names), then closed lingering, so that a client still sending gets the answer. */
-static void door_refuse(void *cls, int fd, int status, const ng_head *h, bool reserve,
-                        double waited_s) {
+/* A request refused by the door: answered, logged and counted like every answer (under the
+ * route its target names). */
+static size_t door_refuse(void *cls, int status, const ng_head *h, bool reserve, double waited_s,
+                          char *buf, size_t cap) {
   ng_http *http = cls;
   char id[20];
   snprintf(id, sizeof id, "%08x%08x", http->id_prefix, atomic_fetch_add(&http->id_counter, 1u));
@@ -1247,7 +1247,7 @@ static void door_refuse(void *cls, int fd, int status, const ng_head *h, bool re
              reserve ? NG_RESERVE_HEAD_S : http->cfg.header_timeout_s);
   else
     snprintf(detail, sizeof detail, "%s", h->detail);
-  send_problem(fd, status, id, detail);
+  size_t n = format_problem(buf, cap, status, id, detail);
   char path[sizeof h->target];
   snprintf(path, sizeof path, "%s", origin_form(h->target));
   path[strcspn(path, "?")] = '\0';
@@ -1255,13 +1255,19 @@ static void door_refuse(void *cls, int fd, int status, const ng_head *h, bool re
   ng_metrics_request(route, status);
   ng_log_request(id, h->line_complete ? h->method : "-", route_labels[route], status,
                  waited_s * 1e3);
-  ng_linger_add(http->linger, fd);
-  atomic_fetch_sub(&http->connections, 1);
+  return n;
 }
 
 static void door_gone(void *cls) {
   ng_http *http = cls;
   atomic_fetch_sub(&http->connections, 1);
+}
+
+/* A client's socket whose answers are written: closed lingering, so that a client still sending
+ * gets them. */
+static void door_finish(void *cls, int fd) {
+  ng_http *http = cls;
+  ng_linger_add(http->linger, fd);
 }
 
 static uint32_t random_prefix(void) {
@@ -1343,10 +1349,10 @@ ng_http *ng_http_start(const ng_server_config *cfg, const ng_auth *auth, ng_pool
     free(http);
     return NULL;
   }
-  struct MHD_OptionItem options[12] = {
+  struct MHD_OptionItem options[] = {
       {MHD_OPTION_EXTERNAL_LOGGER, (intptr_t)on_mhd_log, http},
-      /* Room for heads past nashgridd's own bounds (head.h), so that the access handler answers
-       * 414 and 431 on the requests the door does not see (TLS, kept-alive connections). */
+      /* Room for heads past nashgridd's own bounds (head.h): the door refuses larger ones before
+       * libmicrohttpd reads them. */
       {MHD_OPTION_CONNECTION_MEMORY_LIMIT, (intptr_t)NG_MHD_MEMORY_BYTES, NULL},
       {MHD_OPTION_CONNECTION_TIMEOUT, (intptr_t)cfg->connection_timeout_s, NULL},
       {MHD_OPTION_CONNECTION_LIMIT, (intptr_t)(cfg->connection_limit + cfg->probe_reserve), NULL},
@@ -1355,53 +1361,35 @@ ng_http *ng_http_start(const ng_server_config *cfg, const ng_auth *auth, ng_pool
       {MHD_OPTION_UNESCAPE_CALLBACK, (intptr_t)unescape, NULL},
       {MHD_OPTION_URI_LOG_CALLBACK, (intptr_t)on_uri, http},
       {MHD_OPTION_END, 0, NULL},
-      {MHD_OPTION_END, 0, NULL},
-      {MHD_OPTION_END, 0, NULL},
-      {MHD_OPTION_END, 0, NULL},
   };
-  size_t k = 8;
-  if (cfg->tls_cert[0]) {
-    if (MHD_is_feature_supported(MHD_FEATURE_TLS) != MHD_YES) {
-      snprintf(err, errsize, "--tls-cert: this libmicrohttpd was built without TLS support");
-      ng_jobs_destroy(http->jobs);
-      ng_guard_stop(http->guard);
-      ng_linger_stop(http->linger);
-      free(http);
-      return NULL;
-    }
-    if (!ng_tls_load(cfg->tls_cert, cfg->tls_key, &http->tls, err, errsize)) {
-      ng_jobs_destroy(http->jobs);
-      ng_guard_stop(http->guard);
-      ng_linger_stop(http->linger);
-      free(http);
-      return NULL;
-    }
-    flags |= MHD_USE_TLS;
-    options[k++] = (struct MHD_OptionItem){MHD_OPTION_SOCK_ADDR, 0, addr};
-    options[k++] = (struct MHD_OptionItem){MHD_OPTION_HTTPS_MEM_CERT, 0, http->tls.cert};
-    options[k++] = (struct MHD_OptionItem){MHD_OPTION_HTTPS_MEM_KEY, 0, http->tls.key};
-  } else {
-    /* Plain HTTP: the door (door.h) listens and hands libmicrohttpd the connections whose first
-     * head is sound, by MHD_add_connection from its own thread (which needs the MHD_USE_ITC that
-     * MHD_ALLOW_SUSPEND_RESUME implies). */
-    flags |= MHD_USE_NO_LISTEN_SOCKET;
+  if (cfg->tls_cert[0] && !ng_tls_load(cfg->tls_cert, cfg->tls_key, &http->tls, err, errsize)) {
+    ng_jobs_destroy(http->jobs);
+    ng_guard_stop(http->guard);
+    ng_linger_stop(http->linger);
+    free(http);
+    return NULL;
   }
+  /* The door (door.h) listens, terminates TLS, and relays each connection whose first head is
+   * sound to libmicrohttpd, by MHD_add_connection from its own thread (which needs the
+   * MHD_USE_ITC that MHD_ALLOW_SUSPEND_RESUME implies). */
+  flags |= MHD_USE_NO_LISTEN_SOCKET;
   http->daemon = MHD_start_daemon(flags, (uint16_t)cfg->port, NULL, NULL, on_request, http,
                                   MHD_OPTION_ARRAY, options, MHD_OPTION_END);
-  if (http->daemon && !cfg->tls_cert[0]) {
+  char why[200] = "libmicrohttpd could not start";
+  if (http->daemon) {
     ng_door_limits dl = {(double)cfg->connection_timeout_s, cfg->header_timeout_s,
                          NG_RESERVE_HEAD_S};
-    ng_door_calls calls = {door_full, door_arrive, door_admit, door_refuse, door_gone};
+    ng_door_calls calls = {door_full, door_arrive, door_admit, door_refuse, door_gone, door_finish};
     socklen_t addrlen = addr->sa_family == AF_INET6 ? sizeof in6 : sizeof in4;
-    http->door = ng_door_start(addr, addrlen, &dl, &calls, http);
+    http->door = ng_door_start(addr, addrlen, &dl, &calls, http,
+                               cfg->tls_cert[0] ? &http->tls : NULL, why, sizeof why);
     if (!http->door) {
       MHD_stop_daemon(http->daemon);
       http->daemon = NULL;
     }
   }
   if (!http->daemon) {
-    snprintf(err, errsize, "cannot listen on %s port %u (in use, or not permitted)%s", cfg->bind,
-             cfg->port, cfg->tls_cert[0] ? ", or TLS could not start" : "");
+    snprintf(err, errsize, "cannot listen on %s port %u: %s", cfg->bind, cfg->port, why);
     ng_tls_pem_free(&http->tls);
     ng_auth_clear(&http->auth);
     ng_jobs_destroy(http->jobs);
@@ -1410,12 +1398,7 @@ ng_http *ng_http_start(const ng_server_config *cfg, const ng_auth *auth, ng_pool
     free(http);
     return NULL;
   }
-  if (http->door) {
-    http->port = ng_door_port(http->door);
-    return http;
-  }
-  const union MHD_DaemonInfo *info = MHD_get_daemon_info(http->daemon, MHD_DAEMON_INFO_BIND_PORT);
-  http->port = info ? info->port : cfg->port;
+  http->port = ng_door_port(http->door);
   return http;
 }
 
@@ -1427,11 +1410,6 @@ void ng_http_quiesce(ng_http *http) {
   atomic_store(&http->stopping, true);
   ng_jobs_stop(http->jobs, 0.0); /* cancelled: their streams end, their workers come free */
   ng_door_quiesce(http->door);
-  if (http->door)
-    return;
-  MHD_socket fd = MHD_quiesce_daemon(http->daemon);
-  if (fd != MHD_INVALID_SOCKET)
-    close(fd);
 }
 
 size_t ng_http_cut_off(ng_http *http) {
@@ -1476,8 +1454,9 @@ void ng_http_stop(ng_http *http) {
     ng_log_event(NG_LOG_WARN, "shutdown_with_solves_running", NULL);
     return;
   }
-  ng_door_stop(http->door);
+  /* libmicrohttpd first: its connections close, and the door hands out their last bytes. */
   MHD_stop_daemon(http->daemon);
+  ng_door_stop(http->door);
   ng_jobs_destroy(http->jobs);
   ng_guard_stop(http->guard);
   ng_linger_stop(http->linger);

@@ -11,9 +11,10 @@ import {
   waitMetrics,
 } from './harness.mjs';
 
-// Sends raw bytes (a string, or an array of strings and Buffers written in turn) on a connection
-// of its own and collects what comes back until the server closes it or waitMs pass. Resolves to
-// {text, closed (by the server), ms (until then), error (a socket error code or null)}.
+// Sends raw bytes (a string, or an array of strings and Buffers written in turn, where a number
+// is a pause of that many ms) on a connection of its own and collects what comes back until the
+// server closes it or waitMs pass. Resolves to {text, closed (by the server), ms (until then),
+// error (a socket error code or null)}.
 export function exchange(port, data, waitMs = 3000) {
   return new Promise((resolve) => {
     const s = net.connect(port, '127.0.0.1');
@@ -32,8 +33,11 @@ export function exchange(port, data, waitMs = 3000) {
     s.on('data', (c) => chunks.push(c));
     s.on('error', (e) => (error = e.code));
     s.on('close', () => finish(true));
-    s.on('connect', () => {
-      for (const part of Array.isArray(data) ? data : [data]) s.write(part);
+    s.on('connect', async () => {
+      for (const part of Array.isArray(data) ? data : [data]) {
+        if (typeof part === 'number') await sleep(part);
+        else if (!done) s.write(part);
+      }
     });
   });
 }
@@ -418,11 +422,11 @@ function assertOneResponse(text, what) {
   return r;
 }
 
-test('every head the library would refuse itself is one problem+json, logged and counted', async () => {
-  const d = await startDaemon();
-  try {
-    const long = 'a'.repeat(40000);
-    const cases = [
+// Heads libmicrohttpd would answer itself, in HTML, were they not refused first by the door:
+// [raw, status, detail, route counted].
+function faultyHeads() {
+  const long = 'a'.repeat(40000);
+  return [
       [`${POST_HEAD}Content-Length: -1\r\n\r\n`, 400, /Content-Length '-1' is not a length/, MATRIX],
       [`${POST_HEAD}Content-Length: 5, 5\r\n\r\n`, 400, /Content-Length '5, 5'/, MATRIX],
       [`${POST_HEAD}Content-Length: +25\r\n\r\n`, 400, /Content-Length '\+25'/, MATRIX],
@@ -438,7 +442,24 @@ test('every head the library would refuse itself is one problem+json, logged and
       ['GET /healthz FOO/1.0\r\nHost: x\r\n\r\n', 505, /'FOO\/1\.0' is not HTTP/, '/healthz'],
       ['GET /healthz HTTP/1\r\nHost: x\r\n\r\n', 400, /HTTP\/<digit>\.<digit>/, '/healthz'],
       ['GET\r\n\r\n', 400, /must read 'METHOD target HTTP\/1\.1'/, 'unmatched'],
-    ];
+      // Past libmicrohttpd's own 64 KiB of connection memory, where it answered 431 itself.
+      [`GET /healthz HTTP/1.1\r\nHost: x\r\nX-Big: ${'c'.repeat(70000)}\r\n\r\n`, 431,
+        /more than 16384 bytes/, '/healthz'],
+      [`${POST_HEAD}Content-Length: 5\r\nTransfer-Encoding: chunked\r\n\r\n`, 400,
+        /both Content-Length and Transfer-Encoding/, MATRIX],
+  ];
+}
+
+// No answer came from libmicrohttpd's own refusals (logged from its messages).
+function assertNoLibraryAnswers(d) {
+  const lib = d.logs.filter((l) => l.event === 'libmicrohttpd' && /response code/.test(l.message));
+  assert.deepEqual(lib, []);
+}
+
+test('every head the library would refuse itself is one problem+json, logged and counted', async () => {
+  const d = await startDaemon();
+  try {
+    const cases = faultyHeads();
     const counted = {};
     for (const [raw, status, why, route] of cases) {
       const x = await exchange(d.port, raw);
@@ -456,37 +477,95 @@ test('every head the library would refuse itself is one problem+json, logged and
     // A sound head still goes through the door untouched, on a connection kept alive.
     const ok = await exchange(d.port, [HEALTHZ, HEALTHZ], 500);
     assert.deepEqual(parseResponses(ok.text).map((r) => r.status), [200, 200]);
+    assertNoLibraryAnswers(d);
   } finally {
     assert.equal(await d.stop(), 0);
   }
 });
 
-test('on a kept-alive connection the handler answers 414 and 431 as problem+json', async () => {
+test('on a kept-alive connection, pipelined or not, a faulty head is refused after the answers before it', async () => {
   const d = await startDaemon();
   try {
-    const target = `/healthz?pad=${'a'.repeat(9000)}`;
-    const big = `X-Big: ${'b'.repeat(20000)}\r\n`;
-    for (const [second, status, why] of [
-      [`GET ${target} HTTP/1.1\r\nHost: x\r\n\r\n`, 414, /target has \d+ bytes; this server accepts at most 8192/],
-      [`GET /healthz HTTP/1.1\r\nHost: x\r\n${big}\r\n`, 431, /more than 16384 bytes/],
-    ]) {
-      const x = await exchange(d.port, [HEALTHZ, second]);
-      const rs = parseResponses(x.text);
-      assert.equal(rs.length, 2, x.text.slice(0, 300));
-      assert.equal(rs[0].status, 200);
-      assertProblem(rs[1], status, why);
-      assert.equal(rs[1].headers.connection, 'close');
-      assert.equal(x.text.match(/HTTP\/1\.1 \d{3} /g).length, 2);
+    const game = '{"payoffs":[[2,0],[0,1]]}';
+    const solve = `${POST_HEAD}Content-Length: ${game.length}\r\n\r\n${game}`;
+    const counted = {};
+    for (const [raw, status, why, route] of faultyHeads()) {
+      // After an answered request (a pause between them), and pipelined behind a solve and a
+      // probe in one write: the earlier answers come first, whole, then the refusal, then the end.
+      for (const sent of [[HEALTHZ, 300, raw], [solve + HEALTHZ + raw]]) {
+        const x = await exchange(d.port, sent);
+        const what = `${sent.length > 1 ? 'kept alive' : 'pipelined'}: ${raw.slice(0, 50)}`;
+        assert.ok(x.closed, `closed after the refusal (${what})`);
+        const rs = parseResponses(x.text);
+        const first = sent.length > 1 ? [200] : [200, 200];
+        assert.deepEqual(rs.map((r) => r.status), [...first, status], what);
+        assert.equal(x.text.match(/HTTP\/1\.1 \d{3} /g).length, first.length + 1, what);
+        if (sent.length === 1) assert.ok(Math.abs(JSON.parse(rs[0].body).value - 2 / 3) < 1e-12);
+        const last = rs[rs.length - 1];
+        assertProblem(last, status, why);
+        assert.equal(last.headers.connection, 'close');
+        assert.equal(x.text.length, x.text.lastIndexOf('\r\n\r\n') + 4 + last.body.length, what);
+        const key = `nashgrid_http_requests_total{route="${route}",status="${status}"}`;
+        counted[key] = (counted[key] ?? 0) + 1;
+      }
     }
     const m = await metrics(d);
-    assert.equal(m['nashgrid_http_requests_total{route="/healthz",status="414"}'], 1);
-    assert.equal(m['nashgrid_http_requests_total{route="/healthz",status="431"}'], 1);
-    // What the door cannot see is still the library's: a malformed Content-Length on a kept-alive
-    // connection (README, "Limits") is answered by it, and logged and counted from its message.
-    const x = await exchange(d.port, [HEALTHZ, `${POST_HEAD}Content-Length: -1\r\n\r\n`]);
-    assert.deepEqual(parseResponses(x.text).map((r) => r.status).slice(0, 2), [200, 400]);
-    await waitMetrics(d, (mm) => mm['nashgrid_http_requests_total{route="unmatched",status="400"}'] === 1,
-      'the library\'s 400 to be counted');
+    for (const [key, n] of Object.entries(counted)) assert.equal(m[key], n, key);
+    assertNoLibraryAnswers(d);
+  } finally {
+    assert.equal(await d.stop(), 0);
+  }
+});
+
+test('a later head of a kept-alive connection that comes too slowly gets 408 after the first answer', async () => {
+  const d = await startDaemon(['--header-timeout', '1', '--connection-timeout', '30']);
+  try {
+    const slowly = [HEALTHZ, 200, 'GET /healthz HTTP/1.1\r\n'];
+    for (let i = 0; i < 12; i++) slowly.push(250, `X-Slow-${i}: y\r\n`);
+    const x = await exchange(d.port, slowly, 6000);
+    assert.ok(x.closed && x.ms < 4000, `closed after ${x.ms} ms with a 1 s head deadline`);
+    const rs = parseResponses(x.text);
+    assert.deepEqual(rs.map((r) => r.status), [200, 408]);
+    assertProblem(rs[1], 408, /head did not arrive within 1 s \(--header-timeout\)/);
+    const m = await metrics(d);
+    assert.equal(m['nashgrid_http_requests_total{route="/healthz",status="408"}'], 1);
+  } finally {
+    assert.equal(await d.stop(), 0);
+  }
+});
+
+test('a malformed chunked body is refused 400 by the door, first or kept alive, and ends the connection', async () => {
+  const d = await startDaemon();
+  try {
+    const head = `${POST_HEAD}Transfer-Encoding: chunked\r\n\r\n`;
+    const game = '{"payoffs":[[2,0],[0,1]]}';
+    const n = game.length.toString(16);
+    const cases = [
+      [`${n}\n${game}\r\n0\r\n\r\n`, /CRLF|line/i],
+      [`zz\r\n${game}\r\n0\r\n\r\n`, /hexadecimal|hex/i],
+      [`${n}\r\n${game}XX0\r\n\r\n`, /CRLF/],
+      [`${'0'.repeat(15)}1${n}\r\n${game}\r\n0\r\n\r\n`, /too large|15|digits/i],
+      [`${n};${'e'.repeat(5000)}\r\n${game}\r\n0\r\n\r\n`, /longer than 4096/],
+      [`${n}\r\n${game}\r\n0\r\nX-Trailer no colon\r\n\r\n`, /trailer|Name: value|colon/i],
+    ];
+    for (const [body, why] of cases) {
+      for (const sent of [[head + body + HEALTHZ], [HEALTHZ, 300, head, 100, body, HEALTHZ]]) {
+        const x = await exchange(d.port, sent);
+        const what = `${sent.length > 1 ? 'kept alive' : 'first'}: ${JSON.stringify(body.slice(0, 40))}`;
+        assert.ok(x.closed, `closed (${what})`);
+        const rs = parseResponses(x.text);
+        const first = sent.length > 1 ? [200] : [];
+        assert.deepEqual(rs.map((r) => r.status), [...first, 400], what);
+        assert.equal(x.text.match(/HTTP\/1\.1 \d{3} /g).length, first.length + 1, what);
+        assertProblem(rs[rs.length - 1], 400, why);
+      }
+    }
+    // A sound chunked body with extensions and a trailer is read, and the connection goes on.
+    const x = await exchange(d.port, `${head}${n};a=b\r\n${game}\r\n0\r\nX-T: 1\r\n\r\n${HEALTHZ}`, 1000);
+    const rs = parseResponses(x.text);
+    assert.deepEqual(rs.map((r) => r.status), [200, 200], x.text.slice(0, 300));
+    assert.ok(Math.abs(JSON.parse(rs[0].body).value - 2 / 3) < 1e-12);
+    assertNoLibraryAnswers(d);
   } finally {
     assert.equal(await d.stop(), 0);
   }

@@ -1,16 +1,18 @@
-// tls.test.mjs: HTTPS through libmicrohttpd's GnuTLS support: a CA and a server certificate made
-// here with certtool, a round trip with node's https trusting only that CA (and the bearer token
-// on top), plain HTTP refused on the TLS port, --healthcheck speaking TLS, and start-up refusals
-// of incomplete or broken TLS settings.
+// tls.test.mjs: HTTPS terminated by the daemon's front door (GnuTLS): a CA and a server
+// certificate made here with certtool, a round trip with node's https trusting only that CA (and
+// the bearer token on top), plain HTTP on the TLS port answered 400, faulty later heads answered
+// as problem+json over TLS, a client's close noticed during a solve, --healthcheck speaking TLS,
+// and start-up refusals of incomplete or broken TLS settings.
 import assert from 'node:assert/strict';
 import { execFileSync, spawnSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import net from 'node:net';
+import tls from 'node:tls';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
 import { after, before, test } from 'node:test';
 
-import { NASHGRIDD, request, startDaemon } from './harness.mjs';
+import { CITY, NASHGRIDD, request, startDaemon } from './harness.mjs';
 
 const MATRIX = '/v1/matrix-games/solve';
 const TOKEN = 'tls-test-token';
@@ -75,24 +77,119 @@ test('a matrix game solved over TLS with the token: value 2/3, strategies (1/3, 
   assert.match(denied.headers.get('www-authenticate'), /^Bearer/);
 });
 
+test('TLS 1.2 and 1.3 are served with ALPN http/1.1; TLS 1.1 is refused', async () => {
+  const hello = (opts) => new Promise((resolve) => {
+    const s = tls.connect({ port: d.port, host: '127.0.0.1', ca, servername: 'localhost',
+      ALPNProtocols: ['h2', 'http/1.1'], ...opts }, () => {
+      resolve({ version: s.getProtocol(), alpn: s.alpnProtocol });
+      s.end();
+    });
+    s.on('error', (e) => resolve({ error: e.code ?? e.message }));
+  });
+  for (const v of ['TLSv1.2', 'TLSv1.3']) {
+    const h = await hello({ minVersion: v, maxVersion: v });
+    assert.deepEqual(h, { version: v, alpn: 'http/1.1' }, v);
+  }
+  const old = await hello({ minVersion: 'TLSv1', maxVersion: 'TLSv1.1', ciphers: 'DEFAULT@SECLEVEL=0' });
+  assert.ok(old.error, `TLS 1.1 refused: ${JSON.stringify(old)}`);
+});
+
 test('a client that does not trust the CA refuses the certificate', async () => {
   await assert.rejects(request(d.base, 'GET', '/healthz'), (e) =>
     /self[- ]signed|unable to (get|verify)|certificate/i.test(String(e.code) + e.message));
 });
 
-test('plain HTTP on the TLS port gets no HTTP answer', async () => {
-  const answer = await new Promise((resolve) => {
-    const s = net.connect(d.port, '127.0.0.1');
+// Sends raw bytes on a connection (plain, or TLS trusting the test CA), a number in data being a
+// pause of that many ms, and collects what comes back until the server closes it.
+function exchange(data, { secure = true, waitMs = 4000 } = {}) {
+  return new Promise((resolve) => {
+    const s = secure ? tls.connect({ port: d.port, host: '127.0.0.1', ca, servername: 'localhost' })
+      : net.connect(d.port, '127.0.0.1');
     let got = '';
+    const t0 = Date.now();
+    const timer = setTimeout(() => s.destroy(), waitMs);
     s.on('data', (c) => (got += c.toString('latin1')));
-    s.on('close', () => resolve(got));
-    s.on('error', () => resolve(got));
-    s.setTimeout(3000, () => s.destroy());
-    s.write('GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n');
+    s.on('close', () => { clearTimeout(timer); resolve({ text: got, ms: Date.now() - t0 }); });
+    s.on('error', () => {});
+    s.on(secure ? 'secureConnect' : 'connect', async () => {
+      for (const part of data) {
+        if (typeof part === 'number') await new Promise((r) => setTimeout(r, part));
+        else s.write(part);
+      }
+    });
   });
-  assert.doesNotMatch(answer, /^HTTP\/1\.[01] 200/);
+}
+
+// The statuses and the last body of a byte stream of answers framed by Content-Length.
+function answers(text) {
+  const statuses = [];
+  let rest = text;
+  let body = '';
+  while (rest.startsWith('HTTP/1.1 ')) {
+    const end = rest.indexOf('\r\n\r\n');
+    statuses.push(Number(rest.slice(9, 12)));
+    const n = Number(/content-length: (\d+)/i.exec(rest.slice(0, end))?.[1] ?? 0);
+    body = rest.slice(end + 4, end + 4 + n);
+    rest = rest.slice(end + 4 + n);
+  }
+  return { statuses, body, rest };
+}
+
+test('plain HTTP on the TLS port is answered 400 problem+json, in plain text', async () => {
+  const x = await exchange(['GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n'], { secure: false });
+  const a = answers(x.text);
+  assert.deepEqual(a.statuses, [400], x.text);
+  assert.equal(a.rest, '');
+  assert.match(x.text, /content-type: application\/problem\+json/i);
+  assert.match(JSON.parse(a.body).detail, /serves HTTPS/);
   // The daemon still serves TLS afterwards.
   assert.equal((await request(d.base, 'GET', '/healthz', { ca })).status, 200);
+});
+
+test('over TLS a faulty later head of a kept-alive connection is the door\'s problem+json', async () => {
+  const ok = 'GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n';
+  for (const [bad, status, why] of [
+    [`POST ${MATRIX} HTTP/1.1\r\nHost: x\r\nContent-Length: -1\r\n\r\n`, 400, /not a length/],
+    [`GET /healthz HTTP/1.1\r\nHost: x\r\nX-Big: ${'b'.repeat(70000)}\r\n\r\n`, 431, /16384/],
+    ['GET /healthz HTTP/2.0\r\nHost: x\r\n\r\n', 505, /HTTP\/2\.0 is not supported/],
+    [`POST ${MATRIX} HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer ${TOKEN}\r\n` +
+      'Transfer-Encoding: chunked\r\n\r\nzz\r\n', 400, /hex/i],
+  ]) {
+    for (const sent of [[ok, 200, bad], [ok + bad]]) {
+      const x = await exchange(sent);
+      const a = answers(x.text);
+      assert.deepEqual(a.statuses, [200, status], x.text.slice(0, 200));
+      assert.equal(a.rest, '');
+      const p = JSON.parse(a.body);
+      assert.equal(p.status, status);
+      assert.match(p.detail, why);
+    }
+  }
+  const lib = d.logs.filter((l) => l.event === 'libmicrohttpd' && /response code/.test(l.message));
+  assert.deepEqual(lib, []);
+});
+
+test('a TLS client that closes during a solve is noticed: the solve stops', async () => {
+  const gone0 = d.logs.filter((l) => l.event === 'client_gone').length;
+  // The example city's joint game at K = 4 takes seconds: long enough to be cut off by the close.
+  const game = JSON.stringify({ network: CITY.network,
+    game: { ...CITY.game, max_attacked_states: 4, impact: 'joint' }, solver: { time_limit_s: 60 } });
+  await new Promise((resolve) => {
+    const s = tls.connect({ port: d.port, host: '127.0.0.1', ca, servername: 'localhost' }, () => {
+      s.write(`POST /v1/solve HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer ${TOKEN}\r\n` +
+        `Content-Type: application/json\r\nContent-Length: ${Buffer.byteLength(game)}\r\n\r\n${game}`);
+      setTimeout(() => s.end(), 700); // close_notify, then FIN
+    });
+    s.on('error', () => {});
+    s.on('data', () => {}); // read the answer (a 504 once the solve stops), then the close
+    s.on('close', resolve);
+  });
+  const t0 = Date.now();
+  while (d.logs.filter((l) => l.event === 'client_gone').length === gone0 && Date.now() - t0 < 10000)
+    await new Promise((r) => setTimeout(r, 50));
+  const gone = d.logs.filter((l) => l.event === 'client_gone').slice(gone0);
+  assert.equal(gone.length, 1, 'the close was noticed');
+  assert.ok(gone[0].after_ms < 5000, `${gone[0].after_ms}`);
 });
 
 test('--healthcheck speaks TLS when --tls-cert is set, and fails in plain text', () => {
