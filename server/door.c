@@ -6,6 +6,7 @@
 #include <netinet/in.h>
 #include <pthread.h>
 #include <stdatomic.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -52,8 +53,15 @@ typedef struct conn {
   gnutls_session_t tls; /* NULL: plain */
   phase phase;
   bool reserve, admitted, dead;
-  bool hello;  /* TLS: the first byte was seen to start a TLS record */
-  bool queued; /* on the door's list of connections to pump again */
+  /* Whether each socket may be read or written (edge-triggered epoll): a read is cleared when it
+   * finds nothing or less than it asked for, a write when it cannot go on; writability is asked
+   * of epoll only while a write waits (watch_*), else writes are just tried. */
+  bool cl_in, cl_out, up_in, up_out;
+  bool cl_watch_out, up_watch_out;
+  bool cl_hup, up_hup; /* epoll said the peer's end came: only a read of 0 (or an error) ends
+                        * the reads then, not a short one (the end's edge has been told) */
+  bool hello;          /* TLS: the first byte was seen to start a TLS record */
+  bool queued;         /* on the door's list of connections to pump again */
   struct conn *queue_next;
   struct sockaddr_storage addr;
   socklen_t addrlen;
@@ -221,13 +229,15 @@ static bool admit(ng_door *d, conn *c) {
   int size = PAIR_BUFFER;
   setsockopt(sv[0], SOL_SOCKET, SO_SNDBUF, &size, sizeof size);
   setsockopt(sv[1], SOL_SOCKET, SO_SNDBUF, &size, sizeof size);
-  struct epoll_event ev = {.events = EPOLLIN | EPOLLOUT | EPOLLRDHUP | EPOLLET, .data.ptr = c};
+  /* The socketpair's events are told from the client's by the pointer's low bit. */
+  struct epoll_event ev = {.events = EPOLLIN | EPOLLRDHUP | EPOLLET, .data.ptr = (char *)c + 1};
   if (epoll_ctl(d->epoll_fd, EPOLL_CTL_ADD, sv[0], &ev) != 0) {
     close(sv[0]);
     close(sv[1]);
     return false;
   }
   c->up = sv[0];
+  c->up_in = c->up_out = true;
   if (!d->calls.admit(d->cls, sv[1], (struct sockaddr *)&c->addr, c->addrlen)) {
     close_up(d, c);
     return false;
@@ -339,11 +349,40 @@ static bool settle_refusal(ng_door *d, conn *c) {
 
 static bool look_for_plain_http(conn *c);
 
+/* Asks epoll for fd's writability (with its readability, always asked) or stops asking. */
+static void watch_out(ng_door *d, int fd, void *ptr, bool *watching, bool want) {
+  if (*watching == want)
+    return;
+  struct epoll_event ev = {.events = EPOLLIN | EPOLLRDHUP | EPOLLET | (want ? EPOLLOUT : 0),
+                           .data.ptr = ptr};
+  if (epoll_ctl(d->epoll_fd, EPOLL_CTL_MOD, fd, &ev) == 0)
+    *watching = want;
+}
+
+static void pump_bytes(ng_door *d, conn *c);
+
+/* Moves c's bytes (pump_bytes), then asks epoll for writability where a write waits: during the
+ * TLS handshake (GnuTLS may wait to write), or with bytes left that a socket did not take. */
+static void pump(ng_door *d, conn *c) {
+  pump_bytes(d, c);
+  if (c->dead)
+    return;
+  bool hs = c->phase == P_HANDSHAKE;
+  if (!hs && c->out_sent == c->out_len)
+    c->cl_out = true; /* nothing waits: the next write is just tried */
+  watch_out(d, c->fd, c, &c->cl_watch_out, hs || !c->cl_out);
+  if (c->up >= 0) {
+    if (c->in_sent == c->in_ok)
+      c->up_out = true;
+    watch_out(d, c->up, (char *)c + 1, &c->up_watch_out, !c->up_out);
+  }
+}
+
 /* Moves c's bytes every way they can go until none can. After ROUNDS rounds that all moved
  * something it stops, so that one busy connection does not hold the others, and queues c to go
  * on after the current batch of events (edge-triggered events would not come again). */
 #define ROUNDS 64
-static void pump(ng_door *d, conn *c) {
+static void pump_bytes(ng_door *d, conn *c) {
   for (int round = 0; !c->dead; round++) {
     if (round == ROUNDS) {
       if (!c->queued) {
@@ -368,8 +407,11 @@ static void pump(ng_door *d, conn *c) {
       moved = true;
     }
     /* The client's bytes, while its requests are judged. */
-    if (c->phase == P_OPEN && !c->client_eof && c->in_len < sizeof c->in) {
-      long n = client_recv(c, c->in + c->in_len, sizeof c->in - c->in_len);
+    if (c->phase == P_OPEN && c->cl_in && !c->client_eof && c->in_len < sizeof c->in) {
+      size_t room = sizeof c->in - c->in_len;
+      long n = client_recv(c, c->in + c->in_len, room);
+      /* Over TLS a short read is one record: only GnuTLS's EAGAIN says the socket is empty. */
+      c->cl_in = n != IO_AGAIN && (c->tls || c->cl_hup || n <= 0 || (size_t)n == room);
       if (n == IO_FAIL) {
         end(d, c, false);
         return;
@@ -382,13 +424,15 @@ static void pump(ng_door *d, conn *c) {
         c->in_len += (size_t)n;
       }
     }
-    if (c->phase == P_OPEN)
-      moved |= scan(d, c);
+    /* Every head and body that is in, judged before any goes on: one write for them all. */
+    while (c->phase == P_OPEN && !c->dead && scan(d, c))
+      moved = true;
     if (c->dead)
       return;
     /* ... on to libmicrohttpd. */
-    if (c->up >= 0 && !c->up_shut && c->in_sent < c->in_ok) {
+    if (c->up >= 0 && c->up_out && !c->up_shut && c->in_sent < c->in_ok) {
       ssize_t n = send(c->up, c->in + c->in_sent, c->in_ok - c->in_sent, MSG_NOSIGNAL);
+      c->up_out = n >= 0 || !again(errno);
       if (n > 0) {
         c->in_sent += (size_t)n;
         moved = true;
@@ -419,8 +463,10 @@ static void pump(ng_door *d, conn *c) {
       }
     }
     /* libmicrohttpd's answers, as fast as the client takes them. */
-    if (c->up >= 0 && !c->up_eof && c->out_len < sizeof c->out) {
-      ssize_t n = recv(c->up, c->out + c->out_len, sizeof c->out - c->out_len, 0);
+    if (c->up >= 0 && c->up_in && !c->up_eof && c->out_len < sizeof c->out) {
+      size_t room = sizeof c->out - c->out_len;
+      ssize_t n = recv(c->up, c->out + c->out_len, room, 0);
+      c->up_in = n > 0 ? c->up_hup || (size_t)n == room : !(n < 0 && again(errno));
       if (n > 0) {
         ng_replies_scan(&c->replies, c->out + c->out_len, (size_t)n);
         c->out_len += (size_t)n;
@@ -431,8 +477,9 @@ static void pump(ng_door *d, conn *c) {
         moved = true;
       }
     }
-    if (c->out_sent < c->out_len) {
+    if (c->cl_out && c->out_sent < c->out_len) {
       long n = client_send(c, c->out + c->out_sent, c->out_len - c->out_sent);
+      c->cl_out = n != IO_AGAIN;
       if (n == IO_FAIL) {
         end(d, c, false);
         return;
@@ -545,8 +592,9 @@ static void accept_all(ng_door *d) {
     }
     c->accepted_s = c->last_s = ng_clock_s();
     c->phase = P_OPEN;
+    c->cl_in = c->cl_out = true;
     ng_replies_init(&c->replies);
-    struct epoll_event ev = {.events = EPOLLIN | EPOLLOUT | EPOLLRDHUP | EPOLLET, .data.ptr = c};
+    struct epoll_event ev = {.events = EPOLLIN | EPOLLRDHUP | EPOLLET, .data.ptr = c};
     if ((d->cred && !start_tls(d, c)) || epoll_ctl(d->epoll_fd, EPOLL_CTL_ADD, c->fd, &ev) != 0) {
       if (c->tls)
         gnutls_deinit(c->tls);
@@ -636,9 +684,24 @@ static void *run(void *arg) {
           accept_all(d);
         continue;
       }
-      conn *c = events[i].data.ptr;
-      if (!c->dead)
-        pump(d, c);
+      uintptr_t tag = (uintptr_t)events[i].data.ptr;
+      conn *c = (conn *)(tag & ~(uintptr_t)1);
+      uint32_t e = events[i].events;
+      bool in = e & (EPOLLIN | EPOLLRDHUP | EPOLLHUP | EPOLLERR);
+      bool out = e & (EPOLLOUT | EPOLLHUP | EPOLLERR);
+      if (c->dead)
+        continue;
+      bool hup = e & (EPOLLRDHUP | EPOLLHUP | EPOLLERR);
+      if (tag & 1) {
+        c->up_in |= in;
+        c->up_out |= out;
+        c->up_hup |= hup;
+      } else {
+        c->cl_in |= in;
+        c->cl_out |= out;
+        c->cl_hup |= hup;
+      }
+      pump(d, c);
     }
     /* Connections stopped by the round limit go on, in turns, until they are done. */
     conn *q = d->queue;
