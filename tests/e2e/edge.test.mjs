@@ -517,6 +517,32 @@ test('on a kept-alive connection, pipelined or not, a faulty head is refused aft
   }
 });
 
+test('a hundred pipelined requests, HEAD among them, are answered in order before a faulty one', async () => {
+  const d = await startDaemon();
+  try {
+    const head = 'HEAD /healthz HTTP/1.1\r\nHost: x\r\n\r\n';
+    // Past the 64 requests the door matches answers to at once: the rest wait their turn.
+    const many = [];
+    for (let i = 0; i < 100; i++) many.push(i % 10 === 3 ? head : HEALTHZ);
+    const bad = 'GET /healthz HTTP/2.0\r\nHost: x\r\n\r\n';
+    const x = await exchange(d.port, many.join('') + bad, 8000);
+    assert.ok(x.closed, 'closed after the refusal');
+    // HEAD answers carry a Content-Length but no body: parse them by hand.
+    const statuses = [];
+    let rest = x.text;
+    for (let i = 0; i < 101 && rest.startsWith('HTTP/1.1 '); i++) {
+      const end = rest.indexOf('\r\n\r\n');
+      statuses.push(Number(rest.slice(9, 12)));
+      const n = i < 100 && many[i] === head ? 0 : Number(/content-length: (\d+)/i.exec(rest.slice(0, end))[1]);
+      rest = rest.slice(end + 4 + n);
+    }
+    assert.equal(rest, '');
+    assert.deepEqual(statuses, [...Array(100).fill(200), 505]);
+  } finally {
+    assert.equal(await d.stop(), 0);
+  }
+});
+
 test('a later head of a kept-alive connection that comes too slowly gets 408 after the first answer', async () => {
   const d = await startDaemon(['--header-timeout', '1', '--connection-timeout', '30']);
   try {
