@@ -1,9 +1,11 @@
-/* redis.c: redis:// URLs, hiredis connections with timeouts and backoff, reply decoding. */
+/* redis.c: redis:// URLs, hiredis connections with timeouts and backoff, subscribed connections,
+ * reply decoding. */
 #include "redis.h"
 
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
+#include <poll.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -250,6 +252,91 @@ void ng_redis_close(ng_redis *r) {
   r->ctx = NULL;
 }
 
+void ng_redis_fail(ng_redis *r, const char *why) {
+  failed(r, why);
+}
+
+bool ng_redis_subscribe(ng_redis *r, const char *channel) {
+  /* A server that connects but refuses the subscription (an ACL without the channel) backs off
+   * as one that refuses the connection, not at the first step after every connect. */
+  double backoff_s = r->backoff_s;
+  bool fresh = !r->ctx;
+  if (!ensure(r))
+    return false;
+  redisReply *reply = redisCommandArgv(r->ctx, 2, (const char *[]){"SUBSCRIBE", channel}, NULL);
+  bool ok = ng_redis_push_decode(reply, NULL, NULL, NULL) == NG_REDIS_PUSH_SUBSCRIBE;
+  if (!ok) {
+    char why[160];
+    snprintf(why, sizeof why, "SUBSCRIBE: %s",
+             reply && reply->type == REDIS_REPLY_ERROR && reply->str
+                 ? reply->str
+                 : (r->ctx->errstr[0] ? r->ctx->errstr : "no confirmation"));
+    if (fresh)
+      r->backoff_s = backoff_s;
+    failed(r, why);
+  }
+  freeReplyObject(reply);
+  return ok;
+}
+
+/* The reader's next whole reply: 1 (*reply set), 0 none buffered, -1 a protocol error. */
+static int buffered_reply(ng_redis *r, redisReply **reply) {
+  void *got = NULL;
+  if (redisGetReplyFromReader(r->ctx, &got) != REDIS_OK) {
+    failed(r, r->ctx->errstr[0] ? r->ctx->errstr : "protocol error");
+    return -1;
+  }
+  *reply = got;
+  return got ? 1 : 0;
+}
+
+int ng_redis_receive(ng_redis *r, double wait_s, redisReply **reply) {
+  *reply = NULL;
+  if (!r->ctx)
+    return -1;
+  int got = buffered_reply(r, reply);
+  if (got != 0)
+    return got;
+  struct pollfd p = {.fd = r->ctx->fd, .events = POLLIN};
+  int ms = wait_s > 0 ? (int)(wait_s * 1e3) : 0;
+  int n = poll(&p, 1, ms);
+  if (n == 0 || (n < 0 && errno == EINTR))
+    return 0;
+  if (n < 0) {
+    failed(r, "poll failed");
+    return -1;
+  }
+  /* Readable (or hung up, which the read reports): one read, as much as it brings. */
+  if (redisBufferRead(r->ctx) != REDIS_OK) {
+    char why[160];
+    snprintf(why, sizeof why, "subscription: %s",
+             r->ctx->errstr[0] ? r->ctx->errstr : "read failed");
+    failed(r, why);
+    return -1;
+  }
+  return buffered_reply(r, reply);
+}
+
+bool ng_redis_send(ng_redis *r, int argc, const char **argv) {
+  if (!r->ctx)
+    return false;
+  if (redisAppendCommandArgv(r->ctx, argc, argv, NULL) != REDIS_OK) {
+    failed(r, "out of memory");
+    return false;
+  }
+  /* Each write either sends bytes or fails (the socket has a send timeout): bounded. */
+  int done = 0;
+  while (!done)
+    if (redisBufferWrite(r->ctx, &done) != REDIS_OK) {
+      char why[160];
+      snprintf(why, sizeof why, "%s: %s", argv[0],
+               r->ctx->errstr[0] ? r->ctx->errstr : "write failed");
+      failed(r, why);
+      return false;
+    }
+  return true;
+}
+
 const redisReply *ng_redis_element(const redisReply *reply, size_t i) {
   if (!reply || reply->type != REDIS_REPLY_ARRAY || i >= reply->elements)
     return NULL;
@@ -279,4 +366,42 @@ bool ng_redis_error_is(const redisReply *reply, const char *code) {
     return false;
   size_t n = strlen(code);
   return strncmp(reply->str, code, n) == 0 && (reply->str[n] == ' ' || reply->str[n] == '\0');
+}
+
+/* Element i of push as a string (its bytes and length), or false. */
+static bool push_string(const redisReply *push, size_t i, const char **s, size_t *len) {
+  const redisReply *e = ng_redis_element(push, i);
+  if (!e || e->type != REDIS_REPLY_STRING || !e->str)
+    return false;
+  *s = e->str;
+  *len = e->len;
+  return true;
+}
+
+ng_redis_push ng_redis_push_decode(const redisReply *reply, const char **channel, const char **data,
+                                   size_t *data_len) {
+  const char *kind, *a, *b;
+  size_t kind_len, a_len, b_len;
+  if (!push_string(reply, 0, &kind, &kind_len))
+    return NG_REDIS_PUSH_OTHER;
+  if (kind_len == 7 && memcmp(kind, "message", 7) == 0 && reply->elements == 3 &&
+      push_string(reply, 1, &a, &a_len) && push_string(reply, 2, &b, &b_len)) {
+    if (channel)
+      *channel = a;
+    if (data)
+      *data = b;
+    if (data_len)
+      *data_len = b_len;
+    return NG_REDIS_PUSH_MESSAGE;
+  }
+  if (kind_len == 9 && memcmp(kind, "subscribe", 9) == 0 && reply->elements == 3 &&
+      push_string(reply, 1, &a, &a_len) && reply->element[2]->type == REDIS_REPLY_INTEGER) {
+    if (channel)
+      *channel = a;
+    return NG_REDIS_PUSH_SUBSCRIBE;
+  }
+  if (kind_len == 4 && memcmp(kind, "pong", 4) == 0 && reply->elements == 2 &&
+      push_string(reply, 1, &a, &a_len))
+    return NG_REDIS_PUSH_PONG;
+  return NG_REDIS_PUSH_OTHER;
 }

@@ -59,6 +59,26 @@ bool ng_redis_connected(const ng_redis *r);
 /* Closes the connection (harmless when closed). */
 void ng_redis_close(ng_redis *r);
 
+/* Drops the connection after a failure the caller found (a subscribed connection that stopped
+ * answering), with the same backoff before the next connection as a failed command; why goes to
+ * r->err. */
+void ng_redis_fail(ng_redis *r, const char *why);
+
+/* Subscribed connections (a thread of their own: a subscribed connection can send nothing but
+ * (UN)SUBSCRIBE and PING). Connects when needed (the backoff applies), sends SUBSCRIBE channel
+ * and reads its confirmation. True when subscribed; false when the server cannot be reached or
+ * refused (the connection is then dropped and backs off; r->err says why). */
+bool ng_redis_subscribe(ng_redis *r, const char *channel);
+
+/* Waits at most wait_s seconds (ms resolution) for the next reply pushed on a subscribed
+ * connection: 1 with it in *reply (free with freeReplyObject), 0 when none came in time, -1 when
+ * the connection failed (dropped; r->err says why; it backs off as after a failed command). */
+int ng_redis_receive(ng_redis *r, double wait_s, redisReply **reply);
+
+/* Sends a command without reading its reply (PING on a subscribed connection, whose answer
+ * comes through ng_redis_receive). False when not connected or the write failed (dropped). */
+bool ng_redis_send(ng_redis *r, int argc, const char **argv);
+
 /* Reply decoding (pure). The element i of an array reply (HMGET, XREADGROUP), or NULL when
  * reply is not an array or has no element i. */
 const redisReply *ng_redis_element(const redisReply *reply, size_t i);
@@ -73,5 +93,21 @@ double ng_redis_number(const redisReply *reply, double fallback);
 
 /* True when reply is an error reply whose message starts with code ("NOGROUP", "BUSYGROUP"). */
 bool ng_redis_error_is(const redisReply *reply, const char *code);
+
+/* What a subscribed connection received (RESP2 pushes are arrays whose first element names them).
+ */
+typedef enum ng_redis_push {
+  NG_REDIS_PUSH_OTHER,     /* not a push this module reads (an error, a pattern message, junk) */
+  NG_REDIS_PUSH_MESSAGE,   /* ["message", channel, data] */
+  NG_REDIS_PUSH_SUBSCRIBE, /* ["subscribe", channel, count]: the confirmation of a SUBSCRIBE */
+  NG_REDIS_PUSH_PONG       /* ["pong", data]: PING's answer on a subscribed connection */
+} ng_redis_push;
+
+/* Decodes a reply of a subscribed connection (pure). For a message, *channel and *data (borrowed
+ * from reply, NUL-terminated; data may hold NULs, its length in *data_len) are set; for a
+ * confirmation, *channel. Any other shape, wrong element types or counts included, is
+ * NG_REDIS_PUSH_OTHER. channel, data and data_len may be NULL. */
+ng_redis_push ng_redis_push_decode(const redisReply *reply, const char **channel, const char **data,
+                                   size_t *data_len);
 
 #endif

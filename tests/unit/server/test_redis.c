@@ -1,4 +1,5 @@
-/* test_redis.c: the pure pieces of server/redis.c: redis:// URLs and the decoding of replies. */
+/* test_redis.c: the pure pieces of server/redis.c: redis:// URLs and the decoding of replies,
+ * those of a subscribed connection included. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -138,6 +139,98 @@ static void test_error_replies_match_by_their_code(void **state) {
   assert_false(ng_redis_error_is(NULL, "NOGROUP"));
 }
 
+static redisReply integer(long long v) {
+  redisReply r;
+  memset(&r, 0, sizeof r);
+  r.type = REDIS_REPLY_INTEGER;
+  r.integer = v;
+  return r;
+}
+
+static redisReply array(redisReply **items, size_t n) {
+  redisReply r;
+  memset(&r, 0, sizeof r);
+  r.type = REDIS_REPLY_ARRAY;
+  r.element = items;
+  r.elements = n;
+  return r;
+}
+
+static void test_push_decode_reads_a_message_its_channel_and_data(void **state) {
+  (void)state;
+  /* What redis-cli shows for PUBLISH nashgrid:events:0 <id> on a SUBSCRIBEd connection. */
+  static const char id[] = "0123456789abcdef0123456789abcdef";
+  redisReply kind = str("message"), channel = str("nashgrid:events:0"), data = str(id);
+  redisReply *items[] = {&kind, &channel, &data};
+  redisReply m = array(items, 3);
+  const char *ch = NULL, *d = NULL;
+  size_t n = 0;
+  assert_int_equal(ng_redis_push_decode(&m, &ch, &d, &n), NG_REDIS_PUSH_MESSAGE);
+  assert_string_equal(ch, "nashgrid:events:0");
+  assert_ptr_equal(d, data.str);
+  assert_int_equal(n, 32);
+  /* Data holding a NUL keeps its length. */
+  redisReply nul = str("ab");
+  nul.len = 3;
+  nul.str = (char *)"a\0b";
+  items[2] = &nul;
+  assert_int_equal(ng_redis_push_decode(&m, NULL, &d, &n), NG_REDIS_PUSH_MESSAGE);
+  assert_int_equal(n, 3);
+  assert_int_equal(ng_redis_push_decode(&m, NULL, NULL, NULL), NG_REDIS_PUSH_MESSAGE);
+}
+
+static void test_push_decode_tells_confirmations_and_pongs_from_messages(void **state) {
+  (void)state;
+  redisReply sub = str("subscribe"), channel = str("nashgrid:events:3"), one = integer(1);
+  redisReply *s_items[] = {&sub, &channel, &one};
+  redisReply s = array(s_items, 3);
+  const char *ch = NULL, *d = "untouched";
+  assert_int_equal(ng_redis_push_decode(&s, &ch, &d, NULL), NG_REDIS_PUSH_SUBSCRIBE);
+  assert_string_equal(ch, "nashgrid:events:3");
+  assert_string_equal(d, "untouched");
+  /* PING on a subscribed connection (RESP2) answers ["pong", ""]. */
+  redisReply pong = str("pong"), empty = str("");
+  redisReply *p_items[] = {&pong, &empty};
+  redisReply p = array(p_items, 2);
+  assert_int_equal(ng_redis_push_decode(&p, NULL, NULL, NULL), NG_REDIS_PUSH_PONG);
+}
+
+static void test_push_decode_refuses_malformed_pushes(void **state) {
+  (void)state;
+  redisReply message = str("message"), channel = str("c"), data = str("d"), extra = str("e");
+  redisReply one = integer(1), nil;
+  memset(&nil, 0, sizeof nil);
+  nil.type = REDIS_REPLY_NIL;
+  redisReply error;
+  memset(&error, 0, sizeof error);
+  error.type = REDIS_REPLY_ERROR;
+  error.str = (char *)"NOPERM this user has no permissions to access the channel";
+  redisReply *too_short[] = {&message, &channel};
+  redisReply *too_long[] = {&message, &channel, &data, &extra};
+  redisReply *int_data[] = {&message, &channel, &one};
+  redisReply *nil_channel[] = {&message, &nil, &data};
+  redisReply *int_kind[] = {&one, &channel, &data};
+  redisReply pm = str("pmessage");
+  redisReply *pattern[] = {&pm, &channel, &channel, &data}; /* PSUBSCRIBE's, not read here */
+  redisReply sub = str("subscribe");
+  redisReply *sub_string_count[] = {&sub, &channel, &data};
+  redisReply upper = str("MESSAGE");
+  redisReply *upper_kind[] = {&upper, &channel, &data};
+  redisReply cases[] = {
+      array(too_short, 2),   array(too_long, 4),         array(int_data, 3),
+      array(nil_channel, 3), array(int_kind, 3),         array(pattern, 4),
+      array(NULL, 0),        array(sub_string_count, 3), array(upper_kind, 3),
+  };
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    const char *ch = "untouched";
+    assert_int_equal(ng_redis_push_decode(&cases[i], &ch, NULL, NULL), NG_REDIS_PUSH_OTHER);
+    assert_string_equal(ch, "untouched");
+  }
+  assert_int_equal(ng_redis_push_decode(&error, NULL, NULL, NULL), NG_REDIS_PUSH_OTHER);
+  assert_int_equal(ng_redis_push_decode(&message, NULL, NULL, NULL), NG_REDIS_PUSH_OTHER);
+  assert_int_equal(ng_redis_push_decode(NULL, NULL, NULL, NULL), NG_REDIS_PUSH_OTHER);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_redis_url_reads_host_port_and_db),
@@ -145,6 +238,9 @@ int main(void) {
       cmocka_unit_test(test_redis_url_refuses_what_it_cannot_connect_to),
       cmocka_unit_test(test_reply_elements_texts_and_numbers_decode_strictly),
       cmocka_unit_test(test_error_replies_match_by_their_code),
+      cmocka_unit_test(test_push_decode_reads_a_message_its_channel_and_data),
+      cmocka_unit_test(test_push_decode_tells_confirmations_and_pongs_from_messages),
+      cmocka_unit_test(test_push_decode_refuses_malformed_pushes),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
