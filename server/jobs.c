@@ -646,7 +646,7 @@ char *ng_jobs_next_event(ng_jobs *jobs, ng_job *job, unsigned long *seen, bool *
 
 void ng_jobs_unwatch(ng_jobs *jobs, ng_job *job, ng_job_waiter *w) {
   if (jobs->redis) {
-    ng_jobs_redis_unwatch(jobs->redis, w);
+    ng_jobs_redis_unwatch(jobs->redis, job->id, w);
     return;
   }
   pthread_mutex_lock(&jobs->lock);

@@ -1,11 +1,13 @@
 /* jobs_redis.c: the job store in Redis (see jobs_redis.h for the keys): Lua scripts for every
- * change a replica makes, consumer threads feeding the worker pool, and a ticker that wakes the
- * event streams. */
+ * change a replica makes, consumer threads feeding the worker pool, a subscriber that wakes the
+ * event streams of a job when a replica publishes its change, and a ticker that wakes them all
+ * now and then in case a notification was lost. */
 #include "jobs_redis.h"
 
 #include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -37,7 +39,24 @@
 #define FRONT_TIMEOUT_S 1.0
 #define BLOCK_MS "500" /* a consumer's wait for a new entry */
 #define PROGRESS_INTERVAL_S 0.2
-#define TICK_S 0.15
+/* Every script that changes a job a stream shows (its start, progress, end, cancellation or
+ * hand-back) PUBLISHes the job's id on one channel per database, in the same script, so the
+ * notification leaves Redis only once the change is there to be read (a script runs whole) and
+ * no change is made without one. One shared channel, not one per job: each replica keeps one
+ * subscription whatever it streams (no SUBSCRIBE and UNSUBSCRIBE per stream through the
+ * subscribed connection's thread, no race between subscribing and the first read), Redis fans a
+ * notification out to the replicas only, whatever the number of streams, and each replica wakes
+ * the streams of that job from a table (WATCH_BUCKETS). The price is that every replica hears
+ * every job's notifications, at most 1/PROGRESS_INTERVAL_S a second per running job, a few dozen
+ * bytes each. The database is in the name because channels, unlike keys, are server-wide. */
+#define CHANNEL_PREFIX "nashgrid:events:"
+#define FALLBACK_S 1.0 /* while subscribed, every stream looks again this often all the same */
+#define TICK_S 0.15    /* while not subscribed (Redis down, SUBSCRIBE refused), this often */
+#define SUB_WAIT_S 0.1 /* the subscriber's wait for a message: its delay to see a stop */
+#define SUB_PING_S 1.0 /* a subscription silent this long is PINGed (a dead peer is dropped) */
+/* Waiting streams by a hash of their job's id: a notification wakes one bucket (a stream of
+ * another job sharing it looks again, finds nothing new and waits again). A power of two. */
+#define WATCH_BUCKETS 1024
 #define IDLE_NAP_S 0.02         /* a consumer waiting for an idle worker */
 #define DOWN_NAP_S 0.1          /* a consumer waiting for the server to come back */
 #define DEAD_CONSUMER_S 3600.0  /* a consumer name unseen this long, holding nothing, is dropped */
@@ -89,7 +108,8 @@ static const char lua_prune[] = LUA_COMMON "prune(tonumber(ARGV[1]), tonumber(AR
                                            "return redis.call('ZCARD', KEYS[1])\n";
 
 /* KEYS: job, finished, bytes, sizes. ARGV: owner, now, max attempts, problem when exhausted,
- * retention ms, id. {'gone'} | {'finished'} | {'exhausted', n} | {'run', n, kind, request}. */
+ * retention ms, id, channel. {'gone'} | {'finished'} | {'exhausted', n} | {'run', n, kind,
+ * request}. */
 static const char lua_start[] =
     "local st = redis.call('HGET', KEYS[1], 'status')\n"
     "if not st then return {'gone'} end\n"
@@ -103,15 +123,18 @@ static const char lua_start[] =
     "  redis.call('HINCRBY', KEYS[4], ARGV[6], #ARGV[4])\n"
     "  redis.call('INCRBY', KEYS[3], #ARGV[4])\n"
     "  redis.call('PEXPIRE', KEYS[1], ARGV[5])\n"
+    "  redis.call('PUBLISH', ARGV[7], ARGV[6])\n"
     "  return {'exhausted', tostring(n)}\n"
     "end\n"
     "redis.call('HSET', KEYS[1], 'status', 'running', 'owner', ARGV[1], 'started_at', ARGV[2])\n"
+    "redis.call('PUBLISH', ARGV[7], ARGV[6])\n"
     "local h = redis.call('HMGET', KEYS[1], 'kind', 'request')\n"
     "return {'run', tostring(n), h[1], h[2]}\n";
 
 /* KEYS: job. ARGV: owner, phase, done, total, sweep done, sweep total, fraction, eta ('' none),
- * write ('1') or only look ('0'). The status ('running' while the claim is ours), 'lost' (another
- * replica runs it) or 'gone'. The fraction stored never falls (a rerun starts again from 0). */
+ * write ('1', published) or only look ('0'), channel, id. The status ('running' while the claim is
+ * ours), 'lost' (another replica runs it) or 'gone'. The fraction stored never falls (a rerun
+ * starts again from 0). */
 static const char lua_progress[] =
     "local h = redis.call('HMGET', KEYS[1], 'status', 'owner', 'fraction')\n"
     "if not h[1] then return 'gone' end\n"
@@ -125,12 +148,13 @@ static const char lua_progress[] =
     "    'sweep_done', ARGV[5], 'sweep_total', ARGV[6], 'fraction', string.format('%.17g', f),\n"
     "    'eta_s', ARGV[8])\n"
     "  redis.call('HINCRBY', KEYS[1], 'v', 1)\n"
+    "  redis.call('PUBLISH', ARGV[10], ARGV[11])\n"
     "end\n"
     "return 'running'\n";
 
 /* KEYS: index, finished, bytes, sizes, job. ARGV: now, retention, max jobs, max bytes, id, owner,
- * status, 'result' | 'problem', text, retention ms, complete ('1': fraction 1), bytes charged.
- * 'ok', 'full' (the text does not fit), 'lost', 'gone' or the status found. */
+ * status, 'result' | 'problem', text, retention ms, complete ('1': fraction 1), bytes charged,
+ * channel. 'ok', 'full' (the text does not fit), 'lost', 'gone' or the status found. */
 static const char lua_finish[] = LUA_COMMON
     "local h = redis.call('HMGET', KEYS[5], 'status', 'owner')\n"
     "if not h[1] then return 'gone' end\n"
@@ -150,9 +174,11 @@ static const char lua_finish[] = LUA_COMMON
     "redis.call('HINCRBY', KEYS[4], ARGV[5], n)\n"
     "redis.call('INCRBY', KEYS[3], n)\n"
     "redis.call('PEXPIRE', KEYS[5], ARGV[10])\n"
+    "redis.call('PUBLISH', ARGV[13], ARGV[5])\n"
     "return 'ok'\n";
 
-/* KEYS: job, finished. ARGV: now, id, retention ms. 'ok', 'gone' or the finished status. */
+/* KEYS: job, finished. ARGV: now, id, retention ms, channel. 'ok', 'gone' or the finished
+ * status. */
 static const char lua_cancel[] =
     "local st = redis.call('HGET', KEYS[1], 'status')\n"
     "if not st then return 'gone' end\n"
@@ -162,15 +188,17 @@ static const char lua_cancel[] =
     "redis.call('HINCRBY', KEYS[1], 'v', 1)\n"
     "redis.call('ZADD', KEYS[2], ARGV[1], ARGV[2])\n"
     "redis.call('PEXPIRE', KEYS[1], ARGV[3])\n"
+    "redis.call('PUBLISH', ARGV[4], ARGV[2])\n"
     "return 'ok'\n";
 
-/* KEYS: job, queue. ARGV: owner, id. 1 when the job, still ours, is queued again. */
+/* KEYS: job, queue. ARGV: owner, id, channel. 1 when the job, still ours, is queued again. */
 static const char lua_handback[] = "local h = redis.call('HMGET', KEYS[1], 'status', 'owner')\n"
                                    "if h[1] ~= 'running' or h[2] ~= ARGV[1] then return 0 end\n"
                                    "redis.call('HSET', KEYS[1], 'status', 'queued', 'owner', '')\n"
                                    "redis.call('HINCRBY', KEYS[1], 'attempts', -1)\n"
                                    "redis.call('HINCRBY', KEYS[1], 'v', 1)\n"
                                    "redis.call('XADD', KEYS[2], '*', 'id', ARGV[2])\n"
+                                   "redis.call('PUBLISH', ARGV[3], ARGV[2])\n"
                                    "return 1\n";
 
 /* The fields a job is read with (HMGET), in this order. */
@@ -216,17 +244,29 @@ struct ng_jobs_redis {
   ng_redis front;
   pthread_mutex_t lock; /* waiters, counters */
   pthread_cond_t tick;
-  ng_job_waiter *waiters;
+  /* Under lock: the waiting streams by bucket_of(id), chained through their next; each
+   * bucket's count of wake-ups and the count of wake-ups of every stream, which a stream reads
+   * before it looks at its job, so that a notification during the look is not missed. */
+  ng_job_waiter *watch[WATCH_BUCKETS];
+  unsigned long woken[WATCH_BUCKETS];
+  unsigned long woken_all;
   atomic_bool stopping;
   pthread_t ticker;
   bool ticker_started;
   atomic_bool ticker_exited;
+  char channel[48]; /* CHANNEL_PREFIX and the database */
+  ng_redis sub;     /* the subscriber's connection */
+  pthread_t subscriber;
+  bool subscriber_started;
+  atomic_bool subscriber_exited;
+  atomic_bool subscribed;
   unsigned nconsumers;
   consumer *consumers;
   /* Under lock: what this replica did since it started. */
   unsigned long by_status[NG_JOB_STATUS_COUNT];
   double duration_sum_s[NG_JOB_STATUS_COUNT];
   unsigned long reclaims, refused, handed_back, exhausted;
+  unsigned long notifications; /* messages the subscriber received */
 };
 
 static double wall_s(void) {
@@ -298,7 +338,7 @@ static void format_double(char *buf, size_t size, double v) {
   snprintf(buf, size, "%.6f", v);
 }
 
-static void wake(ng_jobs_redis *r);
+static void wake_job(ng_jobs_redis *r, const char *id);
 
 /* --- the HTTP side --------------------------------------------------------------------------- */
 
@@ -534,9 +574,9 @@ void ng_jobs_redis_cancel(ng_jobs_redis *r, const char *id, ng_api_response *out
   format_double(now, sizeof now, wall_s());
   snprintf(ttl, sizeof ttl, "%.0f", ceil(r->cfg.retention_s * 1e3));
   const char *keys[] = {key, K_FINISHED};
-  const char *args[] = {now, id, ttl};
+  const char *args[] = {now, id, ttl, r->channel};
   pthread_mutex_lock(&r->front_lock);
-  redisReply *reply = eval(&r->front, lua_cancel, 2, keys, 3, args, NULL);
+  redisReply *reply = eval(&r->front, lua_cancel, 2, keys, 4, args, NULL);
   const char *st = ng_redis_text(reply);
   if (!st) {
     unreachable(&r->front, out);
@@ -554,7 +594,7 @@ void ng_jobs_redis_cancel(ng_jobs_redis *r, const char *id, ng_api_response *out
   } else {
     count_status(r, NG_JOB_CANCELLED, 0.0);
     log_state(id, NULL, "cancelled", NULL);
-    wake(r);
+    wake_job(r, id);
     answer_job(r, id, true, 200, out, NULL, NULL);
   }
   freeReplyObject(reply);
@@ -661,11 +701,29 @@ bool ng_jobs_redis_metrics(ng_jobs_redis *r, char **buf, size_t *len) {
                       "# TYPE nashgrid_jobs_refused_total counter\n"
                       "nashgrid_jobs_refused_total %lu\n",
                       r->reclaims, r->handed_back, r->exhausted, r->refused);
+  ok = ok && ng_job_appendf(buf, len,
+                            "# HELP nashgrid_job_events_subscribed Whether this replica hears the "
+                            "notifications of job changes (else its streams look every 0.15 s).\n"
+                            "# TYPE nashgrid_job_events_subscribed gauge\n"
+                            "nashgrid_job_events_subscribed %d\n"
+                            "# HELP nashgrid_job_notifications_total Notifications of job changes "
+                            "this replica heard.\n"
+                            "# TYPE nashgrid_job_notifications_total counter\n"
+                            "nashgrid_job_notifications_total %lu\n",
+                            atomic_load(&r->subscribed) ? 1 : 0, r->notifications);
   pthread_mutex_unlock(&r->lock);
   return ok;
 }
 
 /* --- event streams --------------------------------------------------------------------------- */
+
+/* The watch bucket of a job id (FNV-1a: ids are random, but a message need not be one). */
+static size_t bucket_of(const char *id, size_t len) {
+  uint32_t h = 2166136261u;
+  for (size_t i = 0; i < len; i++)
+    h = (h ^ (unsigned char)id[i]) * 16777619u;
+  return h & (WATCH_BUCKETS - 1);
+}
 
 char *ng_jobs_redis_next_event(ng_jobs_redis *r, const char *id, unsigned long *seen, bool *final,
                                ng_job_waiter *w, size_t *len) {
@@ -675,6 +733,10 @@ char *ng_jobs_redis_next_event(ng_jobs_redis *r, const char *id, unsigned long *
     *len = 1;
     return NULL;
   }
+  size_t b = bucket_of(id, strlen(id));
+  pthread_mutex_lock(&r->lock);
+  unsigned long before = r->woken[b] + r->woken_all;
+  pthread_mutex_unlock(&r->lock);
   pthread_mutex_lock(&r->front_lock);
   redisReply *h = read_job(r, id, F_COUNT);
   pthread_mutex_unlock(&r->front_lock);
@@ -687,14 +749,22 @@ char *ng_jobs_redis_next_event(ng_jobs_redis *r, const char *id, unsigned long *
     return NULL;
   }
   if (!h || h->type != REDIS_REPLY_ARRAY || (version == *seen && !ng_job_finished(status))) {
-    /* Nothing new, or the store cannot be reached now: look again at the next tick. */
+    /* Nothing new, or the store cannot be reached now: wait for the job's next notification
+     * (or the next tick). */
     freeReplyObject(h);
     pthread_mutex_lock(&r->lock);
     if (!w->waiting) {
       w->waiting = true;
-      w->next = r->waiters;
-      r->waiters = w;
+      w->next = r->watch[b];
+      r->watch[b] = w;
       w->suspend(w->arg);
+      if (r->woken[b] + r->woken_all != before) {
+        /* Notified while it looked: what it read may be older than the notification. */
+        r->watch[b] = w->next;
+        w->waiting = false;
+        w->next = NULL;
+        w->resume(w->arg);
+      }
     }
     pthread_mutex_unlock(&r->lock);
     return NULL;
@@ -714,9 +784,9 @@ char *ng_jobs_redis_next_event(ng_jobs_redis *r, const char *id, unsigned long *
   return text;
 }
 
-void ng_jobs_redis_unwatch(ng_jobs_redis *r, ng_job_waiter *w) {
+void ng_jobs_redis_unwatch(ng_jobs_redis *r, const char *id, ng_job_waiter *w) {
   pthread_mutex_lock(&r->lock);
-  for (ng_job_waiter **pp = &r->waiters; *pp; pp = &(*pp)->next)
+  for (ng_job_waiter **pp = &r->watch[bucket_of(id, strlen(id))]; *pp; pp = &(*pp)->next)
     if (*pp == w) {
       *pp = w->next;
       break;
@@ -726,32 +796,44 @@ void ng_jobs_redis_unwatch(ng_jobs_redis *r, ng_job_waiter *w) {
   pthread_mutex_unlock(&r->lock);
 }
 
-/* Resumes every waiting stream (under lock). */
-static void wake_all_locked(ng_jobs_redis *r) {
-  for (ng_job_waiter *w = r->waiters, *next; w; w = next) {
+/* Resumes the waiting streams of bucket b (under lock). */
+static void wake_bucket_locked(ng_jobs_redis *r, size_t b) {
+  r->woken[b]++;
+  for (ng_job_waiter *w = r->watch[b], *next; w; w = next) {
     next = w->next;
     w->waiting = false;
     w->next = NULL;
     w->resume(w->arg);
   }
-  r->waiters = NULL;
+  r->watch[b] = NULL;
 }
 
-/* Resumes every waiting stream now: this replica changed a job, so the streams need not wait for
- * the next tick to see it (changes by other replicas wait for the tick). */
-static void wake(ng_jobs_redis *r) {
+/* Resumes every waiting stream (under lock). */
+static void wake_all_locked(ng_jobs_redis *r) {
+  r->woken_all++;
+  for (size_t b = 0; b < WATCH_BUCKETS; b++)
+    if (r->watch[b])
+      wake_bucket_locked(r, b);
+}
+
+/* Resumes the waiting streams of job id (and of the jobs sharing its bucket) now: this replica
+ * changed it, so its own streams need not wait for the notification to come back. */
+static void wake_job(ng_jobs_redis *r, const char *id) {
   pthread_mutex_lock(&r->lock);
-  wake_all_locked(r);
+  wake_bucket_locked(r, bucket_of(id, strlen(id)));
   pthread_mutex_unlock(&r->lock);
 }
 
+/* The fallback: every stream looks again every FALLBACK_S while subscribed (a notification lost
+ * between a reconnection and the resubscription costs at most that), every TICK_S while not. */
 static void *ticker_main(void *arg) {
   ng_jobs_redis *r = arg;
   pthread_mutex_lock(&r->lock);
   while (!atomic_load(&r->stopping)) {
+    double period_s = atomic_load(&r->subscribed) ? FALLBACK_S : TICK_S;
     struct timespec until;
     clock_gettime(CLOCK_REALTIME, &until);
-    long ns = until.tv_nsec + (long)(TICK_S * 1e9);
+    long ns = until.tv_nsec + (long)(period_s * 1e9);
     until.tv_sec += ns / 1000000000L;
     until.tv_nsec = ns % 1000000000L;
     pthread_cond_timedwait(&r->tick, &r->lock, &until);
@@ -760,6 +842,81 @@ static void *ticker_main(void *arg) {
   wake_all_locked(r);
   pthread_mutex_unlock(&r->lock);
   atomic_store(&r->ticker_exited, true);
+  return NULL;
+}
+
+/* Records whether the subscription is up, with a log line when that changes (and for the first
+ * failure). A subscription (re)established wakes every stream: notifications published while it
+ * was down are lost. The ticker is told, so its period follows. */
+static void set_subscribed(ng_jobs_redis *r, bool on, bool *told) {
+  bool was = atomic_exchange(&r->subscribed, on);
+  if (was != on || (!on && !*told)) {
+    json_t *f = json_pack("{s:s, s:b}", "channel", r->channel, "subscribed", on);
+    if (f && !on)
+      json_object_set_new(f, "reason", json_string(r->sub.err[0] ? r->sub.err : "stopping"));
+    ng_log_event(on ? NG_LOG_INFO : NG_LOG_WARN, "job_events", f);
+    *told = true;
+  }
+  pthread_mutex_lock(&r->lock);
+  if (on && !was)
+    wake_all_locked(r);
+  if (on != was)
+    pthread_cond_broadcast(&r->tick);
+  pthread_mutex_unlock(&r->lock);
+}
+
+/* Reads the subscription until it fails or the store stops: each message (a job id) wakes that
+ * job's streams; a subscription silent for SUB_PING_S is PINGed and dropped when the answer does
+ * not come within the connection's timeout. */
+static void listen_subscription(ng_jobs_redis *r) {
+  double heard = ng_clock_s(), pinged = 0.0;
+  while (!atomic_load(&r->stopping)) {
+    redisReply *m = NULL;
+    int got = ng_redis_receive(&r->sub, SUB_WAIT_S, &m);
+    if (got < 0)
+      return;
+    double t = ng_clock_s();
+    if (got > 0) {
+      heard = t;
+      pinged = 0.0;
+      const char *data = NULL;
+      size_t n = 0;
+      if (ng_redis_push_decode(m, NULL, &data, &n) == NG_REDIS_PUSH_MESSAGE && n == NG_JOB_ID_LEN) {
+        pthread_mutex_lock(&r->lock);
+        r->notifications++;
+        wake_bucket_locked(r, bucket_of(data, n));
+        pthread_mutex_unlock(&r->lock);
+      }
+      freeReplyObject(m);
+    } else if (pinged == 0.0 && t - heard >= SUB_PING_S) {
+      if (!ng_redis_send(&r->sub, 1, (const char *[]){"PING"}))
+        return;
+      pinged = t;
+    } else if (pinged > 0.0 && t - pinged > r->sub.timeout_s) {
+      ng_redis_fail(&r->sub, "the subscription did not answer PING");
+      return;
+    }
+  }
+}
+
+/* The subscriber thread: subscribes (reconnecting with the connection's backoff) and listens. */
+static void *subscriber_main(void *arg) {
+  ng_jobs_redis *r = arg;
+  bool told = false;
+  while (!atomic_load(&r->stopping)) {
+    if (!ng_redis_subscribe(&r->sub, r->channel)) {
+      set_subscribed(r, false, &told);
+      nap(DOWN_NAP_S);
+      continue;
+    }
+    set_subscribed(r, true, &told);
+    listen_subscription(r);
+    if (!atomic_load(&r->stopping))
+      set_subscribed(r, false, &told);
+  }
+  ng_redis_close(&r->sub);
+  atomic_store(&r->subscribed, false);
+  atomic_store(&r->subscriber_exited, true);
   return NULL;
 }
 
@@ -822,10 +979,10 @@ static void heartbeat(consumer *c, const char *entry) {
   freeReplyObject(a);
 }
 
-/* Writes (write) or only reads the job's progress; sets stop when the job was cancelled or
- * another replica runs it (*lost then). */
-static void report(consumer *c, const char *key, run *j, double started_mono, bool write,
-                   bool *cancelled, bool *lost) {
+/* Writes (write, and publishes) or only reads the progress of job id; sets stop when the job
+ * was cancelled or another replica runs it (*lost then). */
+static void report(consumer *c, const char *id, const char *key, run *j, double started_mono,
+                   bool write, bool *cancelled, bool *lost) {
   ng_job_progress p;
   pthread_mutex_lock(&j->mu);
   p = j->progress;
@@ -842,11 +999,12 @@ static void report(consumer *c, const char *key, run *j, double started_mono, bo
   if (isfinite(e))
     snprintf(eta, sizeof eta, "%.3f", e);
   const char *keys[] = {key};
-  const char *args[] = {c->name, phase, done, total, sd, st, fraction, eta, write ? "1" : "0"};
-  redisReply *reply = eval(&c->conn, lua_progress, 1, keys, 9, args, NULL);
+  const char *args[] = {
+      c->name, phase, done, total, sd, st, fraction, eta, write ? "1" : "0", c->store->channel, id};
+  redisReply *reply = eval(&c->conn, lua_progress, 1, keys, 11, args, NULL);
   const char *s = ng_redis_text(reply);
   if (s && write && strcmp(s, "running") == 0)
-    wake(c->store);
+    wake_job(c->store, id);
   if (s && strcmp(s, "running") != 0) {
     atomic_store(&j->cancel, true);
     if (strcmp(s, "cancelled") == 0)
@@ -885,11 +1043,12 @@ static char *finish(consumer *c, const char *id, const char *key, const char *st
                           text,
                           ttl,
                           complete ? "1" : "0",
-                          bytes};
-    size_t lens[12];
-    for (int i = 0; i < 12; i++)
+                          bytes,
+                          r->channel};
+    size_t lens[13];
+    for (int i = 0; i < 13; i++)
       lens[i] = i == 8 ? text_len : strlen(args[i]);
-    redisReply *reply = eval(&c->conn, lua_finish, 5, keys, 12, args, lens);
+    redisReply *reply = eval(&c->conn, lua_finish, 5, keys, 13, args, lens);
     const char *s = ng_redis_text(reply);
     char *copy = s ? strdup(s) : NULL;
     freeReplyObject(reply);
@@ -913,8 +1072,8 @@ static void run_entry(consumer *c, const char *entry, const char *id, bool recla
            "it finished (crashed, killed, or out of memory); it is not run again\"}",
            NG_JOB_MAX_ATTEMPTS);
   const char *keys[] = {key, K_FINISHED, K_BYTES, K_SIZES};
-  const char *args[] = {c->name, now, attempts, problem, ttl, id};
-  redisReply *start = eval(&c->conn, lua_start, 4, keys, 6, args, NULL);
+  const char *args[] = {c->name, now, attempts, problem, ttl, id, r->channel};
+  redisReply *start = eval(&c->conn, lua_start, 4, keys, 7, args, NULL);
   const char *what = ng_redis_text(ng_redis_element(start, 0));
   if (!what) {
     /* Not reachable: the entry stays ours and pending; it is reclaimed after the timeout. */
@@ -923,6 +1082,7 @@ static void run_entry(consumer *c, const char *entry, const char *id, bool recla
   }
   if (strcmp(what, "run") != 0) {
     if (strcmp(what, "exhausted") == 0) {
+      wake_job(r, id);
       pthread_mutex_lock(&r->lock);
       r->exhausted++;
       pthread_mutex_unlock(&r->lock);
@@ -952,7 +1112,7 @@ static void run_entry(consumer *c, const char *entry, const char *id, bool recla
     pthread_mutex_unlock(&r->lock);
   }
   count_status(r, NG_JOB_RUNNING, 0.0);
-  wake(r);
+  wake_job(r, id);
   log_state(
       id, kind, "running",
       json_pack("{s:i, s:b, s:s}", "attempt", attempt, "reclaimed", reclaimed, "replica", c->name));
@@ -993,7 +1153,7 @@ static void run_entry(consumer *c, const char *entry, const char *id, bool recla
         atomic_store(&j.cancel, true);
       }
       if (!handback && !cancelled && !lost && t - flushed >= PROGRESS_INTERVAL_S) {
-        report(c, key, &j, started, changed, &cancelled, &lost);
+        report(c, id, key, &j, started, changed, &cancelled, &lost);
         flushed = t;
       }
       if (t - beat_at >= r->cfg.claim_timeout_s / 3) {
@@ -1009,11 +1169,11 @@ static void run_entry(consumer *c, const char *entry, const char *id, bool recla
   if (handback && submitted && j.resp.status >= 200 && j.resp.status < 300)
     handback = false;
   if (submitted && !handback && !cancelled && !lost)
-    report(c, key, &j, started, true, &cancelled, &lost); /* the last units done */
+    report(c, id, key, &j, started, true, &cancelled, &lost); /* the last units done */
   if (handback) {
     const char *hkeys[] = {key, K_QUEUE};
-    const char *hargs[] = {c->name, id};
-    redisReply *h = eval(&c->conn, lua_handback, 2, hkeys, 2, hargs, NULL);
+    const char *hargs[] = {c->name, id, r->channel};
+    redisReply *h = eval(&c->conn, lua_handback, 2, hkeys, 3, hargs, NULL);
     if (h && h->type == REDIS_REPLY_INTEGER) {
       if (h->integer == 1) {
         pthread_mutex_lock(&r->lock);
@@ -1053,7 +1213,7 @@ static void run_entry(consumer *c, const char *entry, const char *id, bool recla
     }
     free(text);
     if (s && strcmp(s, "ok") == 0) {
-      wake(r);
+      wake_job(r, id);
       count_status(r, ok ? NG_JOB_SUCCEEDED : NG_JOB_FAILED, run_s);
       log_state(id, kind, ok ? "succeeded" : "failed", json_pack("{s:f}", "run_ms", run_s * 1e3));
     }
@@ -1221,7 +1381,11 @@ ng_jobs_redis *ng_jobs_redis_create(const ng_jobs_config *cfg, const ng_api_conf
   pthread_cond_init(&r->tick, NULL);
   atomic_init(&r->stopping, false);
   atomic_init(&r->ticker_exited, false);
+  atomic_init(&r->subscriber_exited, false);
+  atomic_init(&r->subscribed, false);
+  snprintf(r->channel, sizeof r->channel, CHANNEL_PREFIX "%u", url.db);
   ng_redis_init(&r->front, &url, FRONT_TIMEOUT_S);
+  ng_redis_init(&r->sub, &url, FRONT_TIMEOUT_S);
   char host[64] = "host", tag[9] = "00000000";
   gethostname(host, sizeof host - 1);
   host[sizeof host - 1] = '\0';
@@ -1235,6 +1399,9 @@ ng_jobs_redis *ng_jobs_redis_create(const ng_jobs_config *cfg, const ng_api_conf
   if (pthread_create(&r->ticker, NULL, ticker_main, r) != 0)
     goto fail;
   r->ticker_started = true;
+  if (pthread_create(&r->subscriber, NULL, subscriber_main, r) != 0)
+    goto fail;
+  r->subscriber_started = true;
   for (unsigned i = 0; i < n; i++) {
     if (pthread_create(&cs[i].thread, NULL, consumer_main, &cs[i]) != 0)
       goto fail;
@@ -1258,7 +1425,8 @@ bool ng_jobs_redis_stop(ng_jobs_redis *r, double timeout_s) {
   pthread_mutex_unlock(&r->lock);
   double t0 = ng_clock_s();
   for (;;) {
-    bool all = !r->ticker_started || atomic_load(&r->ticker_exited);
+    bool all = (!r->ticker_started || atomic_load(&r->ticker_exited)) &&
+               (!r->subscriber_started || atomic_load(&r->subscriber_exited));
     for (unsigned i = 0; i < r->nconsumers; i++)
       all = all && (!r->consumers[i].started || atomic_load(&r->consumers[i].exited));
     if (all)
@@ -1270,6 +1438,10 @@ bool ng_jobs_redis_stop(ng_jobs_redis *r, double timeout_s) {
   if (r->ticker_started) {
     pthread_join(r->ticker, NULL);
     r->ticker_started = false;
+  }
+  if (r->subscriber_started) {
+    pthread_join(r->subscriber, NULL);
+    r->subscriber_started = false;
   }
   for (unsigned i = 0; i < r->nconsumers; i++)
     if (r->consumers[i].started) {
@@ -1283,6 +1455,7 @@ void ng_jobs_redis_destroy(ng_jobs_redis *r) {
   if (!r)
     return;
   ng_redis_close(&r->front);
+  ng_redis_close(&r->sub);
   for (unsigned i = 0; i < r->nconsumers; i++)
     ng_redis_close(&r->consumers[i].conn);
   pthread_mutex_destroy(&r->front_lock);

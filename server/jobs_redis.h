@@ -7,6 +7,8 @@
  *   nashgrid:jobs       a sorted set of ids by creation time (the list, newest first)
  *   nashgrid:finished   a sorted set of finished ids by finishing time (retention, eviction)
  *   nashgrid:sizes      a hash id -> bytes the job holds; nashgrid:bytes their sum
+ *   nashgrid:events:<db> the channel on which every change of a job publishes its id (one
+ *                       subscriber thread per replica wakes that job's event streams)
  *
  * Admission, claims, progress and the end of a job are Lua scripts, so the store bounds hold
  * across replicas and a replica that lost its claim cannot overwrite another's work. Each
@@ -63,14 +65,16 @@ bool ng_jobs_redis_ready(ng_jobs_redis *r);
 int ng_jobs_redis_exists(ng_jobs_redis *r, const char *id);
 
 /* The next event of a stream of job id that has seen version *seen, as ng_jobs_next_event. When
- * nothing changed, w is registered and w->suspend called; the store resumes every registered
- * waiter every 150 ms (the stream then looks again), as it has no notification of changes made
- * by other replicas, and at once when this replica changed a job. NULL with *len 1 when the stream
- * must end without a result (out of memory, the job is gone, the store stops). */
+ * nothing changed, w is registered under id and w->suspend called; the store resumes it when a
+ * replica publishes a change of the job (the stream then looks again; this replica's own changes
+ * resume it before the notification comes back), and every waiter every second all the same
+ * (every 0.15 s while the subscription is down), so a lost notification delays a stream by at
+ * most that. NULL with *len 1 when the stream must end without a result (out of memory, the job
+ * is gone, the store stops). */
 char *ng_jobs_redis_next_event(ng_jobs_redis *r, const char *id, unsigned long *seen, bool *final,
                                ng_job_waiter *w, size_t *len);
 
-/* Unregisters w; harmless when it is not registered. */
-void ng_jobs_redis_unwatch(ng_jobs_redis *r, ng_job_waiter *w);
+/* Unregisters w, registered under id; harmless when it is not registered. */
+void ng_jobs_redis_unwatch(ng_jobs_redis *r, const char *id, ng_job_waiter *w);
 
 #endif
