@@ -2,15 +2,21 @@
 // daemons and a real redis-server started here on a free loopback port (no persistence): a job
 // submitted to one is read, listed, streamed and cancelled through the other; a daemon killed
 // mid-job loses nothing (the other finishes it after the claim timeout); a Redis restart turns
-// the daemons not ready and they recover; the store's bounds hold across replicas. Skipped, with
-// a message, only when redis-server is not installed (scripts/test installs it).
+// the daemons not ready and they recover; the store's bounds hold across replicas; a job's events
+// reach a stream on the other daemon within milliseconds (published by Redis, not polled), also
+// across a Redis restart. Skipped, with a message, only when redis-server is not installed
+// (scripts/test installs it).
 import assert from 'node:assert/strict';
 import { execFileSync, spawn, spawnSync } from 'node:child_process';
 import { once } from 'node:events';
+import { mkdtempSync, rmSync } from 'node:fs';
+import http from 'node:http';
 import net from 'node:net';
+import os from 'node:os';
+import path from 'node:path';
 import { test } from 'node:test';
 
-import { CITY, NASHGRIDD, get, metrics, post, pollJob, readEvents, request, sleep, startDaemon } from './harness.mjs';
+import { CITY, NASHGRIDD, get, metrics, post, pollJob, readEvents, request, sleep, startDaemon, waitMetrics } from './harness.mjs';
 
 const REDIS = (() => {
   const r = spawnSync('redis-server', ['--version'], { encoding: 'utf8' });
@@ -59,10 +65,14 @@ function ping(port, timeoutMs = 500) {
   });
 }
 
-// Starts redis-server on port (no snapshots, no append-only file); resolves to {port, stop()}.
-async function startRedis(port) {
+// Starts redis-server on port (no snapshots, no append-only file unless dir is given: then an
+// append-only file there, written through at every command, so a SIGKILL loses nothing); resolves
+// to {port, stop()}.
+async function startRedis(port, dir = null) {
+  const persistence = dir ? ['--appendonly', 'yes', '--appendfsync', 'always', '--dir', dir]
+    : ['--appendonly', 'no'];
   const child = spawn(REDIS, ['--port', String(port), '--bind', '127.0.0.1', '--save', '',
-    '--appendonly', 'no', '--daemonize', 'no', '--loglevel', 'warning'], { stdio: 'ignore' });
+    ...persistence, '--daemonize', 'no', '--loglevel', 'warning'], { stdio: 'ignore' });
   const exited = once(child, 'exit');
   process.on('exit', () => child.kill('SIGKILL'));
   for (let i = 0; !(await ping(port)); i++) {
@@ -84,6 +94,52 @@ async function startRedis(port) {
 }
 
 const finished = (j) => ['succeeded', 'failed', 'cancelled'].includes(j.status);
+
+// Follows the event stream at path, noting when each event arrived (performance.now(), ms):
+// {opened, done}: opened resolves when the answer's head came, done to {status, events: [{id,
+// event, data, at}]} when the stream ended.
+function followEvents(base, p) {
+  let opened;
+  const head = new Promise((resolve) => (opened = resolve));
+  const done = new Promise((resolve, reject) => {
+    const req = http.get(new URL(p, base), (res) => {
+      opened();
+      const events = [];
+      let text = '';
+      res.setEncoding('utf8');
+      res.on('data', (chunk) => {
+        const at = performance.now();
+        text += chunk;
+        for (let i; (i = text.indexOf('\n\n')) >= 0; text = text.slice(i + 2)) {
+          const e = { at };
+          for (const line of text.slice(0, i).split('\n')) {
+            const k = line.indexOf(': ');
+            e[line.slice(0, k)] = line.slice(k + 2);
+          }
+          e.data = JSON.parse(e.data);
+          events.push(e);
+        }
+      });
+      res.on('error', reject);
+      res.on('end', () => resolve({ status: res.statusCode, events }));
+    });
+    req.on('error', reject);
+  });
+  return { opened: head, done };
+}
+
+const medianOf = (a) => [...a].sort((x, y) => x - y)[Math.floor(a.length / 2)];
+
+// Starts a on redis and submits a joint(3) solve (3.5 s here, 8 s under ASan) to it; once a runs
+// it, starts b: the job is a's, b sees it through Redis only. Resolves to {a, b, job}.
+async function jobRunOnA(redis) {
+  const a = await startDaemon(['--job-store', redis.url, '--workers', '1']);
+  const r = await post(a.base, '/v1/jobs', { kind: 'solve', request: joint(3) });
+  assert.equal(r.status, 202, r.text);
+  await pollJob(a.base, r.body.href, (j) => j.status === 'running');
+  const b = await startDaemon(['--job-store', redis.url, '--workers', '1']);
+  return { a, b, job: r.body };
+}
 
 // Waits until GET /readyz answers status on d.
 async function readyz(d, status, timeoutMs = 10000) {
@@ -407,4 +463,89 @@ test('a --job-store that is not a redis:// URL is refused at start-up', () => {
   const help = execFileSync(NASHGRIDD, ['--help'], { encoding: 'utf8' });
   assert.match(help, /--job-store +NASHGRID_JOB_STORE/);
   assert.match(help, /--job-claim-timeout +NASHGRID_JOB_CLAIM_TIMEOUT/);
+});
+
+test('a job run by one daemon streams its progress from the other within milliseconds, not at a poll', { skip }, async () => {
+  const redis = await startRedis(await freePort());
+  const { a, b, job } = await jobRunOnA(redis);
+  try {
+    await waitMetrics(b, (m) => m.nashgrid_job_events_subscribed === 1, 'b subscribed');
+    const onA = followEvents(a.base, `${job.href}/events`);
+    const onB = followEvents(b.base, `${job.href}/events`);
+    await Promise.all([onA.opened, onB.opened]);
+    const [ea, eb] = await Promise.all([onA.done, onB.done]);
+    assert.equal(ea.events.at(-1).event, 'result');
+    assert.equal(eb.events.at(-1).event, 'result');
+    assert.equal(eb.events.at(-1).data.status, 'succeeded');
+    assert.deepEqual(eb.events.at(-1).data, ea.events.at(-1).data);
+    assert.equal((await get(a.base, job.href)).body.status, 'succeeded');
+    assert.ok(a.logs.some((l) => l.event === 'job' && l.id === job.id && l.status === 'running'));
+    assert.ok(!b.logs.some((l) => l.event === 'job' && l.id === job.id && l.status === 'running'));
+    // The same change (the event id is the job's version) as each stream saw it, after the event
+    // each sent at once when opened. a's stream is woken by a itself, b's by the notification
+    // Redis relays: b is as quick as a. Polled every 0.15 s, b lagged by 75 ms in the median and
+    // by over 100 ms for a third of the events.
+    const first = Math.max(Number(ea.events[0].id), Number(eb.events[0].id));
+    const atA = new Map(ea.events.filter((e) => Number(e.id) > first).map((e) => [e.id, e.at]));
+    const lags = eb.events.filter((e) => atA.has(e.id)).map((e) => e.at - atA.get(e.id));
+    const fromA = ea.events.filter((e) => Number(e.id) > first).length;
+    const fromB = eb.events.filter((e) => Number(e.id) > first).length;
+    const what = `lags on b (ms): ${lags.map((x) => x.toFixed(1)).join(' ')}; events after the first: a ${fromA}, b ${fromB}`;
+    assert.ok(lags.length >= 5, what);
+    assert.ok(fromB >= fromA - 1, what); // b misses no change a shows
+    assert.ok(medianOf(lags) < 25, what);
+    assert.ok(lags.filter((x) => x > 100).length <= Math.floor(lags.length / 10), what);
+    const m = await metrics(b);
+    assert.ok(m.nashgrid_job_notifications_total >= lags.length, JSON.stringify(m));
+  } finally {
+    assert.equal(await a.stop(), 0);
+    assert.equal(await b.stop(), 0);
+    await redis.stop();
+  }
+});
+
+test('a stream open on the other daemon across a Redis restart still ends with the result', { skip }, async () => {
+  const dir = mkdtempSync(path.join(os.tmpdir(), 'ng-redis-'));
+  const port = await freePort();
+  let redis = await startRedis(port, dir);
+  const { a, b, job } = await jobRunOnA(redis);
+  try {
+    await waitMetrics(b, (m) => m.nashgrid_job_events_subscribed === 1, 'b subscribed');
+    const onB = followEvents(b.base, `${job.href}/events`);
+    await onB.opened;
+    await sleep(300); // a progress event or two
+    await redis.stop();
+    const killed = performance.now();
+    await waitMetrics(b, (m) => m.nashgrid_job_events_subscribed === 0, 'b unsubscribed');
+    await sleep(500);
+    redis = await startRedis(port, dir); // the same data, from its append-only file
+    const restarted = performance.now();
+    const ev = await onB.done;
+    assert.equal(ev.status, 200);
+    const last = ev.events.at(-1);
+    assert.equal(last.event, 'result');
+    assert.equal(last.data.status, 'succeeded', JSON.stringify(last.data.problem));
+    assert.equal(last.data.progress.fraction, 1);
+    assert.ok(last.data.result.value > 0, JSON.stringify(last.data.result));
+    assert.ok(last.at > restarted, 'the result came after the restart');
+    assert.ok(ev.events.some((e) => e.at < killed), 'the stream was open before the kill');
+    const ids = ev.events.map((e) => Number(e.id));
+    for (let i = 1; i < ids.length; i++) assert.ok(ids[i] > ids[i - 1], `ids ${ids}`);
+    // b subscribed again, said so, and hears notifications again.
+    await waitMetrics(b, (m) => m.nashgrid_job_events_subscribed === 1, 'b subscribed again');
+    const said = b.logs.filter((l) => l.event === 'job_events').map((l) => l.subscribed);
+    assert.deepEqual(said.slice(-3), [true, false, true]);
+    const before = (await metrics(b)).nashgrid_job_notifications_total;
+    await readyz(a, 200); // a's HTTP side finds its connection closed at its first command
+    const again = await post(a.base, '/v1/jobs', { kind: 'solve', request: CITY });
+    assert.equal(again.status, 202, again.text);
+    const [done] = await pollJob(b.base, again.body.href, finished);
+    assert.equal(done.status, 'succeeded');
+    await waitMetrics(b, (m) => m.nashgrid_job_notifications_total >= before + 2, 'notifications after the restart');
+  } finally {
+    assert.equal(await a.stop(), 0);
+    assert.equal(await b.stop(), 0);
+    await redis.stop();
+    rmSync(dir, { recursive: true, force: true });
+  }
 });
