@@ -5,11 +5,13 @@
 // redis-server is not installed). For each: jobs accepted per second (POST /v1/jobs from C
 // concurrent keep-alive clients for S seconds, with a store and queue large enough that none is
 // refused), and the overhead of a job over the synchronous solve (median of N sequential city
-// solves, each as POST /v1/solve and as POST /v1/jobs followed by its event stream to the result;
-// the Redis store's streams look for changes every 0.15 s, which bounds that overhead from below
-// by the time to the next look when the job runs on another replica: the Redis store is also
-// measured with two daemons, each job submitted to one and streamed from the other).
-//   bench/jobs/run.mjs [seconds=5] [clients=8] [n=50]
+// solves, each as POST /v1/solve and as POST /v1/jobs followed by its event stream to the result).
+// The Redis store is also measured with two daemons: each city job submitted to one and streamed
+// from the other (its time to the result), and the progress events of longer jobs (the joint
+// city, K = 3, about 3.5 s each) streamed from both daemons at once, each event's lag on the
+// daemon that did not run the job behind the one that did (a change reaches another replica's
+// streams by a Redis notification; before, they looked every 0.15 s).
+//   bench/jobs/run.mjs [seconds=5] [clients=8] [n=50] [long=3]
 // Environment: NASHGRIDD (default build/server/nashgridd), NG_WORKERS (default 2), NG_STORES
 // (default "memory,redis").
 import { spawn, spawnSync } from 'node:child_process';
@@ -22,7 +24,7 @@ import { fileURLToPath } from 'node:url';
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
 const daemon = process.env.NASHGRIDD || path.join(root, 'build/server/nashgridd');
-const [seconds = 5, clients = 8, n = 50] = process.argv.slice(2).map(Number);
+const [seconds = 5, clients = 8, n = 50, long = 3] = process.argv.slice(2).map(Number);
 const CITY = { network: { example: 'city' },
   game: { max_attacked_states: 5, window_s: 5, connections: 1200, allocation_quantum: 100 } };
 const agent = new http.Agent({ keepAlive: true, maxSockets: 64 });
@@ -155,8 +157,55 @@ async function measureAcross(label, portA, portB) {
   const sorted = [...times].sort((x, y) => x - y);
   const p90 = sorted[Math.min(sorted.length - 1, Math.floor(sorted.length * 0.9))];
   // Whichever daemon has a free worker runs the job: when it is the streaming one, its stream is
-  // woken at once; otherwise the stream sees the result at its next look (0.15 s).
+  // woken by the daemon itself; otherwise by the notification Redis relays.
   console.log(`${label}: city solve as a job submitted to one daemon and streamed from another, of ${n}: median ${median(times).toFixed(2)} ms, p90 ${p90.toFixed(2)} ms`);
+}
+
+// Follows the event stream at p on port: resolves at its end to its events [{id, at}] (at: when
+// the event arrived, ms).
+function follow(port, p) {
+  return new Promise((resolve, reject) => {
+    http.get({ host: '127.0.0.1', port, path: p, agent }, (res) => {
+      const events = [];
+      let text = '';
+      res.setEncoding('utf8');
+      res.on('data', (chunk) => {
+        const at = performance.now();
+        text += chunk;
+        for (let i; (i = text.indexOf('\n\n')) >= 0; text = text.slice(i + 2)) {
+          const m = /^id: (\d+)$/m.exec(text.slice(0, i));
+          if (m) events.push({ id: m[1], at });
+        }
+      });
+      res.on('end', () => resolve(events));
+    }).on('error', reject);
+  });
+}
+
+const succeeded = async (port) =>
+  Number(/nashgrid_jobs_total\{status="succeeded"\} (\d+)/.exec((await send(port, 'GET', '/metrics')).text)[1]);
+
+// The lag of each progress event of `long` joint city jobs on the daemon that did not run the job
+// behind the daemon that did, both streaming it from its submission.
+async function measureProgressAcross(label, portA, portB) {
+  const job = JSON.stringify({ kind: 'solve', request: { network: CITY.network,
+    game: { ...CITY.game, max_attacked_states: 3, impact: 'joint' }, solver: { time_limit_s: 60 } } });
+  const lags = [];
+  for (let i = 0; i < long; i++) {
+    const before = [await succeeded(portA), await succeeded(portB)];
+    const id = JSON.parse((await send(portA, 'POST', '/v1/jobs', job)).text).id;
+    const [ea, eb] = await Promise.all([follow(portA, `/v1/jobs/${id}/events`), follow(portB, `/v1/jobs/${id}/events`)]);
+    const ranOnA = (await succeeded(portA)) > before[0];
+    if (!ranOnA && !((await succeeded(portB)) > before[1])) throw new Error('the long job did not succeed');
+    const [runner, other] = ranOnA ? [ea, eb] : [eb, ea];
+    // After the event each stream sends when opened.
+    const first = Math.max(Number(runner[0].id), Number(other[0].id));
+    const at = new Map(runner.filter((e) => Number(e.id) > first).map((e) => [e.id, e.at]));
+    for (const e of other) if (at.has(e.id)) lags.push(e.at - at.get(e.id));
+  }
+  const sorted = [...lags].sort((x, y) => x - y);
+  const p90 = sorted[Math.min(sorted.length - 1, Math.floor(sorted.length * 0.9))];
+  console.log(`${label}: progress events of ${long} joint city jobs (K = 3) on the replica that did not run them, behind the one that did, of ${lags.length}: median ${median(lags).toFixed(2)} ms, p90 ${p90.toFixed(2)} ms, max ${sorted.at(-1).toFixed(2)} ms`);
 }
 
 const stores = (process.env.NG_STORES || 'memory,redis').split(',');
@@ -177,6 +226,7 @@ try {
     try {
       await measure(`${store} store`, d.port);
       if (other) await measureAcross(`${store} store`, d.port, other.port);
+      if (other && long > 0) await measureProgressAcross(`${store} store`, d.port, other.port);
     } finally {
       for (const x of [d, other].filter(Boolean)) {
         x.child.removeAllListeners('exit');
