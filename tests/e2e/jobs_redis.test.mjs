@@ -275,9 +275,10 @@ test('a daemon killed mid-job loses nothing: the other reclaims the job after th
     const started = b.logs.filter((l) => l.event === 'job' && l.id === r.body.id && l.status === 'running');
     assert.equal(started.length, 1);
     // Taken over once the claim (2 s) had been idle long enough, and not much later: the
-    // claim is looked for at every read, at least every 0.5 s.
+    // claim is looked for at every read, at least every 0.5 s. It was last refreshed up to a
+    // third of the timeout (and the runner's 0.1 s wake-up) before the kill.
     const took = Date.parse(started[0].ts) - killed;
-    assert.ok(took >= 1500, `reclaimed ${took} ms after the kill, before the claim timeout`);
+    assert.ok(took >= 2000 - 667 - 100, `reclaimed ${took} ms after the kill, before the claim timeout`);
     assert.ok(took < 5000, `reclaimed ${took} ms after the kill`);
     assert.equal(started[0].reclaimed, true);
     assert.equal(started[0].attempt, 2);
