@@ -492,8 +492,9 @@ paths:
         `event: progress` at once and on every change (at most ten a second), each `data:` the job
         without result; then one `event: result` whose `data:` is the whole finished job
         (succeeded, failed or cancelled), and the stream ends. Each event has an `id:` that grows.
-        With a shared store (`--job-store redis://`) any replica streams any job, looking for
-        changes every 0.15 s.
+        With a shared store (`--job-store redis://`) any replica streams any job: the replica
+        running it publishes each change through Redis, so the events arrive on another replica
+        within milliseconds (and every second at the latest if a notification is lost).
       responses:
         '200':
           description: The event stream.
