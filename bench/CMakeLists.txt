@@ -63,3 +63,9 @@ ng_target_defaults(bench_encode)
 add_executable(bench_stages io/bench_stages.c)
 target_link_libraries(bench_stages PRIVATE ng_api)
 ng_target_defaults(bench_stages)
+
+# core/model: the damage table of a network (every attackable state, the solve's detection times)
+# alone, with the analysis estimate and the analysis timed apart (bench_damage_table NAME|FILE).
+add_executable(bench_damage_table model/bench_damage_table.c)
+target_link_libraries(bench_damage_table PRIVATE ng_api)
+ng_target_defaults(bench_damage_table)
