@@ -44,13 +44,15 @@
  * states; roots and dips evaluate only the output concerned; segments from rest skip the zero
  * W a terms; a Bernstein bound rules out most dips before the sampled test.
  * The fast table (ng_damage_table; ng_damage_table_reference keeps the evaluator above as the
- * reference): an attack's response needs only b = V^-1 G u of its state, so one solve gives the b
- * of B_CHUNK states; the grid's factors are laid out as real matrices once per table and each
- * state's y, y', int y at every grid time is two BLAS products (block_mix); and a weighted
- * output within its rounding level ((nm + 2) eps of the sizes of its modal terms) at both ends
- * of a step is not refined: its sign there is rounding noise (in northeast 97% of the roots the
- * reference refines, each by some 30 bisections), and its |.| integral over the step is below
- * that level either way. Tables agree with the reference to 1e-9 relative (tests). */
+ * reference): an attack's response needs only b = V^-1 G u and the jump Dy u of its state, both
+ * from one ng_model_input per state (one sparse solve for an algebraic state, none for a
+ * differential one), and one solve with V gives the b of B_CHUNK states; the grid's factors are
+ * laid out as real matrices once per table and each state's y, y', int y at every grid time is two
+ * BLAS products (block_mix); and a weighted output within its rounding level ((nm + 2) eps of the
+ * sizes of its modal terms) at both ends of a step is not refined: its sign there is rounding noise
+ * (in northeast 97% of the roots the reference refines, each by some 30 bisections), and its |.|
+ * integral over the step is below that level either way. Tables agree with the reference to 1e-9
+ * relative (tests). */
 
 #define DIP_DEPTH 5
 #define MAX_STEPS 2000000 /* grid steps per segment before NG_ETOOBIG */
@@ -305,16 +307,25 @@ static void seg_start(seg *s, const double *x0, const double *u) {
   s->h_cache = -1.0;
 }
 
-/* Starts a single-state segment from rest (fast evaluator, spectral only): input magnitude mag on
- * state j, b = V^-1 G u given (nd, computed for many states by one solve). Fills the same W b
- * terms as seg_start (W a = 0, W d = W b), and the blocked LsT and AbsT when allocated. */
-static void seg_start_rest(seg *s, size_t j, double mag, const cplx *b) {
+/* The inputs of a single-state attack from rest (magnitude mag on state j): G u into g (nd) and
+ * the jump of the weighted outputs Dy u into e (nw), from one ng_model_input (one solve with
+ * A_aa when j is algebraic, none otherwise), as seg_start computes them. */
+static void rest_input(seg *s, size_t j, double mag, double *g, double *e) {
   const spec *sp = s->sp;
   const ng_model *m = sp->m;
+  ng_model_input_state(m, j, mag, g, s->ju, &s->mw);
+  for (size_t i = 0; i < sp->nw; i++)
+    e[i] = m->d->states[sp->wout[i]].cost_weight * s->ju[sp->wout[i]];
+}
+
+/* Starts a single-state segment from rest (fast evaluator, spectral only) given b = V^-1 G u (nd)
+ * and the outputs' jump e (nw) of its input, both computed for a chunk of states at once
+ * (rest_input, then one solve with V for all their b). Fills the same W b terms as seg_start
+ * (W a = 0, W d = W b), and the blocked LsT and AbsT when allocated. */
+static void seg_start_rest(seg *s, const cplx *b, const double *e) {
+  const spec *sp = s->sp;
   size_t nd = sp->nd, nw = sp->nw, nm = sp->nm;
-  ng_model_input_state(m, j, mag, s->g, s->ju, &s->mw);
-  for (size_t i = 0; i < nw; i++)
-    s->e[i] = m->d->states[sp->wout[i]].cost_weight * s->ju[sp->wout[i]];
+  memcpy(s->e, e, nw * sizeof *s->e);
   s->rest = 1;
   memcpy(s->b, b, nd * sizeof *s->b);
   memset(s->a, 0, nd * sizeof *s->a);
@@ -1010,7 +1021,8 @@ static int table_run(const ng_model *m, ng_impact impact, const size_t *states,
   memset(&gc, 0, sizeof gc);
   keyed *order = NULL;
   double *q = NULL, *u = NULL;
-  cplx *bch = NULL; /* nd x B_CHUNK, column-major: b of the states of the current chunk */
+  cplx *bch = NULL;   /* nd x B_CHUNK, column-major: b of the states of the current chunk */
+  double *ech = NULL; /* nw x B_CHUNK: their outputs' jumps */
   if ((rc = spec_init(&sp, m, err)) != NG_OK)
     goto done;
   if (reference) {
@@ -1043,7 +1055,8 @@ static int table_run(const ng_model *m, ng_impact impact, const size_t *states,
   int fast = !reference && sp.eigen && nd > 0;
   if (fast) {
     bch = ng_calloc2(nd, B_CHUNK, sizeof *bch);
-    if (!bch) {
+    ech = ng_calloc2(nw ? nw : 1, B_CHUNK, sizeof *ech);
+    if (!bch || !ech) {
       rc = ng_error_set_at(err, NG_ENOMEM, NG_BASE_NONE, "", "out of memory for a damage table");
       goto done;
     }
@@ -1068,15 +1081,16 @@ static int table_run(const ng_model *m, ng_impact impact, const size_t *states,
       size_t c = r % B_CHUNK;
       if (c == 0) {
         size_t nc = n_states - r < B_CHUNK ? n_states - r : B_CHUNK;
+        /* each state's one solve with A_aa gives both its G u and its J u */
         for (size_t a = 0; a < nc; a++) {
-          ng_model_input_state(m, states[r + a], magnitude[r + a], s.g, NULL, &s.mw);
+          rest_input(&s, states[r + a], magnitude[r + a], s.g, ech + a * nw);
           for (size_t k = 0; k < nd; k++)
             bch[a * nd + k] = s.g[k];
         }
         LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', (lapack_int)nd, (lapack_int)nc, sp.LU,
                             (lapack_int)nd, sp.ipiv, bch, (lapack_int)nd);
       }
-      seg_start_rest(&s, states[r], magnitude[r], bch + c * nd);
+      seg_start_rest(&s, bch + c * nd, ech + c * nw);
     } else {
       memset(u, 0, m->n * sizeof *u);
       memset(x0, 0, m->n * sizeof *x0);
@@ -1103,6 +1117,7 @@ done:
   free(q);
   free(u);
   free(bch);
+  free(ech);
   gcache_free(&gc);
   run_free(&w);
   seg_free(&s);

@@ -168,6 +168,45 @@ static void test_joint_of_two_attacks_on_positive_system_adds_closed_forms(void 
   ng_descriptor_free(&d);
 }
 
+/* x0' = -a x0 + b x1, 0 = c x0 - d x1 (+ the attack on either): with lam = a - b c / d, attacking
+ * the algebraic x1 with v gives x0 = K (1 - e^{-lam t}), K = b v / (d lam), and x1 = (c x0 + v) /
+ * d, which jumps to v / d at t = 0+ and keeps its sign (1 + c b / (d lam) > 0); attacking x0 gives
+ * x0 = v / lam (1 - e^{-lam t}), x1 = c x0 / d. With I(tau) = tau - (1 - e^{-lam tau}) / lam:
+ *   algebraic: D = c0 |K| I + c1 |v tau + c K I| / d,   differential: D = (c0 + c1 |c| / d) |v| /
+ * lam I, and the signed damages the same without the |.|. One table holds both kinds of attack,
+ * each more than once, so the fast table's solves for many states are checked against them. */
+static void test_algebraic_and_differential_attacks_match_closed_forms(void **state) {
+  (void)state;
+  double a = 1.0, b = 2.0, cc = -0.5, dd = 4.0, lam = a - b * cc / dd;
+  double E[2] = {1, 0}, A[4] = {-a, b, cc, -dd}, c[2] = {1.0, 0.7};
+  ng_descriptor d;
+  ng_model m;
+  make(&d, 2, E, A, c);
+  assert_int_equal(ng_model_init(&m, &d, NULL), NG_OK);
+  enum { NS = 4, NT = 3 };
+  size_t st[NS] = {1, 0, 1, 0};
+  double mag[NS] = {1.5, -0.8, -2.0, 0.3}, taus[NT] = {0.5, 5.0, 2.0}, sep[NS * NT], sg[NS * NT];
+  assert_int_equal(ng_damage_table(&m, NG_IMPACT_SEPARABLE, st, mag, NS, taus, NT, sep, NULL),
+                   NG_OK);
+  assert_int_equal(ng_damage_table(&m, NG_IMPACT_SIGNED, st, mag, NS, taus, NT, sg, NULL), NG_OK);
+  for (int s = 0; s < NS; s++)
+    for (int k = 0; k < NT; k++) {
+      double v = mag[s], tau = taus[k], I = tau + expm1(-lam * tau) / lam, ref_sep, ref_sg;
+      if (st[s] == 1) {
+        double K = b * v / (dd * lam), ix1 = (v * tau + cc * K * I) / dd;
+        ref_sep = c[0] * fabs(K) * I + c[1] * fabs(ix1);
+        ref_sg = c[0] * K * I + c[1] * ix1;
+      } else {
+        ref_sep = (c[0] + c[1] * fabs(cc) / dd) * fabs(v) / lam * I;
+        ref_sg = (c[0] + c[1] * cc / dd) * v / lam * I;
+      }
+      assert_true(rel(sep[s * NT + k], ref_sep) < 1e-12);
+      assert_true(rel(sg[s * NT + k], ref_sg) < 1e-12);
+    }
+  ng_model_free(&m);
+  ng_descriptor_free(&d);
+}
+
 static void test_signed_equals_separable_when_weighted_states_stay_nonnegative(void **state) {
   (void)state;
   /* a coupled Metzler system (nonnegative exponential) with an algebraic output: every c_i x_i
@@ -758,6 +797,7 @@ int main(void) {
       cmocka_unit_test(test_damped_oscillator_damage_matches_piecewise_closed_form),
       cmocka_unit_test(test_joint_with_one_attack_detected_at_window_end_equals_separable),
       cmocka_unit_test(test_joint_of_two_attacks_on_positive_system_adds_closed_forms),
+      cmocka_unit_test(test_algebraic_and_differential_attacks_match_closed_forms),
       cmocka_unit_test(test_signed_equals_separable_when_weighted_states_stay_nonnegative),
       cmocka_unit_test(test_defective_model_uses_exact_exponentials_and_finds_root),
       cmocka_unit_test(test_damage_rejects_bad_arguments_with_pointers),

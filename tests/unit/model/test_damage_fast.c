@@ -128,10 +128,40 @@ static void test_fast_table_matches_reference_on_northeast(void **state) {
   ng_descriptor_free(&d);
 }
 
+/* gas-power-water with every state attackable and weighed, algebraic ones too: an algebraic
+ * attack moves the algebraic states at once (J u), so the fast table's solves for a chunk of
+ * states must give each state its own jump; more than one chunk of states is attacked. */
+static void test_fast_table_matches_reference_attacking_algebraic_states(void **state) {
+  (void)state;
+  ng_descriptor d, d2;
+  ng_model m, m2;
+  load_example("gas-power-water", &d, &m);
+  assert_int_equal(ng_descriptor_copy(&d2, &d, NULL), NG_OK);
+  size_t n_alg = 0;
+  for (size_t i = 0; i < d2.n; i++) {
+    d2.states[i].attackable = true;
+    d2.states[i].cost_weight = 0.5 + (double)(i % 7) / 7.0;
+    n_alg += d2.E[i] == 0.0;
+  }
+  ng_error err;
+  ng_error_init(&err);
+  assert_int_equal(ng_model_init(&m2, &d2, &err), NG_OK);
+  assert_true(m2.modes.usable);
+  assert_true(n_alg > 0 && n_alg < d2.n);
+  assert_true(d2.n / 3 > 64); /* more than one chunk of states per solve */
+  check(&m2, "gas-power-water, every state attacked, separable", NG_IMPACT_SEPARABLE, 3);
+  check(&m2, "gas-power-water, every state attacked, signed", NG_IMPACT_SIGNED, 3);
+  ng_model_free(&m2);
+  ng_descriptor_free(&d2);
+  ng_model_free(&m);
+  ng_descriptor_free(&d);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_fast_table_matches_reference_on_gas_power_water),
       cmocka_unit_test(test_fast_table_matches_reference_on_northeast),
+      cmocka_unit_test(test_fast_table_matches_reference_attacking_algebraic_states),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
