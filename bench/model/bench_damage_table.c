@@ -101,7 +101,7 @@ int main(int argc, char **argv) {
   printf("%s: %zu states (%zu differential, %zu algebraic), %zu weighted outputs, %zu modes; "
          "decode %.2f s\n",
          argv[1], m.n, m.nd, m.na, m.modes.nw, m.modes.nm, t_decode);
-  printf("  analysis estimate %.2f s, computed in median %.2f ms (min %.2f); analysis %.2f s\n",
+  printf("  analysis estimate %.17g s, computed in median %.3f ms (min %.3f); analysis %.2f s\n",
          need, 1e3 * est[ESTIMATE_REPS / 2], 1e3 * est[0], t_model);
   /* the cost of one input (G u and J u, ng_model_input) of an algebraic state: one sparse solve */
   ng_model_work w;

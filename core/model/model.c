@@ -438,48 +438,51 @@ done:
   return rc;
 }
 
-static int gather_block(const ng_descriptor *d, const size_t *alg, const size_t *slot, size_t na,
-                        int32_t **pp, int32_t **pi, double **px, ng_error *err);
-
 /* Below this many units (about 30 ms) the estimate takes the factor of A_aa as dense. */
 #define NG_MODEL_ANALYSIS_SMALL_UNITS 1e7
 
 /* What the LU of A_aa will hold and cost, from AMD's ordering of its symmetrised pattern, for
- * the estimate below: false when it cannot be had (out of memory), the caller then assuming a
- * dense factor. */
+ * the estimate below: false when it cannot be had (out of memory, or a block of more than
+ * INT32_MAX entries), the caller then assuming a dense factor. AMD orders the pattern of
+ * A_aa + A_aa^T, which A_aa^T gives as well as A_aa: the algebraic rows of d's compressed rows,
+ * renumbered, are A_aa^T in compressed columns, so they are handed to AMD in one pass as they
+ * stand (columns ascend in each row and slot is increasing, so AMD needs no sorted copy), and
+ * AMD's own symmetrisation is the only gather of the block; no values, no transposition. */
 static bool lu_estimate(const ng_descriptor *d, size_t na, double *lu_nnz, double *lu_flops) {
-  size_t *alg = ng_calloc(na, sizeof *alg), *slot = ng_calloc(d->n, sizeof *slot);
-  int32_t *p = NULL, *ix = NULL;
-  double *x = NULL;
+  int32_t *slot = ng_calloc(d->n, sizeof *slot), *p = ng_calloc(na + 1, sizeof *p);
+  int32_t *ix = NULL, *perm = NULL;
   bool ok = false;
-  if (alg && slot) {
-    for (size_t i = 0, a = 0, k = 0; i < d->n; i++)
-      if (d->E[i] == 0.0) {
-        slot[i] = a;
-        alg[a++] = i;
-      } else {
-        slot[i] = k++;
-      }
-    if (gather_block(d, alg, slot, na, &p, &ix, &x, NULL) == NG_OK) {
-      /* AMD's counts for the symmetrised pattern: where the LU keeps diagonal pivots, L and U
-       * each hold about the Cholesky factor's entries (224716 counted for 231286 in the 8085-state
-       * benchmark, 20938 for 23026 in the large example) */
-      int32_t *perm = ng_calloc(na, sizeof *perm);
-      double info[AMD_INFO];
-      if (perm &&
-          amd_order((int)na, (const int *)p, (const int *)ix, (int *)perm, NULL, info) >= AMD_OK) {
-        *lu_nnz = 2.0 * info[AMD_LNZ] + (double)na;
-        *lu_flops = info[AMD_NDIV] + 2.0 * info[AMD_NMULTSUBS_LU];
-        ok = isfinite(*lu_nnz) && isfinite(*lu_flops);
-      }
-      free(perm);
+  size_t bound = 0; /* entries of the algebraic rows: at least those of A_aa */
+  for (size_t i = 0, a = 0; slot && i < d->n; i++)
+    if (d->E[i] == 0.0) {
+      slot[i] = (int32_t)a++;
+      bound += d->A.rowptr[i + 1] - d->A.rowptr[i];
+    }
+  if (slot && p && bound <= (size_t)INT32_MAX && (ix = ng_calloc(bound, sizeof *ix)) &&
+      (perm = ng_calloc(na, sizeof *perm))) {
+    int32_t k = 0;
+    for (size_t i = 0, a = 0; i < d->n; i++) {
+      if (d->E[i] != 0.0)
+        continue;
+      for (size_t q = d->A.rowptr[i]; q < d->A.rowptr[i + 1]; q++)
+        if (d->E[d->A.col[q]] == 0.0)
+          ix[k++] = slot[d->A.col[q]];
+      p[++a] = k;
+    }
+    /* AMD's counts for the symmetrised pattern: where the LU keeps diagonal pivots, L and U
+     * each hold about the Cholesky factor's entries (224716 counted for 231286 in the 8085-state
+     * benchmark, 20938 for 23026 in the large example) */
+    double info[AMD_INFO];
+    if (amd_order((int)na, (const int *)p, (const int *)ix, (int *)perm, NULL, info) >= AMD_OK) {
+      *lu_nnz = 2.0 * info[AMD_LNZ] + (double)na;
+      *lu_flops = info[AMD_NDIV] + 2.0 * info[AMD_NMULTSUBS_LU];
+      ok = isfinite(*lu_nnz) && isfinite(*lu_flops);
     }
   }
-  free(alg);
   free(slot);
   free(p);
   free(ix);
-  free(x);
+  free(perm);
   return ok;
 }
 

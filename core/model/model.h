@@ -143,14 +143,13 @@ void ng_model_free(ng_model *m);
  * row of F and each weighted output, each pass also reading the algebraic rows of A), as
  * NG_MODEL_ANALYSIS_S_PER_UNIT * (NG_MODEL_ANALYSIS_DENSE nd^3 + nw nd^2 / 40 + flops(LU) +
  * (nd + nw + 8) (2 nnz(LU) + na + nnz)). nnz(LU) and flops(LU) are those of AMD's ordering of
- * A_aa's symmetrised pattern (a few milliseconds at 8192 states; the LU of these blocks keeps
- * diagonal pivots, and on the 8085-state benchmark AMD's count was within 3% of the factor's),
- * or those of a dense factor when the dense count is small already (under 1e7 units) or AMD
- * cannot run. On the 2-core machine under load 6 to 8: 2.9 s estimated for the large example
- * (2.0 to 4.9 s measured), 11.7 s for the 8085-state benchmark (8 to 11 s measured); idle, the
- * analysis takes about half as long. Callers
- * compare it with their time budget before an analysis that cannot be interrupted. Never
- * fails; 0 for n = 0. */
+ * A_aa's symmetrised pattern, read once from the algebraic rows of A as they stand (1.2 to 2 ms
+ * at 8085 states; the LU of these blocks keeps diagonal pivots, and on the 8085-state benchmark
+ * AMD's count was within 3% of the factor's), or those of a dense factor when the dense count is
+ * small already (under 1e7 units) or AMD cannot run. On the 2-core machine under load 6 to 8: 2.9 s
+ * estimated for the large example (2.0 to 4.9 s measured), 11.7 s for the 8085-state benchmark (8
+ * to 11 s measured); idle, the analysis takes about half as long. Callers compare it with their
+ * time budget before an analysis that cannot be interrupted. Never fails; 0 for n = 0. */
 double ng_model_analysis_estimate_s(const ng_descriptor *d);
 
 /* Computes the modal form and weighted outputs of an analysed model m (F, the factors of A_aa

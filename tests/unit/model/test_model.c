@@ -295,6 +295,42 @@ static void test_triplets_sum_duplicates_in_order_and_drop_zeros(void **state) {
   ng_descriptor_free(&d);
 }
 
+/* The analysis estimate counts the factor of A_aa from AMD's ordering of its pattern alone: 600
+ * differential and 400 algebraic states, all weighted, A = -I with a lower bidiagonal A_aa (0.5
+ * below the diagonal: an unsymmetric pattern, a path once symmetrised) and couplings A_ad, A_da
+ * that the count must leave out. A path is ordered without fill: L holds 399 entries below the
+ * diagonal, so nnz(LU) = 2 * 399 + 400 = 1198, with 399 divisions and 399 multiply-subtracts:
+ * flops(LU) = 399 + 2 * 399 = 1197. With nnz(A) = 1000 + 399 + 2 * 400 = 2199 the cost model
+ * (model.h) gives 0.6 * 600^3 + 1000 * 600^2 / 40 + 1197 + (600 + 1000 + 8) (2 * 1198 + 400 +
+ * 2199) = 146633157 units; a dense factor would have counted 4.3e7 flops more. */
+static void test_analysis_estimate_counts_the_sparse_factor_of_a_chain(void **state) {
+  (void)state;
+  enum { N = 1000, ND = 600, NA = 400 };
+  ng_descriptor d;
+  assert_int_equal(ng_descriptor_alloc(&d, N, 1, NULL), NG_OK);
+  snprintf(d.subsystems[0].name, NG_NAME_MAX, "s0");
+  ng_triplets t;
+  ng_triplets_init(&t);
+  for (size_t i = 0; i < N; i++) {
+    snprintf(d.states[i].name, NG_NAME_MAX, "x%zu", i);
+    d.E[i] = i < ND ? 1.0 : 0.0;
+    d.states[i].cost_weight = 1.0;
+    ng_triplets_add(&t, i, i, -1.0);
+  }
+  for (size_t a = 0; a < NA; a++) {
+    if (a > 0)
+      ng_triplets_add(&t, ND + a, ND + a - 1, 0.5);
+    ng_triplets_add(&t, ND + a, a, 0.1);
+    ng_triplets_add(&t, a, ND + a, 0.2);
+  }
+  assert_int_equal(ng_descriptor_set_A(&d, &t, NULL), NG_OK);
+  ng_triplets_free(&t);
+  assert_int_equal(d.A.nnz, 2199);
+  double units = ng_model_analysis_estimate_s(&d) / NG_MODEL_ANALYSIS_S_PER_UNIT;
+  assert_true(fabs(units - 146633157.0) < 1e-3);
+  ng_descriptor_free(&d);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_triplets_sum_duplicates_in_order_and_drop_zeros),
@@ -305,6 +341,7 @@ int main(void) {
       cmocka_unit_test(test_unstable_model_is_reported_not_refused),
       cmocka_unit_test(test_singular_algebraic_block_is_refused_with_pointer),
       cmocka_unit_test(test_validation_names_the_offending_field),
+      cmocka_unit_test(test_analysis_estimate_counts_the_sparse_factor_of_a_chain),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
