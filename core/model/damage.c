@@ -48,11 +48,13 @@
  * from one ng_model_input per state (one sparse solve for an algebraic state, none for a
  * differential one), and one solve with V gives the b of B_CHUNK states; the grid's factors are
  * laid out as real matrices once per table and each state's y, y', int y at every grid time is two
- * BLAS products (block_mix); and a weighted output within its rounding level ((nm + 2) eps of the
- * sizes of its modal terms) at both ends of a step is not refined: its sign there is rounding noise
- * (in northeast 97% of the roots the reference refines, each by some 30 bisections), and its |.|
- * integral over the step is below that level either way. Tables agree with the reference to 1e-9
- * relative (tests). */
+ * BLAS products (block_mix), whose W b terms are made in one contiguous pass from a transposed copy
+ * of W's kept columns made once per table (16 nm nw bytes), a row of W b for mix_one only when
+ * root refinement first reads it; and a weighted output within its rounding level ((nm + 2) eps of
+ * the sizes of its modal terms) at both ends of a step is not refined: its sign there is rounding
+ * noise (in northeast 97% of the roots the reference refines, each by some 30 bisections), and its
+ * |.| integral over the step is below that level either way. Tables agree with the reference to
+ * 1e-9 relative (tests). */
 
 #define DIP_DEPTH 5
 #define MAX_STEPS 2000000 /* grid steps per segment before NG_ETOOBIG */
@@ -90,12 +92,16 @@ typedef struct seg {
   double *ju;       /* n: J u */
   ng_model_work mw; /* the model's solves */
   /* spectral */
-  cplx *a, *b;            /* nd: V^-1 x0, V^-1 g */
-  cplx *Wa, *Wb, *Wd;     /* nw x nm: W a, W b, W (a lam + b) per mode */
-  cplx *fac;              /* 3 nm: e^{lam t}, t phi1(lam t), t^2 phi2(lam t) at one time */
-  int rest;               /* the segment starts at rest (x0 = 0, so a = 0) */
-  double *LsT;            /* 2 nm x nw: [Re Wb; -Im Wb] transposed, for the blocked mix */
-  double *AbsT;           /* nm x nw: |Wb| transposed */
+  cplx *a, *b;           /* nd: V^-1 x0, V^-1 g */
+  cplx *Wa, *Wb, *Wd;    /* nw x nm: W a, W b, W (a lam + b) per mode */
+  cplx *fac;             /* 3 nm: e^{lam t}, t phi1(lam t), t^2 phi2(lam t) at one time */
+  int rest;              /* the segment starts at rest (x0 = 0, so a = 0) */
+  int wd_wb;             /* W d = W b, read from Wb (seg_start_rest), Wd not filled */
+  double *LsT;           /* 2 nm x nw: [Re Wb; -Im Wb] transposed, for the blocked mix */
+  double *AbsT;          /* nm x nw: |Wb| transposed */
+  cplx *WT;              /* nm x nw: wt_k W[:, col_k], the kept columns of W transposed (blocked) */
+  unsigned char *filled; /* nw: row i of Wb is filled (blocked: rows made when first read) */
+  int lazy;              /* Wb rows are filled when first read (seg_start_rest with WT) */
   double *yo, *ypo, *iyo; /* nw: outputs of a one-output evaluation (Van Loan) */
   /* Van Loan */
   size_t N;       /* nd + 1 + nw */
@@ -203,6 +209,8 @@ static void seg_free(seg *s) {
   free(s->fac);
   free(s->LsT);
   free(s->AbsT);
+  free(s->WT);
+  free(s->filled);
   free(s->yo);
   free(s->ypo);
   free(s->iyo);
@@ -267,6 +275,8 @@ static void seg_start(seg *s, const double *x0, const double *u) {
   for (size_t i = 0; i < nw; i++)
     s->e[i] = m->d->states[sp->wout[i]].cost_weight * s->ju[sp->wout[i]];
   s->rest = 1;
+  s->wd_wb = 0;
+  s->lazy = 0;
   for (size_t k = 0; k < nd; k++)
     s->rest = s->rest && x0[k] == 0.0;
   if (sp->eigen) {
@@ -318,37 +328,60 @@ static void rest_input(seg *s, size_t j, double mag, double *g, double *e) {
     e[i] = m->d->states[sp->wout[i]].cost_weight * s->ju[sp->wout[i]];
 }
 
+/* Row i of W b for a segment from rest: wt_k W[i, col_k] b[col_k] for each kept mode k, the
+ * same products as seg_start's (W d = W b is read from the same row: wd_wb). */
+static void wb_row(seg *s, size_t i) {
+  const spec *sp = s->sp;
+  size_t nd = sp->nd, nm = sp->nm;
+  const cplx *wi = sp->W + i * nd;
+  cplx *wb = s->Wb + i * nm;
+  for (size_t k = 0; k < nm; k++) {
+    size_t c = sp->col[k];
+    wb[k] = wi[c] * sp->wt[k] * s->b[c];
+  }
+}
+
 /* Starts a single-state segment from rest (fast evaluator, spectral only) given b = V^-1 G u (nd)
  * and the outputs' jump e (nw) of its input, both computed for a chunk of states at once
- * (rest_input, then one solve with V for all their b). Fills the same W b terms as seg_start
- * (W a = 0, W d = W b), and the blocked LsT and AbsT when allocated. */
+ * (rest_input, then one solve with V for all their b). With the blocked form (s->WT, LsT, AbsT)
+ * fills only LsT and AbsT, from the table's transposed W in one contiguous pass (the complex
+ * product written out as the compiler forms it, re = ac - bd and im = ad + bc, without its NaN
+ * recovery: the factors are finite, so the terms are bitwise those of wb_row); the rows of W b
+ * that root refinement reads are then made when first read (seg_row). Otherwise fills every row
+ * of W b as seg_start does (W a = 0, W d = W b). */
 static void seg_start_rest(seg *s, const cplx *b, const double *e) {
   const spec *sp = s->sp;
   size_t nd = sp->nd, nw = sp->nw, nm = sp->nm;
   memcpy(s->e, e, nw * sizeof *s->e);
   s->rest = 1;
+  s->wd_wb = 1;
   memcpy(s->b, b, nd * sizeof *s->b);
   memset(s->a, 0, nd * sizeof *s->a);
-  for (size_t i = 0; i < nw; i++) {
-    const cplx *wi = sp->W + i * nd;
-    cplx *wb = s->Wb + i * nm, *wd = s->Wd + i * nm;
-    for (size_t k = 0; k < nm; k++) {
-      size_t c = sp->col[k];
-      cplx v = wi[c] * sp->wt[k] * b[c];
-      wb[k] = v;
-      wd[k] = v;
-    }
-  }
-  if (!s->LsT)
+  s->lazy = s->WT != NULL;
+  if (!s->lazy) {
+    for (size_t i = 0; i < nw; i++)
+      wb_row(s, i);
     return;
+  }
+  memset(s->filled, 0, nw * sizeof *s->filled);
   for (size_t k = 0; k < nm; k++) {
+    const cplx *wk = s->WT + k * nw;
+    double br = creal(b[sp->col[k]]), bi = cimag(b[sp->col[k]]);
     double *re = s->LsT + k * nw, *im = s->LsT + (nm + k) * nw, *ab = s->AbsT + k * nw;
     for (size_t i = 0; i < nw; i++) {
-      cplx v = s->Wb[i * nm + k];
-      re[i] = creal(v);
-      im[i] = -cimag(v);
-      ab[i] = fabs(creal(v)) + fabs(cimag(v)); /* >= |v|: a bound, without hypot's cost */
+      double wr = creal(wk[i]), wi = cimag(wk[i]), vr = wr * br - wi * bi, vi = wr * bi + wi * br;
+      re[i] = vr;
+      im[i] = -vi;
+      ab[i] = fabs(vr) + fabs(vi); /* >= |v|: a bound, without hypot's cost */
     }
+  }
+}
+
+/* Makes row i of W b when it is filled on first read (seg_start_rest's blocked form). */
+static inline void seg_row(seg *s, size_t i) {
+  if (s->lazy && !s->filled[i]) {
+    wb_row(s, i);
+    s->filled[i] = 1;
   }
 }
 
@@ -405,11 +438,13 @@ static void mode_factors(const spec *sp, double t, cplx *fac) {
 
 /* y, y', int y of output i at time t from the mode factors at t (spectral evaluator), and *mg
  * the sum of the sizes of the terms of y: its rounding error is about s->sp->noise * *mg. */
-static inline void mix_one(const seg *s, size_t i, const cplx *fac, double t, double *y, double *yp,
+static inline void mix_one(seg *s, size_t i, const cplx *fac, double t, double *y, double *yp,
                            double *iy, double *mg) {
   size_t nm = s->sp->nm;
   const cplx *E = fac, *P1 = fac + nm, *P2 = fac + 2 * nm;
-  const cplx *wa = s->Wa + i * nm, *wb = s->Wb + i * nm, *wd = s->Wd + i * nm;
+  seg_row(s, i);
+  const cplx *wa = s->Wa + i * nm, *wb = s->Wb + i * nm;
+  const cplx *wd = s->wd_wb ? wb : s->Wd + i * nm;
   double v = s->e[i], dv = 0.0, iv = s->e[i] * t, m = fabs(s->e[i]);
   if (s->rest) {
     /* a = 0: the W a terms are zeros and change no sum (up to the sign of a zero) */
@@ -437,7 +472,7 @@ static inline void mix_one(const seg *s, size_t i, const cplx *fac, double t, do
 
 /* All outputs at time t from the mode factors at t, with their term sizes (mg, NULL: not
  * wanted). */
-static void mix_all(const seg *s, const cplx *fac, double t, double *y, double *yp, double *iy,
+static void mix_all(seg *s, const cplx *fac, double t, double *y, double *yp, double *iy,
                     double *mg) {
   double m;
   for (size_t i = 0; i < s->sp->nw; i++)
@@ -748,9 +783,23 @@ static int seg_run(seg *s, run *w, double L, const double *q, size_t nq, double 
   }
   grid gr;
   grid_start(&gr, sp, L, q, nq);
-  rc = seg_eval(s, 0.0, 0.0, w->ya, w->da, w->ia, w->ma, NULL, err);
-  if (rc != NG_OK)
+  int blocked = gc && gc->R && s->rest && s->LsT;
+  if (blocked && s->lazy) {
+    /* at t = 0 from rest, where E = 1 and P1 = P2 = 0 exactly: y = e, int y = 0, term sizes |e|
+     * and y' the sum over the modes of Re W b, in mix_one's order (its other terms are zeros) */
+    for (size_t i = 0; i < nw; i++) {
+      w->ya[i] = s->e[i];
+      w->ma[i] = fabs(s->e[i]);
+      w->da[i] = 0.0;
+    }
+    for (size_t j = 0; j < sp->nm; j++) {
+      const double *re = s->LsT + j * nw;
+      for (size_t i = 0; i < nw; i++)
+        w->da[i] += re[i];
+    }
+  } else if ((rc = seg_eval(s, 0.0, 0.0, w->ya, w->da, w->ia, w->ma, NULL, err)) != NG_OK) {
     return rc;
+  }
   for (size_t i = 0; i < nw; i++) {
     w->prev_i[i] = 0.0;
     w->cum[i] = 0.0;
@@ -759,7 +808,6 @@ static int seg_run(seg *s, run *w, double L, const double *q, size_t nq, double 
   double t = 0.0, next;
   int first = 1, more;
   size_t k = 0; /* index of the grid time next */
-  int blocked = gc && gc->R && s->rest && s->LsT;
   if (blocked)
     block_mix(s, gc);
   while ((more = grid_next(&gr, &next)) == 1) {
@@ -1063,10 +1111,21 @@ static int table_run(const ng_model *m, ng_impact impact, const size_t *states,
     if (gc.R && nw > 0) {
       s.LsT = ng_calloc2(2 * nm, nw, sizeof(double));
       s.AbsT = ng_calloc2(nm, nw, sizeof(double));
-      if (!s.LsT || !s.AbsT) {
+      s.WT = ng_calloc2(nm, nw, sizeof(cplx));
+      s.filled = ng_calloc(nw, sizeof *s.filled);
+      if (!s.LsT || !s.AbsT || !s.WT || !s.filled) {
         free(s.LsT);
         free(s.AbsT);
+        free(s.WT);
+        free(s.filled);
         s.LsT = s.AbsT = NULL;
+        s.WT = NULL;
+        s.filled = NULL;
+      } else {
+        /* once per table, so that each state's terms are made in contiguous passes */
+        for (size_t i = 0; i < nw; i++)
+          for (size_t k = 0; k < nm; k++)
+            s.WT[k * nw + i] = sp.W[i * nd + sp.col[k]] * sp.wt[k];
       }
     }
   }
