@@ -97,7 +97,7 @@ typedef struct seg {
   cplx *fac;             /* 3 nm: e^{lam t}, t phi1(lam t), t^2 phi2(lam t) at one time */
   int rest;              /* the segment starts at rest (x0 = 0, so a = 0) */
   int wd_wb;             /* W d = W b, read from Wb (seg_start_rest), Wd not filled */
-  double *LsT;           /* 2 nm x nw: [Re Wb; -Im Wb] transposed, for the blocked mix */
+  double *LsT;           /* nk x nw: Re Wb, then -Im Wb of complex modes (gcache nk), transposed */
   double *AbsT;          /* nm x nw: |Wb| transposed */
   cplx *WT;              /* nm x nw: wt_k W[:, col_k], the kept columns of W transposed (blocked) */
   unsigned char *filled; /* nw: row i of Wb is filled (blocked: rows made when first read) */
@@ -124,7 +124,9 @@ typedef struct gcache {
   cplx *fac; /* n x 3 nm */
   /* The blocked form of the separable table (fast evaluator): the same factors as real matrices,
    * so that one matrix product gives every output at every grid time of a state. */
-  double *R;    /* 3 n x 2 nm: rows [Re P1, Im P1] at each time, then E, then P2 */
+  size_t nk;    /* columns of R: Re of every mode, then Im of the complex ones (a real mode's Im
+                   factors are exact zeros, left out) */
+  double *R;    /* 3 n x nk: rows [Re P1, Im P1] at each time, then E, then P2 */
   double *Rabs; /* n x nm: |P1| */
   double *out;  /* 3 n x nw: y, then y', then int y, at each grid time */
   double *mg;   /* n x nw: a bound on the term sizes of y (mix_one's mg) */
@@ -364,14 +366,17 @@ static void seg_start_rest(seg *s, const cplx *b, const double *e) {
     return;
   }
   memset(s->filled, 0, nw * sizeof *s->filled);
+  size_t q = nm; /* the next row of an imaginary part: complex modes only, as gcache's R */
   for (size_t k = 0; k < nm; k++) {
     const cplx *wk = s->WT + k * nw;
     double br = creal(b[sp->col[k]]), bi = cimag(b[sp->col[k]]);
-    double *re = s->LsT + k * nw, *im = s->LsT + (nm + k) * nw, *ab = s->AbsT + k * nw;
+    double *re = s->LsT + k * nw, *ab = s->AbsT + k * nw;
+    double *im = cimag(sp->lam[k]) != 0.0 ? s->LsT + q++ * nw : NULL;
     for (size_t i = 0; i < nw; i++) {
       double wr = creal(wk[i]), wi = cimag(wk[i]), vr = wr * br - wi * bi, vi = wr * bi + wi * br;
       re[i] = vr;
-      im[i] = -vi;
+      if (im)
+        im[i] = -vi;
       ab[i] = fabs(vr) + fabs(vi); /* >= |v|: a bound, without hypot's cost */
     }
   }
@@ -720,15 +725,16 @@ static int grid_next(grid *gr, double *next) {
 /* The blocked mix of a segment from rest (fast evaluator): every output's y, y', int y and term
  * size bound at every grid time of gc, by two matrix products (BLAS dgemm) of the grid's factors
  * with the segment's W b terms (s->LsT, s->AbsT), into gc->out and gc->mg. The values are those
- * of mix_one up to the rounding of the products' order of summation; mg bounds mix_one's (by
+ * of mix_one up to the rounding of the products' order of summation (a real mode's imaginary
+ * factors, exact zeros, are left out of the first product: gcache nk); mg bounds mix_one's (by
  * |Re| + |Im| of each factor, at most twice it). */
 static void block_mix(seg *s, const gcache *gc) {
   const spec *sp = s->sp;
   size_t nw = sp->nw, nm = sp->nm, G = gc->n;
   if (nw == 0)
     return;
-  cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, (int)(3 * G), (int)nw, (int)(2 * nm), 1.0,
-              gc->R, (int)(2 * nm), s->LsT, (int)nw, 0.0, gc->out, (int)nw);
+  cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, (int)(3 * G), (int)nw, (int)gc->nk, 1.0,
+              gc->R, (int)gc->nk, s->LsT, (int)nw, 0.0, gc->out, (int)nw);
   cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, (int)G, (int)nw, (int)nm, 1.0, gc->Rabs,
               (int)nm, s->AbsT, (int)nw, 0.0, gc->mg, (int)nw);
   for (size_t k = 0; k < G; k++) {
@@ -940,7 +946,11 @@ static void gcache_build(gcache *gc, const spec *sp, double L, const double *q, 
     return;
   /* the blocked form; without memory for it the table mixes point by point, with the same
    * result to rounding */
-  gc->R = ng_calloc2(3 * n, 2 * nm, sizeof(double));
+  size_t nk = nm;
+  for (size_t j = 0; j < nm; j++)
+    nk += cimag(sp->lam[j]) != 0.0;
+  gc->nk = nk;
+  gc->R = ng_calloc2(3 * n, nk, sizeof(double));
   gc->Rabs = ng_calloc2(n, nm, sizeof(double));
   gc->out = ng_calloc2(3 * n, sp->nw, sizeof(double));
   gc->mg = ng_calloc2(n, sp->nw, sizeof(double));
@@ -954,14 +964,17 @@ static void gcache_build(gcache *gc, const spec *sp, double L, const double *q, 
   }
   for (size_t k = 0; k < n; k++) {
     const cplx *f = gc->fac + k * 3 * nm; /* E, P1, P2 */
-    for (size_t j = 0; j < nm; j++) {
+    for (size_t j = 0, qi = nm; j < nm; j++) {
       cplx E = f[j], P1 = f[nm + j], P2 = f[2 * nm + j];
-      gc->R[k * 2 * nm + j] = creal(P1);
-      gc->R[k * 2 * nm + nm + j] = cimag(P1);
-      gc->R[(n + k) * 2 * nm + j] = creal(E);
-      gc->R[(n + k) * 2 * nm + nm + j] = cimag(E);
-      gc->R[(2 * n + k) * 2 * nm + j] = creal(P2);
-      gc->R[(2 * n + k) * 2 * nm + nm + j] = cimag(P2);
+      gc->R[k * nk + j] = creal(P1);
+      gc->R[(n + k) * nk + j] = creal(E);
+      gc->R[(2 * n + k) * nk + j] = creal(P2);
+      if (cimag(sp->lam[j]) != 0.0) {
+        gc->R[k * nk + qi] = cimag(P1);
+        gc->R[(n + k) * nk + qi] = cimag(E);
+        gc->R[(2 * n + k) * nk + qi] = cimag(P2);
+        qi++;
+      }
       gc->Rabs[k * nm + j] = fabs(creal(P1)) + fabs(cimag(P1));
     }
   }
@@ -1109,7 +1122,7 @@ static int table_run(const ng_model *m, ng_impact impact, const size_t *states,
       goto done;
     }
     if (gc.R && nw > 0) {
-      s.LsT = ng_calloc2(2 * nm, nw, sizeof(double));
+      s.LsT = ng_calloc2(gc.nk, nw, sizeof(double));
       s.AbsT = ng_calloc2(nm, nw, sizeof(double));
       s.WT = ng_calloc2(nm, nw, sizeof(cplx));
       s.filled = ng_calloc(nw, sizeof *s.filled);
