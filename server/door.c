@@ -4,6 +4,7 @@
 
 #include <errno.h>
 #include <netinet/in.h>
+#include <netinet/tcp.h>
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdint.h>
@@ -590,6 +591,10 @@ static void accept_all(ng_door *d) {
       free(c);
       continue;
     }
+    /* Each write is a whole answer or as much of one as fits: sent at once, not held for the
+     * ACK of the one before (an event stream's small events would wait for delayed ACKs). */
+    int on = 1;
+    setsockopt(c->fd, IPPROTO_TCP, TCP_NODELAY, &on, sizeof on);
     c->accepted_s = c->last_s = ng_clock_s();
     c->phase = P_OPEN;
     c->cl_in = c->cl_out = true;

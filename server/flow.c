@@ -13,8 +13,7 @@ static bool is_tchar(unsigned char c) {
   return c && strchr("!#$%&'*+-.^_`|~", c) != NULL;
 }
 
-/* The value of a hexadecimal digit, or -1. */
-static int hex_value(unsigned char c) {
+int ng_flow_hex(unsigned char c) {
   if (c >= '0' && c <= '9')
     return c - '0';
   if (c >= 'a' && c <= 'f')
@@ -99,7 +98,7 @@ static int chunks_line_byte(ng_chunks *c, unsigned char b) {
   switch (c->state) {
   case CH_SIZE:
   case CH_DIGITS: {
-    int v = hex_value(b);
+    int v = ng_flow_hex(b);
     if (v >= 0) {
       if (c->digits == 15)
         return chunks_refuse(c, "the chunk size has more than 15 hexadecimal digits: it is "
@@ -373,10 +372,10 @@ static void replies_head_end(ng_replies *r) {
 static bool replies_size(ng_replies *r, const char *t, size_t n) {
   size_t i = 0;
   uint64_t size = 0;
-  for (; i < n && hex_value((unsigned char)t[i]) >= 0; i++) {
+  for (; i < n && ng_flow_hex((unsigned char)t[i]) >= 0; i++) {
     if (i == 15)
       return false;
-    size = size << 4 | (uint64_t)hex_value((unsigned char)t[i]);
+    size = size << 4 | (uint64_t)ng_flow_hex((unsigned char)t[i]);
   }
   if (i == 0)
     return false;

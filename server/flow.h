@@ -104,4 +104,7 @@ void ng_replies_scan(ng_replies *r, const char *buf, size_t len);
  * one cut short does not. */
 void ng_replies_close(ng_replies *r);
 
+/* The value of a hexadecimal digit (either case), or -1. */
+int ng_flow_hex(unsigned char c);
+
 #endif

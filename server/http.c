@@ -31,6 +31,7 @@
 #include "cors.h"
 #include "disconnect.h"
 #include "door.h"
+#include "flow.h"
 #include "framing.h"
 #include "guard.h"
 #include "head.h"
@@ -876,16 +877,6 @@ static enum MHD_Result begin(request *req, const char *url, const char *method,
   return MHD_YES;
 }
 
-static int hex_value(char c) {
-  if (c >= '0' && c <= '9')
-    return c - '0';
-  if (c >= 'a' && c <= 'f')
-    return c - 'a' + 10;
-  if (c >= 'A' && c <= 'F')
-    return c - 'A' + 10;
-  return -1;
-}
-
 /* Percent-decodes a URL path or argument in place (MHD_OPTION_UNESCAPE_CALLBACK), as
  * libmicrohttpd does, but leaves "%00" as it is: a decoded NUL would end the string early, and
  * /v1/examples/city%00.json would name the city. Returns the new length. */
@@ -894,8 +885,8 @@ static size_t unescape(void *cls, struct MHD_Connection *conn, char *s) {
   (void)conn;
   size_t w = 0;
   for (size_t r = 0; s[r];) {
-    int hi = s[r] == '%' && s[r + 1] ? hex_value(s[r + 1]) : -1;
-    int lo = hi >= 0 && s[r + 2] ? hex_value(s[r + 2]) : -1;
+    int hi = s[r] == '%' && s[r + 1] ? ng_flow_hex((unsigned char)s[r + 1]) : -1;
+    int lo = hi >= 0 && s[r + 2] ? ng_flow_hex((unsigned char)s[r + 2]) : -1;
     if (lo >= 0 && (hi | lo) != 0) {
       s[w++] = (char)(hi * 16 + lo);
       r += 3;
