@@ -621,11 +621,14 @@ static void check(ng_door *d) {
   double now = ng_clock_s();
   for (conn *c = d->list, *next; c; c = next) {
     next = c->next;
-    if (c->phase == P_CLOSING) {
-      if (now - c->last_s > d->lim.idle_s)
-        end(d, c, false); /* its client takes none of its last answers */
+    /* libmicrohttpd has closed (its last answer written, or the guard's cut of a slow reader)
+     * and the client takes none of the bytes left for it: closed. */
+    if ((c->phase == P_CLOSING || c->up_hup) && now - c->last_s > d->lim.idle_s) {
+      end(d, c, false);
       continue;
     }
+    if (c->phase == P_CLOSING)
+      continue;
     if (c->phase == P_REFUSE) {
       if (c->up_shut && !c->up_eof && now - c->shut_s > SHUT_WAIT_S) {
         c->up_eof = true;
