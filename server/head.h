@@ -1,8 +1,8 @@
-/* head.h: the judge of a request's head as it arrives on a new connection, before libmicrohttpd
- * reads it: the request line's form and HTTP version, the target's and the head's size, each
- * field line's form and the syntax of Content-Length. libmicrohttpd 0.9.75 answers these faults
- * itself (HTML, and twice the header block for a bad Content-Length), so the daemon's front door
- * (door.h) answers them first, as problem+json. */
+/* head.h: the judge of each request's head as it arrives, before libmicrohttpd reads it: the
+ * request line's form and HTTP version, the target's and the head's size, each field line's form,
+ * the syntax of Content-Length and the framing of the body. libmicrohttpd 0.9.75 answers these
+ * faults itself (HTML, and twice the header block for a bad Content-Length), so the daemon's front
+ * door (door.h) answers them first, as problem+json. */
 #ifndef NG_SERVER_HEAD_H
 #define NG_SERVER_HEAD_H
 
@@ -10,7 +10,7 @@
 #include <stddef.h>
 
 /* The largest head (request line and every field line) and target accepted: larger ones answer
- * 431 and 414. The access handler applies the same bounds to the requests the door cannot see. */
+ * 431 and 414. */
 #define NG_HEAD_MAX_BYTES ((size_t)16384)
 #define NG_TARGET_MAX_BYTES ((size_t)8192)
 

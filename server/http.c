@@ -1,4 +1,4 @@
-/* http.c: routing, bearer-token checks, optional TLS, chunked and compressed bodies with a size
+/* http.c: routing, bearer-token checks, chunked and compressed bodies with a size
  * limit, CORS, request ids, and solves handed to the worker pool on suspended connections so the
  * polling thread never computes. */
 #include "http.h"
@@ -92,7 +92,7 @@ static const char *route_labels[R_COUNT];
 /* The head deadline of a connection in the probe reserve: probes send their head at once. */
 #define NG_RESERVE_HEAD_S 2.0
 /* libmicrohttpd's memory per connection (its default is 32 KiB): a head of NG_HEAD_MAX_BYTES
- * and a good margin past it fit, so that its own 414 and 431 are reached only far past ours. */
+ * (the most the door passes on) fits with room for reading the body and the answer's head. */
 #define NG_MHD_MEMORY_BYTES ((size_t)64 << 10)
 
 struct ng_http {
@@ -741,37 +741,6 @@ static enum MHD_Result add_framing(void *cls, enum MHD_ValueKind kind, const cha
   return MHD_YES;
 }
 
-/* Adds the bytes a field (or an argument) takes in a head (MHD_KeyValueIterator): name, value
- * and their separators. */
-static enum MHD_Result add_size(void *cls, enum MHD_ValueKind kind, const char *key,
-                                const char *value) {
-  (void)kind;
-  *(size_t *)cls += (key ? strlen(key) : 0) + (value ? strlen(value) : 0) + 4;
-  return MHD_YES;
-}
-
-/* The head bounds of head.h for the requests the door does not judge (TLS, and the later
- * requests of a kept-alive connection): 414 for a target (path and arguments, as decoded) over
- * NG_TARGET_MAX_BYTES, 431 for a head over NG_HEAD_MAX_BYTES; 0 when within both. */
-static int head_bounds(request *req, const char *url, char *why, size_t size) {
-  size_t target = strlen(url);
-  MHD_get_connection_values(req->conn, MHD_GET_ARGUMENT_KIND, add_size, &target);
-  if (target > NG_TARGET_MAX_BYTES) {
-    snprintf(why, size, "the request target has %zu bytes; this server accepts at most %zu", target,
-             NG_TARGET_MAX_BYTES);
-    return 414;
-  }
-  size_t head = target + strlen(req->method) + 12;
-  MHD_get_connection_values(req->conn, MHD_HEADER_KIND, add_size, &head);
-  if (head > NG_HEAD_MAX_BYTES) {
-    snprintf(why, size,
-             "the request's head has more than %zu bytes; this server accepts at most %zu",
-             NG_HEAD_MAX_BYTES, NG_HEAD_MAX_BYTES);
-    return 431;
-  }
-  return 0;
-}
-
 /* Gathers every Content-Encoding field of a request (MHD_KeyValueIterator). */
 static enum MHD_Result add_coding(void *cls, enum MHD_ValueKind kind, const char *key,
                                   const char *value) {
@@ -798,10 +767,9 @@ static enum MHD_Result begin(request *req, const char *url, const char *method,
   req->has_body = framing.transfer_encodings || (cl && strcmp(cl, "0") != 0);
   /* Whatever is answered here is answered before the body: the connection closes after it. */
   req->close_after = req->has_body;
+  /* The door (door.h) has judged the head and its framing; Host is judged here. */
   char why[200];
-  int bad = head_bounds(req, url, why, sizeof why);
-  if (!bad)
-    bad = ng_framing_check(&framing, strcmp(version, MHD_HTTP_VERSION_1_0) != 0, why, sizeof why);
+  int bad = ng_framing_check(&framing, strcmp(version, MHD_HTTP_VERSION_1_0) != 0, why, sizeof why);
   if (bad) {
     req->close_after = true;
     return respond_problem(req, bad, why, NULL, NULL);
