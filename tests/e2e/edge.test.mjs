@@ -7,62 +7,9 @@ import net from 'node:net';
 import { test } from 'node:test';
 
 import {
-  BIG_BODIES, MATRIX, NASHGRIDD, metrics, randomMatrix, request, sanitizerReport, sleep, startDaemon,
-  waitMetrics,
+  BIG_BODIES, MATRIX, NASHGRIDD, exchange, metrics, parseResponses, randomMatrix, request,
+  sanitizerReport, sleep, startDaemon, waitMetrics,
 } from './harness.mjs';
-
-// Sends raw bytes (a string, or an array of strings and Buffers written in turn, where a number
-// is a pause of that many ms) on a connection of its own and collects what comes back until the
-// server closes it or waitMs pass. Resolves to {text, closed (by the server), ms (until then),
-// error (a socket error code or null)}.
-export function exchange(port, data, waitMs = 3000) {
-  return new Promise((resolve) => {
-    const s = net.connect(port, '127.0.0.1');
-    const chunks = [];
-    const t0 = Date.now();
-    let error = null;
-    let done = false;
-    const finish = (closed) => {
-      if (done) return;
-      done = true;
-      clearTimeout(timer);
-      s.destroy();
-      resolve({ text: Buffer.concat(chunks).toString('latin1'), closed, ms: Date.now() - t0, error });
-    };
-    const timer = setTimeout(() => finish(false), waitMs);
-    s.on('data', (c) => chunks.push(c));
-    s.on('error', (e) => (error = e.code));
-    s.on('close', () => finish(true));
-    s.on('connect', async () => {
-      for (const part of Array.isArray(data) ? data : [data]) {
-        if (typeof part === 'number') await sleep(part);
-        else if (!done) s.write(part);
-      }
-    });
-  });
-}
-
-// The responses in a byte stream: [{status, headers (lower-case names), body (text)}], each
-// framed by its Content-Length; a header block without one is the last.
-export function parseResponses(text) {
-  const out = [];
-  let rest = text;
-  while (rest.startsWith('HTTP/')) {
-    const end = rest.indexOf('\r\n\r\n');
-    if (end < 0) break;
-    const lines = rest.slice(0, end).split('\r\n');
-    const status = Number(lines[0].split(' ')[1]);
-    const headers = {};
-    for (const l of lines.slice(1)) {
-      const i = l.indexOf(':');
-      headers[l.slice(0, i).toLowerCase()] = l.slice(i + 1).trim();
-    }
-    const n = Number(headers['content-length'] ?? 0);
-    out.push({ status, headers, body: rest.slice(end + 4, end + 4 + n) });
-    rest = rest.slice(end + 4 + n);
-  }
-  return out;
-}
 
 // Checks that r is one problem+json answer of that status with a detail matching why.
 function assertProblem(r, status, why) {

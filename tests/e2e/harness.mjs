@@ -7,8 +7,10 @@ import { once } from 'node:events';
 import { readFileSync, readdirSync } from 'node:fs';
 import http from 'node:http';
 import https from 'node:https';
+import net from 'node:net';
 import path from 'node:path';
 import { createInterface } from 'node:readline';
+import tls from 'node:tls';
 import { fileURLToPath } from 'node:url';
 
 import { assertConforms } from './schema.mjs';
@@ -389,4 +391,60 @@ export function loadCases() {
       const c = read(f.slice(0, -5));
       return { name: f, ...c, request: requestOf(c, 0) };
     });
+}
+
+// Sends raw bytes (a string, or an array of strings and Buffers written in turn, where a number
+// is a pause of that many ms) on a connection of its own, over TLS trusting ca when it is given,
+// and collects what comes back until the server closes it or waitMs pass. Resolves to {text,
+// closed (by the server), ms (until then), error (a socket error code or null)}.
+export function exchange(port, data, waitMs = 3000, { ca } = {}) {
+  return new Promise((resolve) => {
+    const s = ca ? tls.connect({ port, host: '127.0.0.1', ca, servername: 'localhost' })
+      : net.connect(port, '127.0.0.1');
+    const chunks = [];
+    const t0 = Date.now();
+    let error = null;
+    let done = false;
+    const finish = (closed) => {
+      if (done) return;
+      done = true;
+      clearTimeout(timer);
+      s.destroy();
+      resolve({ text: Buffer.concat(chunks).toString('latin1'), closed, ms: Date.now() - t0, error });
+    };
+    const timer = setTimeout(() => finish(false), waitMs);
+    s.on('data', (c) => chunks.push(c));
+    s.on('error', (e) => (error = e.code));
+    s.on('close', () => finish(true));
+    s.on(ca ? 'secureConnect' : 'connect', async () => {
+      for (const part of Array.isArray(data) ? data : [data]) {
+        if (typeof part === 'number') await sleep(part);
+        else if (!done) s.write(part);
+      }
+    });
+  });
+}
+
+// The responses in a byte stream: [{status, headers (lower-case names), body (text)}], each
+// framed by its Content-Length; a header block without one is the last. Its rest property holds
+// the bytes after the last response.
+export function parseResponses(text) {
+  const out = [];
+  let rest = text;
+  while (rest.startsWith('HTTP/')) {
+    const end = rest.indexOf('\r\n\r\n');
+    if (end < 0) break;
+    const lines = rest.slice(0, end).split('\r\n');
+    const status = Number(lines[0].split(' ')[1]);
+    const headers = {};
+    for (const l of lines.slice(1)) {
+      const i = l.indexOf(':');
+      headers[l.slice(0, i).toLowerCase()] = l.slice(i + 1).trim();
+    }
+    const n = Number(headers['content-length'] ?? 0);
+    out.push({ status, headers, body: rest.slice(end + 4, end + 4 + n) });
+    rest = rest.slice(end + 4 + n);
+  }
+  out.rest = rest;
+  return out;
 }

@@ -6,13 +6,12 @@
 import assert from 'node:assert/strict';
 import { execFileSync, spawnSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
-import net from 'node:net';
 import tls from 'node:tls';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
 import { after, before, test } from 'node:test';
 
-import { CITY, NASHGRIDD, request, startDaemon } from './harness.mjs';
+import { CITY, NASHGRIDD, exchange, parseResponses, request, startDaemon } from './harness.mjs';
 
 const MATRIX = '/v1/matrix-games/solve';
 const TOKEN = 'tls-test-token';
@@ -99,49 +98,13 @@ test('a client that does not trust the CA refuses the certificate', async () => 
     /self[- ]signed|unable to (get|verify)|certificate/i.test(String(e.code) + e.message));
 });
 
-// Sends raw bytes on a connection (plain, or TLS trusting the test CA), a number in data being a
-// pause of that many ms, and collects what comes back until the server closes it.
-function exchange(data, { secure = true, waitMs = 4000 } = {}) {
-  return new Promise((resolve) => {
-    const s = secure ? tls.connect({ port: d.port, host: '127.0.0.1', ca, servername: 'localhost' })
-      : net.connect(d.port, '127.0.0.1');
-    let got = '';
-    const t0 = Date.now();
-    const timer = setTimeout(() => s.destroy(), waitMs);
-    s.on('data', (c) => (got += c.toString('latin1')));
-    s.on('close', () => { clearTimeout(timer); resolve({ text: got, ms: Date.now() - t0 }); });
-    s.on('error', () => {});
-    s.on(secure ? 'secureConnect' : 'connect', async () => {
-      for (const part of data) {
-        if (typeof part === 'number') await new Promise((r) => setTimeout(r, part));
-        else s.write(part);
-      }
-    });
-  });
-}
-
-// The statuses and the last body of a byte stream of answers framed by Content-Length.
-function answers(text) {
-  const statuses = [];
-  let rest = text;
-  let body = '';
-  while (rest.startsWith('HTTP/1.1 ')) {
-    const end = rest.indexOf('\r\n\r\n');
-    statuses.push(Number(rest.slice(9, 12)));
-    const n = Number(/content-length: (\d+)/i.exec(rest.slice(0, end))?.[1] ?? 0);
-    body = rest.slice(end + 4, end + 4 + n);
-    rest = rest.slice(end + 4 + n);
-  }
-  return { statuses, body, rest };
-}
-
 test('plain HTTP on the TLS port is answered 400 problem+json, in plain text', async () => {
-  const x = await exchange(['GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n'], { secure: false });
-  const a = answers(x.text);
-  assert.deepEqual(a.statuses, [400], x.text);
-  assert.equal(a.rest, '');
-  assert.match(x.text, /content-type: application\/problem\+json/i);
-  assert.match(JSON.parse(a.body).detail, /serves HTTPS/);
+  const x = await exchange(d.port, 'GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n', 4000);
+  const rs = parseResponses(x.text);
+  assert.deepEqual(rs.map((r) => r.status), [400], x.text);
+  assert.equal(rs.rest, '');
+  assert.equal(rs[0].headers['content-type'], 'application/problem+json');
+  assert.match(JSON.parse(rs[0].body).detail, /serves HTTPS/);
   // The daemon still serves TLS afterwards.
   assert.equal((await request(d.base, 'GET', '/healthz', { ca })).status, 200);
 });
@@ -156,11 +119,11 @@ test('over TLS a faulty later head of a kept-alive connection is the door\'s pro
       'Transfer-Encoding: chunked\r\n\r\nzz\r\n', 400, /hex/i],
   ]) {
     for (const sent of [[ok, 200, bad], [ok + bad]]) {
-      const x = await exchange(sent);
-      const a = answers(x.text);
-      assert.deepEqual(a.statuses, [200, status], x.text.slice(0, 200));
-      assert.equal(a.rest, '');
-      const p = JSON.parse(a.body);
+      const x = await exchange(d.port, sent, 4000, { ca });
+      const rs = parseResponses(x.text);
+      assert.deepEqual(rs.map((r) => r.status), [200, status], x.text.slice(0, 200));
+      assert.equal(rs.rest, '');
+      const p = JSON.parse(rs[1].body);
       assert.equal(p.status, status);
       assert.match(p.detail, why);
     }
