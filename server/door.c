@@ -61,7 +61,7 @@ typedef struct conn {
   bool cl_watch_out, up_watch_out;
   bool cl_hup, up_hup; /* epoll said the peer's end came: only a read of 0 (or an error) ends
                         * the reads then, not a short one (the end's edge has been told) */
-  bool hello;          /* TLS: the first byte was seen to start a TLS record */
+  bool hello;          /* TLS: the first byte has come (plain HTTP was looked for) */
   bool queued;         /* on the door's list of connections to pump again */
   struct conn *queue_next;
   struct sockaddr_storage addr;
